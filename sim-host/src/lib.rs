@@ -1,0 +1,1 @@
+//! Host simulator of the spinning tether: full and averaged dynamics.
