@@ -1,0 +1,48 @@
+//! What the controller tells the winch each tick.
+//!
+//! Summary: [`WinchCommand`] is the one actuator command of the flight code. It is always
+//! finite and, when produced by the controller, already inside the length, rate and
+//! acceleration limits of the configured winch (see `winch.rs`).
+
+/// What the winch is told to do this tick (rates are magnitudes, m/s, finite, ≥ 0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum WinchCommand {
+    /// Keep the tether length: reel stopped.
+    Hold,
+    /// Pay the tether out at `rate_m_s` (m/s, finite, ≥ 0).
+    Deploy {
+        /// Deploy rate magnitude, m/s.
+        rate_m_s: f32,
+    },
+    /// Reel the tether in at `rate_m_s` (m/s, finite, ≥ 0).
+    Retrieve {
+        /// Retrieve rate magnitude, m/s.
+        rate_m_s: f32,
+    },
+}
+
+impl WinchCommand {
+    /// The signed length rate dl/dt this command asks for, m/s: positive when deploying,
+    /// negative when retrieving, zero when holding.
+    pub fn signed_rate_m_s(&self) -> f32 {
+        match *self {
+            Self::Hold => 0.0,
+            Self::Deploy { rate_m_s } => rate_m_s,
+            Self::Retrieve { rate_m_s } => -rate_m_s,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The sign convention other crates build on: +deploy, −retrieve, 0 hold (exact).
+    #[test]
+    fn signed_rate_follows_direction() {
+        assert_eq!(WinchCommand::Hold.signed_rate_m_s(), 0.0);
+        assert_eq!(WinchCommand::Deploy { rate_m_s: 0.5 }.signed_rate_m_s(), 0.5);
+        assert_eq!(WinchCommand::Retrieve { rate_m_s: 0.5 }.signed_rate_m_s(), -0.5);
+    }
+}
