@@ -1,1 +1,51 @@
-//! Host simulator of the spinning tether: full and averaged dynamics.
+//! Host simulator of the spinning tether: full and averaged dynamics, winch model.
+//!
+//! The physics follows Baoyin, Yu and Li, "Orbit Maneuver of Spinning Tether via Tidal
+//! Force" (equation numbers in the docs are the paper's). Units are SI; quantities
+//! "per unit total mass" (energy J/kg, angular momentum m²/s, tension N/kg) are those of
+//! the paper's normalized equations.
+//!
+//! Conventions: α is measured from the outward local radial to the vector from mass 1 to
+//! mass 2, counter-clockwise like φ (see [`state`] for why that matches Eq 4 although the
+//! paper's Fig. 1 draws its x axis toward the centre).
+//!
+//! ```
+//! use tether_sim::{ConstantLength, Plant, PlantParams, State};
+//! let params = PlantParams::default().validate()?;
+//! let start = State::circular(params.mu_m3_s2(), 6.778e6, 0.0, 0.051);
+//! let mut plant = Plant::new(params, ConstantLength { length_m: 20e3 }, start, 0.0, 1e-10)?;
+//! let m0 = plant.diagnostics().angular_momentum_m2_s;
+//! plant.advance_to(600.0)?;
+//! let m1 = plant.diagnostics().angular_momentum_m2_s;
+//! assert!(((m1 - m0) / m0).abs() < 1e-11);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+/// Angular momentum, energy, spin momentum, tension.
+pub mod diagnostics;
+/// Osculating elements of the mass center.
+pub mod elements;
+/// Right-hand side of the full model (Eqs 4–6) and of the winch work.
+mod equations;
+/// Exact gravity on the end masses (right-hand sides of Eqs 4–6, 17).
+pub mod gravity;
+/// DOP853 with exact stops.
+pub mod integrator;
+/// Tether length profiles l(t) with their break times.
+pub mod length;
+/// Physical parameters, validated into a trusted type.
+pub mod params;
+/// The plant a runner advances tick by tick.
+pub mod plant;
+/// Plant state (ρ, ρ̇, φ, φ̇, α, α̇) and angle conventions.
+pub mod state;
+/// Rate- and acceleration-limited winch.
+pub mod winch;
+
+pub use diagnostics::Diagnostics;
+pub use elements::Elements;
+pub use length::{ConstantLength, LengthProfile, LengthSample, SmoothChange};
+pub use params::{ParamError, PlantParams, ValidParams};
+pub use plant::{AdvanceError, EndMass, Plant};
+pub use state::State;
+pub use winch::{Winch, WinchLimits};

@@ -1,0 +1,263 @@
+//! Winch model: rate- and acceleration-limited tracking of a commanded reel rate, inside
+//! the length range [l_min, l_max].
+//!
+//! Summary: the controller commands a reel rate once per tick; the winch accelerates
+//! toward it at most at `accel_max_m_s2`, never exceeds `rate_max_m_s`, and brakes in
+//! time to stop at the length limits.
+//!
+//! Algorithm: over each tick [t0, t0 + Δ] the acceleration is constant, a, chosen at the
+//! tick start, so the length is the quadratic l0 + v0 τ + ½ a τ² and the integrator
+//! (which stops at every tick) never steps across a kink. With A the acceleration limit,
+//! a is the wanted a_w = (v_cmd − v0)/Δ clipped to [−A, A] and then to the interval of
+//! accelerations after which the winch can still stop before each limit at full braking:
+//! l1 + v1²/(2A) ≤ l_max with v1 = v0 + aΔ, l1 = l0 + v0Δ + ½aΔ² (and the mirror
+//! condition at l_min). That condition is quadratic in a; a = −A always meets it when the
+//! previous tick did (it reduces to l0 + v0²/(2A) ≤ l_max), so the limits are never
+//! crossed and the length approaches a limit without overshoot.
+//!
+//! Assumptions and limitations: the winch starts at rest inside its range; the range must
+//! be long enough to brake in (it is, whenever l_max − l_min > v_max²/A). If the runner
+//! integrates past the end of a tick without a new command, the winch plans the next tick
+//! with the same command and tick length ([`LengthProfile::reached_break`]).
+
+use crate::length::{LengthProfile, LengthSample};
+use crate::params::{Field, ParamError, Problem, positive};
+
+/// Hard limits of a winch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WinchLimits {
+    /// Shortest tether length, m (> 0).
+    pub length_min_m: f64,
+    /// Longest tether length, m (≥ `length_min_m`).
+    pub length_max_m: f64,
+    /// Largest reel speed |l̇|, m/s (> 0).
+    pub rate_max_m_s: f64,
+    /// Largest reel acceleration |l̈|, m/s² (> 0).
+    pub accel_max_m_s2: f64,
+}
+
+impl WinchLimits {
+    /// Checks the limits: all positive and finite, `length_min_m ≤ length_max_m`.
+    pub fn validate(&self) -> Result<Self, ParamError> {
+        positive(Field::LengthMin, self.length_min_m)?;
+        positive(Field::LengthMax, self.length_max_m)?;
+        positive(Field::WinchLimit, self.rate_max_m_s)?;
+        positive(Field::WinchLimit, self.accel_max_m_s2)?;
+        if self.length_min_m > self.length_max_m {
+            return Err(ParamError::new(
+                Field::LengthMin,
+                self.length_min_m,
+                Problem::AboveMax(self.length_max_m),
+            ));
+        }
+        Ok(*self)
+    }
+}
+
+/// A winch following reel-rate commands; as a [`LengthProfile`] it drives the plant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Winch {
+    limits: WinchLimits,
+    /// Start of the current constant-acceleration piece, s.
+    start_s: f64,
+    /// Length at `start_s`, m.
+    start_length_m: f64,
+    /// Rate at `start_s`, m/s.
+    start_rate_m_s: f64,
+    /// Acceleration over the piece, m/s².
+    accel_m_s2: f64,
+    /// End of the piece, s.
+    end_s: f64,
+    /// Last commanded rate, m/s, and tick length, s (reused at an unplanned break).
+    command_m_s: f64,
+    tick_s: f64,
+}
+
+impl Winch {
+    /// A winch at rest at `length_m` at time `t_s`, holding until commanded.
+    pub fn new(limits: WinchLimits, length_m: f64, t_s: f64) -> Result<Self, ParamError> {
+        let limits = limits.validate()?;
+        if !(limits.length_min_m..=limits.length_max_m).contains(&length_m) {
+            return Err(ParamError::new(
+                Field::Length,
+                length_m,
+                Problem::OutsideRange(limits.length_min_m, limits.length_max_m),
+            ));
+        }
+        Ok(Self {
+            limits,
+            start_s: t_s,
+            start_length_m: length_m,
+            start_rate_m_s: 0.0,
+            accel_m_s2: 0.0,
+            end_s: f64::INFINITY,
+            command_m_s: 0.0,
+            tick_s: f64::INFINITY,
+        })
+    }
+
+    /// The limits this winch obeys.
+    pub const fn limits(&self) -> &WinchLimits {
+        &self.limits
+    }
+
+    /// Commands reel rate `rate_m_s` (clipped to ±`rate_max_m_s`; NaN means hold, 0)
+    /// from `t_s` for one tick of `tick_s` seconds: plans the constant acceleration of
+    /// [t_s, t_s + tick_s]. `t_s` must lie in the current piece (normally its end).
+    pub fn command(&mut self, t_s: f64, rate_m_s: f64, tick_s: f64) {
+        let now = self.at(t_s);
+        let rate = if rate_m_s.is_nan() { 0.0 } else { rate_m_s };
+        let v_max = self.limits.rate_max_m_s;
+        self.command_m_s = rate.clamp(-v_max, v_max);
+        self.tick_s = tick_s;
+        self.start_s = t_s;
+        self.start_length_m = now.length_m;
+        self.start_rate_m_s = now.rate_m_s;
+        self.accel_m_s2 = self.plan_accel(now.length_m, now.rate_m_s, tick_s);
+        self.end_s = t_s + tick_s;
+    }
+
+    /// The acceleration for one tick of length `dt` from (l0, v0), as the module doc says.
+    fn plan_accel(&self, l0: f64, v0: f64, dt: f64) -> f64 {
+        let big_a = self.limits.accel_max_m_s2;
+        let wanted = ((self.command_m_s - v0) / dt).clamp(-big_a, big_a);
+        let upper = max_accel_before_limit(self.limits.length_max_m - l0, v0, dt, big_a);
+        let lower = -max_accel_before_limit(l0 - self.limits.length_min_m, -v0, dt, big_a);
+        wanted.min(upper).max(lower).clamp(-big_a, big_a)
+    }
+}
+
+/// Largest a such that, starting at distance `gap` below a limit with speed `v0` toward
+/// it, after `dt` at acceleration a the winch can still stop before the limit at full
+/// braking `big_a`: largest root of (dt²/2A) a² + (dt²/2 + v0 dt/A) a
+/// + (v0 dt + v0²/2A − gap) = 0.
+fn max_accel_before_limit(gap: f64, v0: f64, dt: f64, big_a: f64) -> f64 {
+    let qa = dt * dt / (2.0 * big_a);
+    let qb = dt * dt / 2.0 + v0 * dt / big_a;
+    let qc = v0 * dt + v0 * v0 / (2.0 * big_a) - gap;
+    let disc = qb * qb - 4.0 * qa * qc;
+    if disc < 0.0 {
+        // Cannot stop in time whatever a: brake as hard as possible.
+        return -big_a;
+    }
+    // Largest root, written to avoid cancellation when qc is small.
+    let sq = disc.sqrt();
+    if qb >= 0.0 {
+        2.0 * (-qc) / (qb + sq)
+    } else {
+        (-qb + sq) / (2.0 * qa)
+    }
+}
+
+impl LengthProfile for Winch {
+    fn at(&self, t_s: f64) -> LengthSample {
+        let tau = t_s - self.start_s;
+        LengthSample {
+            length_m: self.start_length_m
+                + self.start_rate_m_s * tau
+                + 0.5 * self.accel_m_s2 * tau * tau,
+            rate_m_s: self.start_rate_m_s + self.accel_m_s2 * tau,
+            accel_m_s2: self.accel_m_s2,
+        }
+    }
+
+    fn smooth_until(&self, t_s: f64) -> f64 {
+        if t_s < self.end_s {
+            self.end_s
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    fn reached_break(&mut self, t_s: f64) {
+        self.command(t_s, self.command_m_s, self.tick_s);
+    }
+
+    fn range_m(&self) -> (f64, f64) {
+        (self.limits.length_min_m, self.limits.length_max_m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn limits() -> WinchLimits {
+        WinchLimits {
+            length_min_m: 4e3,
+            length_max_m: 10e3,
+            rate_max_m_s: 20.0,
+            accel_max_m_s2: 0.5,
+        }
+    }
+
+    /// Runs `ticks` ticks of 0.1 s at a constant command; returns every sample.
+    fn run(w: &mut Winch, cmd: f64, ticks: usize) -> Vec<LengthSample> {
+        let mut t = 0.0;
+        let mut out = Vec::new();
+        for k in 0..ticks {
+            w.command(t, cmd, 0.1);
+            t = (k + 1) as f64 * 0.1;
+            out.push(w.at(t));
+        }
+        out
+    }
+
+    /// Tracking a deploy command: reaches the rate limit (20 m/s) after 40 s at 0.5 m/s²,
+    /// never exceeds rate, acceleration or length limits (to 1e-9: rounding of the
+    /// quadratic), and ends at rest within 1 mm of l_max.
+    #[test]
+    fn deploy_respects_all_limits_and_stops_at_the_end() {
+        let mut w = Winch::new(limits(), 4e3, 0.0).unwrap();
+        let samples = run(&mut w, 1e3, 12_000);
+        for s in &samples {
+            assert!(s.length_m <= 10e3 + 1e-9 && s.length_m >= 4e3 - 1e-9);
+            assert!(s.rate_m_s.abs() <= 20.0 + 1e-9);
+            assert!(s.accel_m_s2.abs() <= 0.5 + 1e-12);
+        }
+        assert!((samples[399].rate_m_s - 20.0).abs() < 1e-9);
+        let last = samples.last().unwrap();
+        assert!(
+            (last.length_m - 10e3).abs() < 1e-3 && last.rate_m_s.abs() < 1e-3,
+            "{last:?}"
+        );
+    }
+
+    #[test]
+    fn retrieval_stops_at_the_short_limit() {
+        let mut w = Winch::new(limits(), 9e3, 0.0).unwrap();
+        let samples = run(&mut w, -5.0, 20_000);
+        assert!(samples.iter().all(|s| s.length_m >= 4e3 - 1e-9));
+        let last = samples.last().unwrap();
+        assert!((last.length_m - 4e3).abs() < 1e-3, "{last:?}");
+    }
+
+    /// Within a tick the length is exactly the planned quadratic, continuous across ticks.
+    #[test]
+    fn length_is_continuous_across_ticks() {
+        let mut w = Winch::new(limits(), 5e3, 0.0).unwrap();
+        w.command(0.0, 3.0, 0.1);
+        let before = w.at(0.1);
+        w.command(0.1, -3.0, 0.1);
+        let after = w.at(0.1);
+        assert!((before.length_m - after.length_m).abs() < 1e-12);
+        assert!((before.rate_m_s - after.rate_m_s).abs() < 1e-12);
+        assert_eq!(w.smooth_until(0.1), 0.2);
+    }
+
+    #[test]
+    fn bad_limits_are_refused() {
+        let e = Winch::new(
+            WinchLimits {
+                length_min_m: 20e3,
+                ..limits()
+            },
+            5e3,
+            0.0,
+        )
+        .unwrap_err();
+        assert_eq!(e.field, Field::LengthMin);
+        let e = Winch::new(limits(), 50e3, 0.0).unwrap_err();
+        assert_eq!(e.field, Field::Length);
+    }
+}
