@@ -17,6 +17,7 @@
 use differential_equations::interpolate::Interpolation;
 use differential_equations::methods::{DormandPrince, ExplicitRungeKutta, Ordinary};
 use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
+use differential_equations::status::Status;
 
 use crate::state::DIM;
 
@@ -141,7 +142,7 @@ impl Integrator {
                 },
             })?;
             self.evaluations += evals.function as u64;
-            if self.solver.t() != t0 {
+            if !matches!(self.solver.status(), Status::RejectedStep) {
                 break;
             }
         }

@@ -144,8 +144,8 @@ mod tests {
         assert!((p.at(0.0).length_m - 10e3).abs() < 1e-12);
         assert!((p.at(100.0).length_m - 4e3).abs() < 1e-9);
         assert!((p.at(35.0).rate_m_s.abs() - p.peak_rate_m_s()).abs() < 1e-9);
-        assert_eq!(p.smooth_until(0.0), 5.0);
-        assert_eq!(p.smooth_until(5.0), 65.0);
-        assert_eq!(p.smooth_until(65.0), f64::INFINITY);
+        assert!((p.smooth_until(0.0) - 5.0).abs() < 1e-12);
+        assert!((p.smooth_until(5.0) - 65.0).abs() < 1e-12);
+        assert!(p.smooth_until(65.0).is_infinite());
     }
 }

@@ -100,7 +100,7 @@ impl<L: LengthProfile> Plant<L> {
         check_state(&params, &state)?;
         finite(Field::State("t0_s"), t0_s)?;
         check_length_range(&params, &length, &state)?;
-        if !(positive(Field::Integrator("rtol"), rtol)? <= 1e-3) {
+        if positive(Field::Integrator("rtol"), rtol)? > 1e-3 {
             return Err(ParamError::new(
                 Field::Integrator("rtol"),
                 rtol,
@@ -155,10 +155,11 @@ impl<L: LengthProfile> Plant<L> {
         }
         while self.time_s < t_s {
             let piece_end = self.length.smooth_until(self.time_s);
-            let stop = t_s.min(piece_end);
+            let at_break = piece_end <= t_s;
+            let stop = if at_break { piece_end } else { t_s };
             self.integrate_piece(stop)
                 .inspect_err(|e| self.ended = Some(*e))?;
-            if stop == piece_end {
+            if at_break {
                 self.length.reached_break(stop);
             }
         }

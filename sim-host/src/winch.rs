@@ -242,7 +242,7 @@ mod tests {
         let after = w.at(0.1);
         assert!((before.length_m - after.length_m).abs() < 1e-12);
         assert!((before.rate_m_s - after.rate_m_s).abs() < 1e-12);
-        assert_eq!(w.smooth_until(0.1), 0.2);
+        assert!((w.smooth_until(0.1) - 0.2).abs() < 1e-12);
     }
 
     #[test]
