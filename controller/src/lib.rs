@@ -2,8 +2,28 @@
 //! retrieves or holds, and at what rate (paper Tables 2–4 and Section V.B).
 #![cfg_attr(not(test), no_std)]
 #![forbid(unsafe_code)]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)
+)]
 
-/// The winch command produced each tick.
+/// Mission configuration and its validation.
+pub mod config;
+/// Spin, tether and staleness estimates.
+pub mod estimator;
+/// One sensor and telecommand snapshot per step.
+pub mod input;
+/// Keplerian propagation of the mass-center orbit.
+pub mod kepler;
+/// Angle wrapping and guarded arithmetic.
+pub mod math;
+/// Modes and the exhaustive transition table.
+pub mod mode;
+/// The winch command.
 pub mod output;
+/// Averaged tidal force F_r(ρ, l) and its inverse.
+pub mod tidal;
+/// The integer tick clock.
+pub mod time;
 
 pub use output::WinchCommand;

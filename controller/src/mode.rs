@@ -1,0 +1,294 @@
+//! Operating modes and the transitions between them.
+//!
+//! Summary: one [`Mode`] is active; it changes only through [`next_mode`], an exhaustive
+//! `match (mode, event)` without a catch-all arm, so adding a mode or an event forces a
+//! decision for every pair. The controller logs every transition and every rejection
+//! with its reason.
+//!
+//! Transitions:
+//!
+//! | from \ event | Command Idle | Command Hold | Engage(m) | Abort | ClearSafe | Stop(fault) | OverLimit | TargetReached |
+//! |---|---|---|---|---|---|---|---|---|
+//! | Idle | Idle | Hold | Maneuver(m) | Idle | rejected | Idle | Safe | Idle |
+//! | Hold | Idle | Hold | Maneuver(m) | Hold | rejected | Hold | Safe | Hold |
+//! | Maneuver | Idle | Hold | Maneuver(m) | Hold | rejected | Hold | Safe | Hold |
+//! | Safe | rejected | rejected | rejected | Safe | Idle | Safe | Safe | Safe |
+//!
+//! Law admission (can the law fly now?) is decided before an `Engage` event is made;
+//! a refused law is logged as a rejected telecommand and makes no event.
+
+use crate::input::Telecommand;
+
+/// A maneuver: one law and its direction (and target where it has one).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Maneuver {
+    /// Table 2, increase |h_s|; stops when |α̇| reaches the target, rad/s.
+    SpinUp {
+        /// Spin rate |α̇| at which the maneuver ends, rad/s.
+        target_rate_rad_s: f32,
+    },
+    /// Table 2, decrease |h_s|; stops when |α̇| falls to the target, rad/s.
+    SpinDown {
+        /// Spin rate |α̇| at which the maneuver ends, rad/s.
+        target_rate_rad_s: f32,
+    },
+    /// Table 3, [ȧ]max: raise a and e (lowers perigee: the perigee floor applies).
+    RaiseApsides,
+    /// Table 3, [ȧ]min: lower a and e.
+    LowerApsides,
+    /// Table 4, [ω̇]max: advance the argument of perigee.
+    AdvancePerigee,
+    /// Table 4, [ω̇]min: regress the argument of perigee.
+    RegressPerigee,
+    /// Section V.B: hold mean a and e with a constant F_r, m/s² (negative).
+    KeepForce {
+        /// The constant averaged force to hold, m/s² (negative).
+        force_m_s2: f32,
+    },
+    /// Section V.B: freeze a, e and ω with F_r = A(1 + e cos f)², A in m/s² (negative).
+    Freeze {
+        /// The amplitude A, m/s² (negative).
+        amplitude_m_s2: f32,
+    },
+}
+
+impl Maneuver {
+    /// Stable one-byte code used in the command log.
+    pub const fn code(&self) -> u8 {
+        match self {
+            Self::SpinUp { .. } => 2,
+            Self::SpinDown { .. } => 3,
+            Self::RaiseApsides => 4,
+            Self::LowerApsides => 5,
+            Self::AdvancePerigee => 6,
+            Self::RegressPerigee => 7,
+            Self::KeepForce { .. } => 8,
+            Self::Freeze { .. } => 9,
+        }
+    }
+
+    /// Whether this is an orbit law (needs the averaged model: |α̇| ≫ |ḟ|).
+    pub const fn is_orbit_law(&self) -> bool {
+        !matches!(self, Self::SpinUp { .. } | Self::SpinDown { .. })
+    }
+}
+
+/// The operating mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Mode {
+    /// No law engaged; winch stopped. The mode at boot.
+    Idle,
+    /// Length held after an abort, a fault or a reached target.
+    Hold,
+    /// A law is flying.
+    Maneuver(Maneuver),
+    /// An over-limit condition: the configured safe reaction.
+    Safe,
+}
+
+impl Mode {
+    /// Stable one-byte code used in the command log (0 idle, 1 hold, 2–9 maneuvers,
+    /// 10 safe).
+    pub const fn code(&self) -> u8 {
+        match self {
+            Self::Idle => 0,
+            Self::Hold => 1,
+            Self::Maneuver(m) => m.code(),
+            Self::Safe => 10,
+        }
+    }
+}
+
+/// A fault that stops a law (the mode goes to hold; idle and hold stay).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum StopReason {
+    /// α not measured within its timeout.
+    StaleAlpha,
+    /// Orbit not updated within its timeout, or never.
+    StaleOrbit,
+    /// Winch encoder silent within its timeout.
+    StaleLength,
+    /// The law would take perigee below the floor.
+    PerigeeFloor,
+    /// |α̇| not ≫ |ḟ|: the averaged model behind the orbit laws does not hold.
+    SpinTooSlow,
+    /// The winch cannot finish a length change in time: expected efficiency too low.
+    WinchTooSlow,
+    /// The keeping law's force is outside the achievable range on this orbit.
+    ForceOutOfRange,
+    /// A NaN or ∞ arrived in an input.
+    NonFinite,
+}
+
+/// An over-limit condition (the mode goes to safe).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Limit {
+    /// Tension above `tension_max_n`.
+    Tension,
+    /// |α̇| above `spin_rate_max_rad_s`.
+    SpinRate,
+}
+
+/// What can change the mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Event {
+    /// A telecommand (an `Engage` only after its law was admitted).
+    Command(Telecommand),
+    /// A fault that stops a law.
+    Stop(StopReason),
+    /// An over-limit condition.
+    OverLimit(Limit),
+    /// The active maneuver reached its target.
+    TargetReached,
+}
+
+/// Why an event could not change the mode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Rejection {
+    /// Safe mode is left only by `ClearSafe`.
+    InSafe,
+    /// `ClearSafe` outside safe mode.
+    NotInSafe,
+    /// The law refused to engage, with the reason.
+    LawRefused(StopReason),
+    /// An over-limit condition remains: safe mode cannot be cleared.
+    LimitActive(Limit),
+    /// The orbit update could not be used.
+    BadOrbit,
+}
+
+/// The mode after `event` in `mode`, or why the event is rejected.
+///
+/// # Errors
+/// [`Rejection`] when the event is not allowed in `mode`.
+pub fn next_mode(mode: Mode, event: Event) -> Result<Mode, Rejection> {
+    use Telecommand as Tc;
+    match (mode, event) {
+        (Mode::Safe, Event::Command(Tc::ClearSafe)) => Ok(Mode::Idle),
+        (Mode::Idle | Mode::Hold | Mode::Maneuver(_), Event::Command(Tc::ClearSafe)) => {
+            Err(Rejection::NotInSafe)
+        }
+        (Mode::Safe, Event::Command(Tc::Idle | Tc::Hold | Tc::Engage(_))) => Err(Rejection::InSafe),
+        (Mode::Safe, Event::Command(Tc::Abort)) => Ok(Mode::Safe),
+        (Mode::Idle | Mode::Hold | Mode::Maneuver(_), Event::Command(Tc::Idle)) => Ok(Mode::Idle),
+        (Mode::Idle | Mode::Hold | Mode::Maneuver(_), Event::Command(Tc::Hold)) => Ok(Mode::Hold),
+        (Mode::Idle | Mode::Hold | Mode::Maneuver(_), Event::Command(Tc::Engage(m))) => {
+            Ok(Mode::Maneuver(m))
+        }
+        (Mode::Idle, Event::Command(Tc::Abort)) => Ok(Mode::Idle),
+        (Mode::Hold | Mode::Maneuver(_), Event::Command(Tc::Abort)) => Ok(Mode::Hold),
+        (Mode::Idle, Event::Stop(_) | Event::TargetReached) => Ok(Mode::Idle),
+        (Mode::Hold | Mode::Maneuver(_), Event::Stop(_) | Event::TargetReached) => Ok(Mode::Hold),
+        (Mode::Safe, Event::Stop(_) | Event::TargetReached) => Ok(Mode::Safe),
+        (Mode::Idle | Mode::Hold | Mode::Maneuver(_) | Mode::Safe, Event::OverLimit(_)) => Ok(Mode::Safe),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use Telecommand as Tc;
+
+    const M: Maneuver = Maneuver::RaiseApsides;
+    const ALL: [Mode; 4] = [Mode::Idle, Mode::Hold, Mode::Maneuver(M), Mode::Safe];
+
+    #[test]
+    fn idle_engage_enters_maneuver() {
+        assert_eq!(next_mode(Mode::Idle, Event::Command(Tc::Engage(M))), Ok(Mode::Maneuver(M)));
+    }
+
+    #[test]
+    fn hold_engage_enters_maneuver() {
+        assert_eq!(next_mode(Mode::Hold, Event::Command(Tc::Engage(M))), Ok(Mode::Maneuver(M)));
+    }
+
+    #[test]
+    fn maneuver_engage_switches_law() {
+        let other = Maneuver::AdvancePerigee;
+        let got = next_mode(Mode::Maneuver(M), Event::Command(Tc::Engage(other)));
+        assert_eq!(got, Ok(Mode::Maneuver(other)));
+    }
+
+    #[test]
+    fn maneuver_abort_holds() {
+        assert_eq!(next_mode(Mode::Maneuver(M), Event::Command(Tc::Abort)), Ok(Mode::Hold));
+    }
+
+    #[test]
+    fn maneuver_stop_holds() {
+        for r in [StopReason::StaleAlpha, StopReason::StaleOrbit, StopReason::NonFinite] {
+            assert_eq!(next_mode(Mode::Maneuver(M), Event::Stop(r)), Ok(Mode::Hold));
+        }
+    }
+
+    #[test]
+    fn maneuver_target_reached_holds() {
+        assert_eq!(next_mode(Mode::Maneuver(M), Event::TargetReached), Ok(Mode::Hold));
+    }
+
+    #[test]
+    fn idle_stop_stays_idle() {
+        assert_eq!(next_mode(Mode::Idle, Event::Stop(StopReason::StaleAlpha)), Ok(Mode::Idle));
+    }
+
+    #[test]
+    fn any_over_limit_goes_safe() {
+        for m in ALL {
+            assert_eq!(next_mode(m, Event::OverLimit(Limit::Tension)), Ok(Mode::Safe));
+        }
+    }
+
+    #[test]
+    fn safe_commands_rejected_until_clear() {
+        for tc in [Tc::Idle, Tc::Hold, Tc::Engage(M)] {
+            assert_eq!(next_mode(Mode::Safe, Event::Command(tc)), Err(Rejection::InSafe));
+        }
+        assert_eq!(next_mode(Mode::Safe, Event::Command(Tc::Abort)), Ok(Mode::Safe));
+        assert_eq!(next_mode(Mode::Safe, Event::Stop(StopReason::StaleAlpha)), Ok(Mode::Safe));
+        assert_eq!(next_mode(Mode::Safe, Event::Command(Tc::ClearSafe)), Ok(Mode::Idle));
+    }
+
+    #[test]
+    fn not_safe_clear_safe_rejected() {
+        for m in [Mode::Idle, Mode::Hold, Mode::Maneuver(M)] {
+            assert_eq!(next_mode(m, Event::Command(Tc::ClearSafe)), Err(Rejection::NotInSafe));
+        }
+    }
+
+    #[test]
+    fn any_idle_command_goes_idle_and_hold_command_holds() {
+        for m in [Mode::Idle, Mode::Hold, Mode::Maneuver(M)] {
+            assert_eq!(next_mode(m, Event::Command(Tc::Idle)), Ok(Mode::Idle));
+            assert_eq!(next_mode(m, Event::Command(Tc::Hold)), Ok(Mode::Hold));
+        }
+        assert_eq!(next_mode(Mode::Idle, Event::Command(Tc::Abort)), Ok(Mode::Idle));
+    }
+
+    /// Log codes are distinct for every mode and maneuver.
+    #[test]
+    fn codes_are_distinct() {
+        let modes = [
+            Mode::Idle,
+            Mode::Hold,
+            Mode::Safe,
+            Mode::Maneuver(Maneuver::SpinUp { target_rate_rad_s: 0.0 }),
+            Mode::Maneuver(Maneuver::SpinDown { target_rate_rad_s: 0.0 }),
+            Mode::Maneuver(Maneuver::RaiseApsides),
+            Mode::Maneuver(Maneuver::LowerApsides),
+            Mode::Maneuver(Maneuver::AdvancePerigee),
+            Mode::Maneuver(Maneuver::RegressPerigee),
+            Mode::Maneuver(Maneuver::KeepForce { force_m_s2: 0.0 }),
+            Mode::Maneuver(Maneuver::Freeze { amplitude_m_s2: 0.0 }),
+        ];
+        let mut codes: Vec<u8> = modes.iter().map(Mode::code).collect();
+        codes.sort_unstable();
+        codes.dedup();
+        assert_eq!(codes.len(), modes.len());
+    }
+}
