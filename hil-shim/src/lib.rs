@@ -1,3 +1,40 @@
-//! Hardware-in-the-loop shim: where the controller meets the winch and the link to the host.
-#![no_std]
+//! Hardware-in-the-loop shim of tidal-tether: where the flight controller meets the winch
+//! hardware and the serial link to the host simulator or test rig.
+//!
+//! - [`link`]: the framed, checksummed, sequenced serial protocol (sensor messages in,
+//!   command messages out), a byte-at-a-time receiver with health counters, and a
+//!   staleness monitor that holds the tether when the link falls silent.
+//!
+//! `no_std`, no heap, no `unsafe`, no panicking path: every buffer is fixed and every
+//! access is checked. The host side (the simulator's HIL runner) uses the same code.
+//!
+//! ```
+//! use tether_hil::link::{Direction, Message, Receiver, Transmitter, ENCODED_LEN_MAX};
+//! # let sensor = tether_hil::link::SensorMessage {
+//! #     tick: 1, alpha_rad: Some(0.5), winch: None, tension_n: None, orbit: None,
+//! #     telecommand: None,
+//! # };
+//! let mut tx = Transmitter::new();
+//! let mut bytes = [0_u8; ENCODED_LEN_MAX];
+//! let len = tx.encode(&Message::Sensor(sensor.clone()), &mut bytes).unwrap();
+//!
+//! let mut rx = Receiver::new(Direction::ToTarget);
+//! let received: Vec<_> = bytes[..len].iter().filter_map(|&b| rx.push(b)).collect();
+//! assert_eq!(received.len(), 1);
+//! assert_eq!(received[0].as_ref().unwrap().message, Message::Sensor(sensor));
+//! assert_eq!(rx.counters().accepted, 1);
+//! ```
+#![cfg_attr(not(test), no_std)]
 #![forbid(unsafe_code)]
+#![cfg_attr(
+    not(test),
+    deny(
+        clippy::unwrap_used,
+        clippy::expect_used,
+        clippy::panic,
+        clippy::indexing_slicing
+    )
+)]
+
+/// The serial link protocol: frames, messages, receiver, transmitter, staleness.
+pub mod link;

@@ -1,0 +1,37 @@
+//! The serial link protocol a hardware-in-the-loop rig speaks (issue 5).
+//!
+//! Summary: the host sends one [`SensorMessage`](crate::link::SensorMessage) per tick, the target answers with one
+//! [`CommandMessage`](crate::link::CommandMessage). Each message travels as one frame: a version byte, a kind byte, a
+//! sequence number, the postcard-encoded body and a CRC-32, COBS-stuffed between two 0x00
+//! delimiters. The same code runs in the firmware and in the host's HIL runner.
+//!
+//! I/O: [`Transmitter::encode`](crate::link::Transmitter::encode) writes the bytes of a frame into a buffer;
+//! [`Receiver::push`](crate::link::Receiver::push) takes received bytes one at a time and yields validated messages,
+//! counting each kind of bad input; [`LinkMonitor`](crate::link::LinkMonitor) holds the tether when the link falls
+//! silent.
+//!
+//! Dependencies: `postcard` + `serde` for the bodies (documented, stable encoding),
+//! `cobs` for the byte stuffing, `crc` for the checksum; the frame header follows the
+//! smoltcp `wire` pattern by hand because it is six bytes.
+
+/// Wire layout of one frame: header fields, payload, CRC.
+pub mod frame;
+/// The messages and their payload encoding.
+pub mod message;
+/// Link staleness and the hold it forces.
+pub mod monitor;
+/// Byte-at-a-time receiver with error counters.
+pub mod receiver;
+/// Frame encoding and the sending sequence counter.
+pub mod transmitter;
+
+#[cfg(test)]
+mod fixture;
+
+pub use message::{
+    CommandMessage, Direction, Health, Kind, LinkState, Message, ModeCode, OrbitElements, OrbitFix,
+    OrbitReport, RxCounters, SensorMessage, Telecommand, WinchReading,
+};
+pub use monitor::LinkMonitor;
+pub use receiver::{ReceiveError, Received, Receiver};
+pub use transmitter::{ENCODED_LEN_MAX, EncodeError, Transmitter, encode_frame};

@@ -1,0 +1,212 @@
+//! The byte-at-a-time receiver: from a serial byte stream to validated messages.
+//!
+//! Summary: [`Receiver::push`](crate::link::Receiver::push) takes one byte (as a UART delivers it) and, at each frame
+//! delimiter, yields either a validated [`Received`](crate::link::Received) message or the [`ReceiveError`](crate::link::ReceiveError) that
+//! rejected the frame. Every rejection is counted by kind in [`RxCounters`](crate::link::RxCounters); a rejected
+//! frame is never acted on. The receiver needs no reset: whatever garbage came before,
+//! the next delimited good frame is accepted.
+//!
+//! Algorithm, per delimited run of bytes (see [`frame`](crate::link::frame) for the layout):
+//! 1. longer than [`STUFFED_LEN_MAX`](crate::link::transmitter::STUFFED_LEN_MAX): `oversize` (the rest of the run is skipped);
+//! 2. COBS decode in place: `framing`;
+//! 3. shorter than header plus CRC: `truncated`;
+//! 4. CRC: `crc`; then version: `version`; kind: `unknown_kind`; direction:
+//!    `wrong_direction`; payload: `malformed`;
+//! 5. sequence number not newer than the last accepted one in serial-number arithmetic
+//!    (RFC 1982 on `u32`: newer means `seq − last` in 1..2³¹): `replayed`; a gap adds the
+//!    skipped count to `lost`.
+//!
+//! Empty runs (back-to-back delimiters, idle line) are ignored, not counted.
+//!
+//! Assumptions and limitations: the first accepted frame sets the sequence origin, so the
+//! sender must not restart its numbering while the receiver runs (a restarted host is
+//! rejected as a replay until its numbers pass the old ones).
+
+use super::frame::{Frame, VERSION};
+use super::message::{Direction, Kind, Message, ParseError, RxCounters};
+use super::transmitter::STUFFED_LEN_MAX;
+
+/// A validated message and its sequence number.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Received {
+    /// Sequence number of the frame.
+    pub sequence: u32,
+    /// The message.
+    pub message: Message,
+}
+
+/// Why a delimited run of bytes was rejected (one counter of [`RxCounters`] each).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum ReceiveError {
+    /// Longer than the receive buffer.
+    Oversize,
+    /// Not valid COBS.
+    Framing,
+    /// Shorter than header plus CRC.
+    Truncated,
+    /// CRC mismatch.
+    Crc,
+    /// Another protocol version.
+    Version(u8),
+    /// Unknown message kind.
+    UnknownKind(u8),
+    /// A message for the other endpoint.
+    WrongDirection,
+    /// Payload does not decode.
+    Malformed,
+    /// Sequence number not newer than the last accepted one.
+    Replayed {
+        /// The rejected sequence number.
+        sequence: u32,
+        /// The last accepted sequence number.
+        last: u32,
+    },
+}
+
+impl core::fmt::Display for ReceiveError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Oversize => write!(f, "frame longer than {STUFFED_LEN_MAX} bytes"),
+            Self::Framing => write!(f, "invalid COBS stuffing"),
+            Self::Truncated => write!(f, "frame shorter than header and CRC"),
+            Self::Crc => write!(f, "CRC mismatch"),
+            Self::Version(version) => write!(f, "protocol version {version}, expected {VERSION}"),
+            Self::UnknownKind(kind) => write!(f, "unknown message kind 0x{kind:02x}"),
+            Self::WrongDirection => write!(f, "message meant for the other endpoint"),
+            Self::Malformed => write!(f, "payload does not decode as its kind"),
+            Self::Replayed { sequence, last } => {
+                write!(f, "sequence {sequence} not newer than {last}")
+            }
+        }
+    }
+}
+
+impl core::error::Error for ReceiveError {}
+
+/// Fixed-buffer receiver of one endpoint.
+#[derive(Clone, Debug)]
+pub struct Receiver {
+    buffer: [u8; STUFFED_LEN_MAX],
+    len: usize,
+    overflowed: bool,
+    accepts: Direction,
+    last_sequence: Option<u32>,
+    counters: RxCounters,
+}
+
+impl Receiver {
+    /// A receiver for the endpoint that messages of direction `accepts` are sent to.
+    pub const fn new(accepts: Direction) -> Self {
+        Self {
+            buffer: [0; STUFFED_LEN_MAX],
+            len: 0,
+            overflowed: false,
+            accepts,
+            last_sequence: None,
+            counters: RxCounters {
+                accepted: 0,
+                framing: 0,
+                oversize: 0,
+                truncated: 0,
+                crc: 0,
+                version: 0,
+                unknown_kind: 0,
+                wrong_direction: 0,
+                malformed: 0,
+                replayed: 0,
+                lost: 0,
+            },
+        }
+    }
+
+    /// The counters so far.
+    pub const fn counters(&self) -> &RxCounters {
+        &self.counters
+    }
+
+    /// Takes one byte; at the end of a non-empty frame returns its verdict.
+    pub fn push(&mut self, byte: u8) -> Option<Result<Received, ReceiveError>> {
+        if byte != 0 {
+            match self.buffer.get_mut(self.len) {
+                Some(slot) => {
+                    *slot = byte;
+                    self.len += 1;
+                }
+                None => self.overflowed = true,
+            }
+            return None;
+        }
+        let verdict = match (self.overflowed, self.len) {
+            (true, _) => Some(Err(ReceiveError::Oversize)),
+            (false, 0) => None,
+            (false, _) => Some(self.decode()),
+        };
+        self.len = 0;
+        self.overflowed = false;
+        if let Some(result) = &verdict {
+            self.count(result);
+        }
+        verdict
+    }
+
+    fn decode(&mut self) -> Result<Received, ReceiveError> {
+        let stuffed = self.buffer.get_mut(..self.len).unwrap_or(&mut []);
+        let len = cobs::decode_in_place(stuffed).map_err(|_| ReceiveError::Framing)?;
+        let raw = stuffed.get(..len).unwrap_or(&[]);
+        let frame = Frame::new_checked(raw).map_err(|_| ReceiveError::Truncated)?;
+        if !frame.verify_crc() {
+            return Err(ReceiveError::Crc);
+        }
+        if frame.version() != VERSION {
+            return Err(ReceiveError::Version(frame.version()));
+        }
+        let kind = Kind::from(frame.kind());
+        match kind.direction() {
+            None => return Err(ReceiveError::UnknownKind(frame.kind())),
+            Some(direction) if direction != self.accepts => {
+                return Err(ReceiveError::WrongDirection);
+            }
+            Some(_) => {}
+        }
+        let message = Message::parse(kind, frame.payload()).map_err(|error| match error {
+            ParseError::UnknownKind(byte) => ReceiveError::UnknownKind(byte),
+            ParseError::Malformed => ReceiveError::Malformed,
+        })?;
+        let sequence = frame.sequence();
+        self.accept_sequence(sequence)?;
+        Ok(Received { sequence, message })
+    }
+
+    fn accept_sequence(&mut self, sequence: u32) -> Result<(), ReceiveError> {
+        if let Some(last) = self.last_sequence {
+            let ahead = sequence.wrapping_sub(last);
+            if ahead == 0 || ahead > i32::MAX as u32 {
+                return Err(ReceiveError::Replayed { sequence, last });
+            }
+            self.counters.lost = self.counters.lost.saturating_add(ahead - 1);
+        }
+        self.last_sequence = Some(sequence);
+        Ok(())
+    }
+
+    fn count(&mut self, result: &Result<Received, ReceiveError>) {
+        let counters = &mut self.counters;
+        let counter = match result {
+            Ok(_) => &mut counters.accepted,
+            Err(ReceiveError::Oversize) => &mut counters.oversize,
+            Err(ReceiveError::Framing) => &mut counters.framing,
+            Err(ReceiveError::Truncated) => &mut counters.truncated,
+            Err(ReceiveError::Crc) => &mut counters.crc,
+            Err(ReceiveError::Version(_)) => &mut counters.version,
+            Err(ReceiveError::UnknownKind(_)) => &mut counters.unknown_kind,
+            Err(ReceiveError::WrongDirection) => &mut counters.wrong_direction,
+            Err(ReceiveError::Malformed) => &mut counters.malformed,
+            Err(ReceiveError::Replayed { .. }) => &mut counters.replayed,
+        };
+        *counter = counter.saturating_add(1);
+    }
+}
+
+#[cfg(test)]
+mod tests;

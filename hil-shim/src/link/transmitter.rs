@@ -1,0 +1,128 @@
+//! Encoding messages into delimited, stuffed frames, and the sending sequence counter.
+//!
+//! Summary: [`encode_frame`](crate::link::encode_frame) writes `0x00, COBS(header, payload, CRC), 0x00` into a caller
+//! buffer of [`ENCODED_LEN_MAX`](crate::link::ENCODED_LEN_MAX) bytes; [`Transmitter`](crate::link::Transmitter) numbers the frames of one direction.
+//!
+//! Algorithm: postcard body into the payload field, header, CRC-32 over header and payload
+//! ([`frame`](crate::link::frame)), then COBS (`cobs` crate) so that 0x00 only ever delimits.
+//! The leading delimiter makes a frame cut short upstream end at the start of the next one,
+//! so the receiver loses only the cut frame, not the good one after it.
+
+use super::frame::{self, Frame, HEADER_LEN, VERSION};
+use super::message::{EmitError, Message, PAYLOAD_LEN_MAX};
+
+/// Longest unstuffed frame, bytes.
+pub const FRAME_LEN_MAX: usize = frame::buffer_len(PAYLOAD_LEN_MAX);
+
+/// Longest stuffed frame between two delimiters, bytes.
+pub const STUFFED_LEN_MAX: usize = cobs::max_encoding_length(FRAME_LEN_MAX);
+
+/// Longest encoded frame including both delimiters, bytes: the output buffer size.
+pub const ENCODED_LEN_MAX: usize = STUFFED_LEN_MAX + 2;
+
+/// Why a message could not be encoded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum EncodeError {
+    /// The body is longer than [`PAYLOAD_LEN_MAX`].
+    PayloadTooLarge,
+    /// The output buffer is shorter than the encoded frame.
+    OutputTooSmall,
+}
+
+impl core::fmt::Display for EncodeError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::PayloadTooLarge => write!(f, "body longer than {PAYLOAD_LEN_MAX} bytes"),
+            Self::OutputTooSmall => write!(f, "output buffer shorter than the encoded frame"),
+        }
+    }
+}
+
+impl core::error::Error for EncodeError {}
+
+impl From<EmitError> for EncodeError {
+    fn from(error: EmitError) -> Self {
+        match error {
+            EmitError::BufferFull => Self::PayloadTooLarge,
+        }
+    }
+}
+
+/// Encodes `message` with sequence number `sequence` into `out`, delimiters included;
+/// returns the number of bytes written.
+pub fn encode_frame(
+    message: &Message,
+    sequence: u32,
+    out: &mut [u8],
+) -> Result<usize, EncodeError> {
+    let mut raw = [0_u8; FRAME_LEN_MAX];
+    let payload_len = message.emit(raw.get_mut(HEADER_LEN..).unwrap_or(&mut []))?;
+    let raw = raw
+        .get_mut(..frame::buffer_len(payload_len))
+        .ok_or(EncodeError::PayloadTooLarge)?;
+    let mut frame = Frame::new_unchecked(&mut *raw);
+    frame.set_version(VERSION);
+    frame.set_kind(message.kind().into());
+    frame.set_sequence(sequence);
+    frame.fill_crc();
+    cobs::try_encode_including_sentinels(raw, out).map_err(|_| EncodeError::OutputTooSmall)
+}
+
+/// The sending end of one direction: numbers frames 0, 1, 2, … (wrapping).
+#[derive(Clone, Debug, Default)]
+pub struct Transmitter {
+    next_sequence: u32,
+}
+
+impl Transmitter {
+    /// A transmitter whose first frame has sequence number 0.
+    pub const fn new() -> Self {
+        Self { next_sequence: 0 }
+    }
+
+    /// The sequence number the next frame will carry.
+    pub const fn next_sequence(&self) -> u32 {
+        self.next_sequence
+    }
+
+    /// Encodes `message` as the next frame into `out` (at least [`ENCODED_LEN_MAX`] bytes
+    /// always suffice); the sequence number advances only on success.
+    pub fn encode(&mut self, message: &Message, out: &mut [u8]) -> Result<usize, EncodeError> {
+        let len = encode_frame(message, self.next_sequence, out)?;
+        self.next_sequence = self.next_sequence.wrapping_add(1);
+        Ok(len)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::link::fixture;
+
+    #[test]
+    fn encoded_frame_is_delimited_and_has_no_inner_zero() {
+        let mut out = [0_u8; ENCODED_LEN_MAX];
+        let len = Transmitter::new()
+            .encode(&fixture::command(5), &mut out)
+            .unwrap();
+        let encoded = &out[..len];
+        assert_eq!(encoded.first(), Some(&0));
+        assert_eq!(encoded.last(), Some(&0));
+        assert!(encoded[1..len - 1].iter().all(|&byte| byte != 0));
+    }
+
+    #[test]
+    fn sequence_advances_only_on_success() {
+        let mut transmitter = Transmitter::new();
+        let mut small = [0_u8; 8];
+        assert_eq!(
+            transmitter.encode(&fixture::sensor(1), &mut small),
+            Err(EncodeError::OutputTooSmall)
+        );
+        assert_eq!(transmitter.next_sequence(), 0);
+        let mut out = [0_u8; ENCODED_LEN_MAX];
+        transmitter.encode(&fixture::sensor(1), &mut out).unwrap();
+        assert_eq!(transmitter.next_sequence(), 1);
+    }
+}
