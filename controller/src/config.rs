@@ -267,7 +267,7 @@ mod tests {
         );
         let c = Config { tick_period_us: 0, ..Config::default() };
         assert_eq!(c.validate().map(|_| ()).unwrap_err().field, "tick_period_us");
-        let c = Config { rate_gain: 3.5, ..Config::default() };
+        let c = Config { rate_gain: 3.7, ..Config::default() };
         assert_eq!(c.validate().map(|_| ()).unwrap_err().field, "rate_gain");
         let msg = format!("{}", c.validate().map(|_| ()).unwrap_err());
         assert!(msg.contains("rate_gain"), "{msg}");

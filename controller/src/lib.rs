@@ -13,6 +13,8 @@ pub mod config;
 pub mod estimator;
 /// One sensor and telecommand snapshot per step.
 pub mod input;
+/// The control laws of Tables 2–4 and Section V.B.
+pub mod law;
 /// Keplerian propagation of the mass-center orbit.
 pub mod kepler;
 /// Angle wrapping and guarded arithmetic.
