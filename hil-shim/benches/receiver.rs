@@ -5,43 +5,55 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use tether_controller::WinchCommand;
+use tether_controller::input::{Elements, Inputs, OrbitUpdate, Reading, TetherReading};
+use tether_controller::mode::{Maneuver, Mode};
+use tether_controller::time::Tick;
 use tether_hil::link::{
-    CommandMessage, Direction, ENCODED_LEN_MAX, Health, LinkState, Message, ModeCode,
-    OrbitElements, OrbitReport, Receiver, RxCounters, SensorMessage, Telecommand, Transmitter,
-    WinchReading,
+    CommandMessage, Direction, ENCODED_LEN_MAX, Health, LinkState, Message, Receiver, RxCounters,
+    SensorMessage, Transmitter,
 };
 
 /// Frames per benchmark iteration.
 const FRAMES: usize = 100;
 
+/// A typical sensor message: every reading valid, elements uplinked (as in the tests).
 fn sensor(tick: u64) -> Message {
+    let reading = |value| Reading {
+        value,
+        age_ticks: 0,
+    };
     Message::Sensor(SensorMessage {
-        tick,
-        alpha_rad: Some(1.234_5),
-        winch: Some(WinchReading {
-            encoder_count: 123_456,
-            length_m: 1_234.5,
-            rate_m_s: -0.25,
-        }),
-        tension_n: Some(12.5),
-        orbit: Some(OrbitReport::Elements(OrbitElements {
-            epoch_tick: 1_000,
-            semi_major_axis_m: 7_000_000.0,
-            eccentricity: 0.01,
-            periapsis_argument_rad: 0.5,
-            mean_anomaly_rad: 2.0,
-        })),
-        telecommand: Some(Telecommand::SelectMode(ModeCode(3))),
+        tick: Tick::new(tick),
+        inputs: Inputs {
+            alpha_rad: Some(reading(1.234_5)),
+            tether: Some(Reading {
+                value: TetherReading {
+                    length_m: 1_234.5,
+                    rate_m_s: -0.25,
+                },
+                age_ticks: 1,
+            }),
+            tension_n: Some(reading(12.5)),
+            orbit: Some(OrbitUpdate::Elements(Elements {
+                semi_major_axis_m: 7_000_000.0,
+                eccentricity: 0.01,
+                argument_of_perigee_rad: 0.5,
+                mean_anomaly_rad: 2.0,
+                epoch: Tick::new(1_000),
+            })),
+            telecommand: None,
+        },
     })
 }
 
+/// A typical command message: deploying, 48 bytes of log.
 fn command(tick: u64) -> Message {
     let mut log = heapless::Vec::new();
     log.resize(48, 0xA5).expect("48 bytes fit the log");
     Message::Command(CommandMessage {
-        tick,
+        tick: Tick::new(tick),
         winch: WinchCommand::Deploy { rate_m_s: 0.75 },
-        mode: ModeCode(3),
+        mode: Mode::Maneuver(Maneuver::RaiseApsides),
         health: Health {
             rx: RxCounters {
                 accepted: 1_000,

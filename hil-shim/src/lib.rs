@@ -9,14 +9,16 @@
 //! access is checked. The host side (the simulator's HIL runner) uses the same code.
 //!
 //! ```
-//! use tether_hil::link::{Direction, Message, Receiver, Transmitter, ENCODED_LEN_MAX};
-//! # let sensor = tether_hil::link::SensorMessage {
-//! #     tick: 1, alpha_rad: Some(0.5), winch: None, tension_n: None, orbit: None,
-//! #     telecommand: None,
-//! # };
+//! use tether_controller::input::{Inputs, Reading};
+//! use tether_controller::time::Tick;
+//! use tether_hil::link::{Direction, Message, Receiver, SensorMessage, Transmitter, ENCODED_LEN_MAX};
+//!
+//! let alpha = Reading { value: 0.5_f32, age_ticks: 0 };
+//! let inputs = Inputs { alpha_rad: Some(alpha), ..Inputs::default() };
+//! let sensor = SensorMessage { tick: Tick::new(1), inputs };
 //! let mut tx = Transmitter::new();
 //! let mut bytes = [0_u8; ENCODED_LEN_MAX];
-//! let len = tx.encode(&Message::Sensor(sensor.clone()), &mut bytes).unwrap();
+//! let len = tx.encode(&Message::Sensor(sensor), &mut bytes).unwrap();
 //!
 //! let mut rx = Receiver::new(Direction::ToTarget);
 //! let received: Vec<_> = bytes[..len].iter().filter_map(|&b| rx.push(b)).collect();

@@ -1,30 +1,50 @@
 //! Shared test fixtures of the link: one typical message of each kind.
 
-use super::message::{
-    CommandMessage, Health, LinkState, Message, ModeCode, OrbitElements, OrbitReport, RxCounters,
-    SensorMessage, Telecommand, WinchReading,
-};
+use super::health::{Health, LinkState, RxCounters};
+use super::message::{CommandMessage, Message, SensorMessage};
 use tether_controller::WinchCommand;
+use tether_controller::input::{
+    Elements, Inputs, OrbitUpdate, Reading, Telecommand, TetherReading,
+};
+use tether_controller::mode::{Maneuver, Mode};
+use tether_controller::time::Tick;
 
-/// A typical sensor body: every measurement valid, elements uplinked, a mode selected.
-pub fn sensor_body(tick: u64) -> SensorMessage {
-    SensorMessage {
-        tick,
-        alpha_rad: Some(1.234_5),
-        winch: Some(WinchReading {
-            encoder_count: 123_456,
-            length_m: 1_234.5,
-            rate_m_s: -0.25,
+/// Typical inputs: every measurement valid, elements uplinked, a maneuver engaged.
+pub fn inputs() -> Inputs {
+    Inputs {
+        alpha_rad: Some(Reading {
+            value: 1.234_5,
+            age_ticks: 0,
         }),
-        tension_n: Some(12.5),
-        orbit: Some(OrbitReport::Elements(OrbitElements {
-            epoch_tick: 1_000,
+        tether: Some(Reading {
+            value: TetherReading {
+                length_m: 1_234.5,
+                rate_m_s: -0.25,
+            },
+            age_ticks: 1,
+        }),
+        tension_n: Some(Reading {
+            value: 12.5,
+            age_ticks: 0,
+        }),
+        orbit: Some(OrbitUpdate::Elements(Elements {
             semi_major_axis_m: 7_000_000.0,
             eccentricity: 0.01,
-            periapsis_argument_rad: 0.5,
+            argument_of_perigee_rad: 0.5,
             mean_anomaly_rad: 2.0,
+            epoch: Tick::new(1_000),
         })),
-        telecommand: Some(Telecommand::SelectMode(ModeCode(3))),
+        telecommand: Some(Telecommand::Engage(Maneuver::SpinUp {
+            target_rate_rad_s: 0.3,
+        })),
+    }
+}
+
+/// A typical sensor body at `tick`.
+pub fn sensor_body(tick: u64) -> SensorMessage {
+    SensorMessage {
+        tick: Tick::new(tick),
+        inputs: inputs(),
     }
 }
 
@@ -33,16 +53,16 @@ pub fn sensor(tick: u64) -> Message {
     Message::Sensor(sensor_body(tick))
 }
 
-/// A typical command body: deploying, link fresh, 48 bytes of log.
+/// A typical command body: deploying in a maneuver, link fresh, 48 bytes of log.
 pub fn command_body(tick: u64) -> CommandMessage {
     let mut log = heapless::Vec::new();
     for byte in 0..48_u8 {
         log.push(byte).unwrap();
     }
     CommandMessage {
-        tick,
+        tick: Tick::new(tick),
         winch: WinchCommand::Deploy { rate_m_s: 0.75 },
-        mode: ModeCode(3),
+        mode: Mode::Maneuver(Maneuver::RaiseApsides),
         health: Health {
             rx: RxCounters {
                 accepted: 1_000,

@@ -11,18 +11,22 @@
 //! strict: trailing bytes after the body are an error. Field order and variant order are
 //! the wire format: changing them changes [`VERSION`](crate::link::frame::VERSION).
 //!
-//! Assumptions and limitations: the link carries the orbit in the orbit plane (the plant is
-//! planar, see DESIGN.md); `f32` positions near 7000 km resolve 0.5 m, velocities 0.5 mm/s.
-//! Mode codes are the controller's wire numbering, carried as [`ModeCode`](crate::link::ModeCode).
+//! The bodies carry the controller's own types ([`Inputs`](tether_controller::input::Inputs), [`Mode`](tether_controller::mode::Mode), [`WinchCommand`](tether_controller::WinchCommand))
+//! through the serde mirrors of [`wire`](crate::link::wire), bit for bit.
 
+use super::health::Health;
+use super::wire;
 use serde::{Deserialize, Serialize};
 use tether_controller::WinchCommand;
+use tether_controller::input::Inputs;
+use tether_controller::mode::Mode;
+use tether_controller::time::Tick;
 
 /// Most log-record bytes one command message carries.
 pub const LOG_BYTES_MAX: usize = 256;
 
-/// Most payload bytes of any message: the largest [`CommandMessage`] (about 300 bytes with
-/// a full log) rounded up.
+/// Most payload bytes of any message: the largest [`CommandMessage`] (at most 338 bytes
+/// with a full log, see the test `largest_command_fits_payload_bound`) rounded up.
 pub const PAYLOAD_LEN_MAX: usize = 384;
 
 /// The controller's log records of one tick, as opaque encoded bytes.
@@ -81,164 +85,34 @@ impl From<Kind> for u8 {
     }
 }
 
-/// A controller mode as numbered on the wire (the controller maps it to its `Mode`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[serde(transparent)]
-pub struct ModeCode(pub u8);
-
-/// Winch encoder reading of one tick.
+/// Host to target: everything the controller receives in one step.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct WinchReading {
-    /// Raw encoder count (wraps like the hardware counter).
-    pub encoder_count: i32,
-    /// Deployed tether length from the encoder, m.
-    pub length_m: f32,
-    /// Length rate dl/dt from the encoder, m/s, positive when deploying.
-    pub rate_m_s: f32,
-}
-
-/// Position and velocity of the mass center in the orbit plane (inertial, origin at the
-/// primary, x towards the reference direction of the elements).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct OrbitFix {
-    /// Tick at which the fix was valid.
-    pub epoch_tick: u64,
-    /// Position (x, y), m.
-    pub position_m: [f32; 2],
-    /// Velocity (x, y), m/s.
-    pub velocity_m_s: [f32; 2],
-}
-
-/// Uplinked planar Keplerian elements of the mass center.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct OrbitElements {
-    /// Tick at which the mean anomaly is given.
-    pub epoch_tick: u64,
-    /// Semi-major axis a, m.
-    pub semi_major_axis_m: f32,
-    /// Eccentricity e, [0, 1).
-    pub eccentricity: f32,
-    /// Argument of periapsis ω, rad, [0, 2π).
-    pub periapsis_argument_rad: f32,
-    /// Mean anomaly at the epoch, rad, [0, 2π).
-    pub mean_anomaly_rad: f32,
-}
-
-/// Where the orbit knowledge of this tick comes from.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub enum OrbitReport {
-    /// A navigation fix.
-    Fix(OrbitFix),
-    /// Uplinked elements.
-    Elements(OrbitElements),
-}
-
-/// A ground telecommand, carried at most once per sensor message.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub enum Telecommand {
-    /// Switch the controller to a mode.
-    SelectMode(ModeCode),
-    /// Set the target of the active mode, in that mode's unit (the controller documents it).
-    SetTarget(f32),
-    /// Stop the maneuver: the controller goes to its safe reaction.
-    Abort,
-}
-
-/// Host to target: the measurements of one tick.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SensorMessage {
-    /// Tick of the host clock these measurements belong to.
-    pub tick: u64,
-    /// Tether azimuth α from the local radial, rad, [0, 2π); `None` when invalid.
-    pub alpha_rad: Option<f32>,
-    /// Winch encoder reading; `None` when the encoder reports a fault.
-    pub winch: Option<WinchReading>,
-    /// Tether tension, N; `None` where no tension sensor is fitted or it is invalid.
-    pub tension_n: Option<f32>,
-    /// Orbit knowledge; `None` when nothing new arrived this tick.
-    pub orbit: Option<OrbitReport>,
-    /// Telecommand to execute this tick, if any.
-    pub telecommand: Option<Telecommand>,
-}
-
-/// Receive counters of one link endpoint, saturating at `u32::MAX`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub struct RxCounters {
-    /// Frames accepted and handed on.
-    pub accepted: u32,
-    /// Byte runs that are not valid COBS.
-    pub framing: u32,
-    /// Byte runs longer than the receive buffer.
-    pub oversize: u32,
-    /// Frames shorter than header plus CRC.
-    pub truncated: u32,
-    /// Frames whose CRC does not match.
-    pub crc: u32,
-    /// Frames of another protocol version (good CRC).
-    pub version: u32,
-    /// Frames of an unknown kind (good CRC).
-    pub unknown_kind: u32,
-    /// Frames of a known kind meant for the other endpoint.
-    pub wrong_direction: u32,
-    /// Frames whose payload does not parse as their kind.
-    pub malformed: u32,
-    /// Frames whose sequence number is not newer than the last accepted (replays,
-    /// duplicates, out of order).
-    pub replayed: u32,
-    /// Sequence numbers skipped between accepted frames (frames lost upstream).
-    pub lost: u32,
-}
-
-/// State of the link as judged by the staleness monitor.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub enum LinkState {
-    /// No good frame yet since start.
-    Waiting,
-    /// A good frame arrived within the timeout.
-    Fresh,
-    /// No good frame within the timeout: the tether is held.
-    Stale,
-}
-
-/// Link health the target reports every tick.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub struct Health {
-    /// The target's receive counters.
-    pub rx: RxCounters,
-    /// The link state this tick.
-    pub link: LinkState,
-    /// How many times the link has gone stale since start.
-    pub stale_episodes: u32,
+    /// Host tick these inputs belong to (the tick the target steps the controller at).
+    #[serde(with = "wire::tick")]
+    pub tick: Tick,
+    /// The controller's inputs of that tick: α, tether length and rate, tension, orbit
+    /// knowledge, telecommand, each with validity and age.
+    #[serde(with = "wire::inputs")]
+    pub inputs: Inputs,
 }
 
 /// Target to host: what the controller decided this tick.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CommandMessage {
     /// Tick of the sensor message this answers.
-    pub tick: u64,
+    #[serde(with = "wire::tick")]
+    pub tick: Tick,
     /// The winch command sent to the winch.
-    #[serde(with = "WinchCommandWire")]
+    #[serde(with = "wire::winch_command")]
     pub winch: WinchCommand,
     /// The controller mode after this tick.
-    pub mode: ModeCode,
+    #[serde(with = "wire::mode")]
+    pub mode: Mode,
     /// Link health of the target.
     pub health: Health,
     /// The controller's log records of this tick, opaque.
     pub log: LogBytes,
-}
-
-/// Wire mirror of the controller's [`WinchCommand`] (serde remote derive): a change of the
-/// controller's type breaks this build instead of the wire silently.
-#[derive(Serialize, Deserialize)]
-#[serde(remote = "WinchCommand")]
-enum WinchCommandWire {
-    Hold,
-    Deploy { rate_m_s: f32 },
-    Retrieve { rate_m_s: f32 },
 }
 
 /// Any message of the link.
@@ -334,6 +208,9 @@ fn parse_exact<'de, T: Deserialize<'de>>(payload: &'de [u8]) -> Result<T, ParseE
 mod tests {
     use super::*;
     use crate::link::fixture;
+    use crate::link::health::RxCounters;
+    use tether_controller::input::{OrbitUpdate, Reading, StateFix, Telecommand};
+    use tether_controller::mode::Maneuver;
 
     fn round_trip(message: &Message) -> Message {
         let mut buffer = [0_u8; PAYLOAD_LEN_MAX];
@@ -352,11 +229,16 @@ mod tests {
     #[test]
     fn nan_payload_bits_survive() {
         let mut sensor = fixture::sensor_body(1);
-        sensor.alpha_rad = Some(f32::from_bits(0x7FC0_1234));
+        sensor.inputs.tension_n = Some(Reading {
+            value: f32::from_bits(0x7FC0_1234),
+            age_ticks: 2,
+        });
         let Message::Sensor(back) = round_trip(&Message::Sensor(sensor)) else {
             panic!("kind changed");
         };
-        assert_eq!(back.alpha_rad.map(f32::to_bits), Some(0x7FC0_1234));
+        let tension = back.inputs.tension_n.unwrap();
+        assert_eq!(tension.value.to_bits(), 0x7FC0_1234);
+        assert_eq!(tension.age_ticks, 2);
     }
 
     /// The largest body (every counter at `u32::MAX`, a full log, the largest tick) fits
@@ -371,6 +253,68 @@ mod tests {
         let mut buffer = [0_u8; PAYLOAD_LEN_MAX];
         let len = Message::Command(command).emit(&mut buffer).unwrap();
         assert!(len <= PAYLOAD_LEN_MAX, "{len} bytes");
+    }
+
+    /// Every variant of every mirrored enum survives a round trip (the mirrors are
+    /// hand-written: a swapped variant would show here).
+    #[test]
+    fn every_variant_round_trips() {
+        let maneuvers = [
+            Maneuver::SpinUp {
+                target_rate_rad_s: 0.1,
+            },
+            Maneuver::SpinDown {
+                target_rate_rad_s: 0.2,
+            },
+            Maneuver::RaiseApsides,
+            Maneuver::LowerApsides,
+            Maneuver::AdvancePerigee,
+            Maneuver::RegressPerigee,
+            Maneuver::KeepForce { force_m_s2: -1e-6 },
+            Maneuver::Freeze {
+                amplitude_m_s2: -2e-6,
+            },
+        ];
+        let winch = [
+            WinchCommand::Hold,
+            WinchCommand::Deploy { rate_m_s: 0.5 },
+            WinchCommand::Retrieve { rate_m_s: 0.25 },
+        ];
+        let modes = [Mode::Idle, Mode::Hold, Mode::Safe]
+            .into_iter()
+            .chain(maneuvers.map(Mode::Maneuver));
+        for (mode, winch) in modes.zip(winch.into_iter().cycle()) {
+            let mut command = fixture::command_body(9);
+            command.mode = mode;
+            command.winch = winch;
+            let message = Message::Command(command);
+            assert_eq!(round_trip(&message), message);
+        }
+        let telecommands = [
+            Telecommand::Idle,
+            Telecommand::Hold,
+            Telecommand::Abort,
+            Telecommand::ClearSafe,
+        ]
+        .into_iter()
+        .chain(maneuvers.map(Telecommand::Engage));
+        let fix = OrbitUpdate::Fix(StateFix {
+            position_m: [7.0e6, -1.5],
+            velocity_m_s: [0.25, 7.5e3],
+            epoch: Tick::new(77),
+        });
+        for telecommand in telecommands {
+            let mut sensor = fixture::sensor_body(9);
+            sensor.inputs.telecommand = Some(telecommand);
+            sensor.inputs.orbit = Some(fix);
+            let message = Message::Sensor(sensor);
+            assert_eq!(round_trip(&message), message);
+        }
+        let empty = Message::Sensor(SensorMessage {
+            tick: Tick::new(0),
+            inputs: Inputs::default(),
+        });
+        assert_eq!(round_trip(&empty), empty);
     }
 
     #[test]

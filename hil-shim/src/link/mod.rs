@@ -16,6 +16,8 @@
 
 /// Wire layout of one frame: header fields, payload, CRC.
 pub mod frame;
+/// Receive counters, link state and the health report.
+pub mod health;
 /// The messages and their payload encoding.
 pub mod message;
 /// Link staleness and the hold it forces.
@@ -24,14 +26,14 @@ pub mod monitor;
 pub mod receiver;
 /// Frame encoding and the sending sequence counter.
 pub mod transmitter;
+/// Serde mirrors of the controller's types that cross the link.
+pub mod wire;
 
 #[cfg(test)]
 mod fixture;
 
-pub use message::{
-    CommandMessage, Direction, Health, Kind, LinkState, Message, ModeCode, OrbitElements, OrbitFix,
-    OrbitReport, RxCounters, SensorMessage, Telecommand, WinchReading,
-};
+pub use health::{Health, LinkState, RxCounters};
+pub use message::{CommandMessage, Direction, Kind, Message, SensorMessage};
 pub use monitor::LinkMonitor;
 pub use receiver::{ReceiveError, Received, Receiver};
 pub use transmitter::{ENCODED_LEN_MAX, EncodeError, Transmitter, encode_frame};

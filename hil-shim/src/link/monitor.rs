@@ -10,7 +10,7 @@
 //! the messages, which stops when the link does). A tick earlier than the last good one
 //! (impossible with a monotonic clock) counts as zero age.
 
-use super::message::LinkState;
+use super::health::LinkState;
 use tether_controller::WinchCommand;
 
 /// Watches the age of the last good frame.

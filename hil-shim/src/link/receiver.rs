@@ -23,7 +23,8 @@
 //! rejected as a replay until its numbers pass the old ones).
 
 use super::frame::{Frame, VERSION};
-use super::message::{Direction, Kind, Message, ParseError, RxCounters};
+use super::health::RxCounters;
+use super::message::{Direction, Kind, Message, ParseError};
 use super::transmitter::STUFFED_LEN_MAX;
 
 /// A validated message and its sequence number.

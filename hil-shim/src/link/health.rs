@@ -1,0 +1,60 @@
+//! Health of the link as the target reports it: receive counters and link state.
+//!
+//! Summary: [`RxCounters`](crate::link::RxCounters) counts every frame the receiver accepted and every rejection by
+//! kind; [`LinkState`](crate::link::LinkState) is the staleness verdict of the monitor; [`Health`](crate::link::Health) is what the
+//! target sends back in each command message.
+
+use serde::{Deserialize, Serialize};
+
+/// Receive counters of one link endpoint, saturating at `u32::MAX`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct RxCounters {
+    /// Frames accepted and handed on.
+    pub accepted: u32,
+    /// Byte runs that are not valid COBS.
+    pub framing: u32,
+    /// Byte runs longer than the receive buffer.
+    pub oversize: u32,
+    /// Frames shorter than header plus CRC.
+    pub truncated: u32,
+    /// Frames whose CRC does not match.
+    pub crc: u32,
+    /// Frames of another protocol version (good CRC).
+    pub version: u32,
+    /// Frames of an unknown kind (good CRC).
+    pub unknown_kind: u32,
+    /// Frames of a known kind meant for the other endpoint.
+    pub wrong_direction: u32,
+    /// Frames whose payload does not parse as their kind.
+    pub malformed: u32,
+    /// Frames whose sequence number is not newer than the last accepted (replays,
+    /// duplicates, out of order).
+    pub replayed: u32,
+    /// Sequence numbers skipped between accepted frames (frames lost upstream).
+    pub lost: u32,
+}
+
+/// State of the link as judged by the staleness monitor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum LinkState {
+    /// No good frame yet since start.
+    Waiting,
+    /// A good frame arrived within the timeout.
+    Fresh,
+    /// No good frame within the timeout: the tether is held.
+    Stale,
+}
+
+/// Link health the target reports every tick.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Health {
+    /// The target's receive counters.
+    pub rx: RxCounters,
+    /// The link state this tick.
+    pub link: LinkState,
+    /// How many times the link has gone stale since start.
+    pub stale_episodes: u32,
+}
