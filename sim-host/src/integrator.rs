@@ -11,8 +11,11 @@
 //! (`ode_solvers` was also evaluated: its DOP853 integrates whole intervals into a
 //! `Vec` of outputs, with no step API.)
 //!
-//! Error control: Hairer's mixed norm with a scalar rtol and a per-component atol,
-//! atol_i = rtol · (typical size of component i), see [`Tolerances`].
+//! Error control: Hairer's mixed norm, sk_i = atol_i + rtol_i · |y_i|, with
+//! atol_i = rtol · (typical size of component i), see [`Tolerances`]. The angles φ and α
+//! get rtol_i = 0: they grow without bound (α by ~300 rad per orbit at a fast spin), and
+//! a tolerance relative to their size would loosen their control as the run goes on
+//! (at rtol 1e-10 that alone made the energy drift 2.6e-9 over 10 orbits at l = 180 km).
 
 use differential_equations::interpolate::Interpolation;
 use differential_equations::methods::{DormandPrince, ExplicitRungeKutta, Ordinary};
@@ -27,19 +30,23 @@ type Dop853 = ExplicitRungeKutta<Ordinary, DormandPrince, f64, [f64; DIM], 8, 12
 /// Error tolerances of the integration.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tolerances {
-    /// Relative tolerance per step (1e-10 for the product's runs).
-    pub rtol: f64,
+    /// Relative tolerance per component.
+    pub rtol: [f64; DIM],
     /// Absolute tolerance per component, in the component's unit.
     pub atol: [f64; DIM],
 }
 
 impl Tolerances {
-    /// Tolerances for relative error `rtol`, with absolute floors `rtol` times the
-    /// component scales in `scale` (ρ in m, ρ̇ in m/s, φ in rad, φ̇ in rad/s, α, α̇,
-    /// work in J/kg).
+    /// Tolerances for relative error `rtol` (1e-10 for the product's runs), with
+    /// absolute floors `rtol` times the component scales in `scale` (ρ in m, ρ̇ in m/s,
+    /// φ in rad, φ̇ in rad/s, α, α̇, work in J/kg); the angles φ, α (components 2 and 4)
+    /// are controlled absolutely.
     pub fn relative(rtol: f64, scale: [f64; DIM]) -> Self {
+        let mut rel = [rtol; DIM];
+        rel[2] = 0.0;
+        rel[4] = 0.0;
         Self {
-            rtol,
+            rtol: rel,
             atol: scale.map(|s| rtol * s),
         }
     }
@@ -83,9 +90,11 @@ impl Integrator {
         tol: &Tolerances,
     ) -> Result<Self, StepError> {
         let mut solver = Dop853::dop853()
-            .rtol(tol.rtol)
+            .rtol(tol.rtol.to_vec())
             .atol(tol.atol.to_vec())
-            .max_steps(usize::MAX);
+            .max_steps(usize::MAX)
+            .min_scale(1.0 / 3.0)
+            .max_scale(6.0);
         // The horizon only scales the first-step guess; one day is longer than any step.
         let evals = solver
             .init(ode, t0, t0 + 86_400.0, y0)
@@ -148,7 +157,7 @@ impl Integrator {
         }
         self.accepted += 1;
         let landed = reached(self.solver.t(), t_stop);
-        if landed && clamped && self.solver.h() < natural_h {
+        if landed && clamped {
             // The short landing step says nothing about the step size the solution
             // allows: go on with the step the controller had chosen before.
             self.solver.set_h(natural_h);

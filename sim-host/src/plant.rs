@@ -123,7 +123,7 @@ impl<L: LengthProfile> Plant<L> {
             ));
         }
         let y = state.to_array(0.0);
-        let tol = Tolerances::relative(rtol, component_scales(&params, &state));
+        let tol = Tolerances::relative(rtol, component_scales(&params, &state, tether.length_m));
         let model = FullModel {
             params,
             length: &length,
@@ -337,10 +337,13 @@ fn check_length_range<L: LengthProfile>(
     Ok(())
 }
 
-/// Typical sizes of the components, for the absolute tolerances.
-fn component_scales(params: &ValidParams, state: &State) -> [f64; DIM] {
+/// Typical sizes of the components, for the absolute tolerances: ρ, the circular speed
+/// v, 1 rad, the orbit rate n, 1 rad, the spin rate, and for the winch work the spin
+/// kinetic energy ½λ1λ2 l²ω² (the work a length change trades is of that order).
+fn component_scales(params: &ValidParams, state: &State, length_m: f64) -> [f64; DIM] {
     let v = (params.mu_m3_s2() / state.rho_m).sqrt();
     let n = v / state.rho_m;
     let spin = state.spin_rate_rad_s().abs().max(n);
-    [state.rho_m, v, 1.0, n, 1.0, spin, v * v]
+    let spin_energy = 0.5 * params.reduced_mass() * (length_m * spin).powi(2);
+    [state.rho_m, v, 1.0, n, 1.0, spin, spin_energy]
 }

@@ -1,1 +1,41 @@
-//! Cross-crate tests of tidal-tether.
+//! Cross-crate tests of tidal-tether: shared fixtures of the integration tests.
+//!
+//! The default case (DESIGN.md, paper Section V.A): Earth, λ1 = 0.5, perigee radius
+//! 6,778 km (400 km altitude), spin 0.051 rad/s (orbit rate ≈ 1.1e-3 rad/s, so
+//! |α̇| ≫ |φ̇|), tether 20–180 km.
+
+use tether_sim::{LengthProfile, Plant, State, ValidParams};
+
+/// Perigee radius of the default case, m (400 km altitude).
+pub const PERIGEE_M: f64 = 6_778_000.0;
+/// Inertial spin rate of the default case, rad/s (paper Figs 11–13).
+pub const SPIN_RAD_S: f64 = 0.051;
+/// Relative tolerance of the product's runs.
+pub const RTOL: f64 = 1e-10;
+
+/// Earth, equal masses.
+pub fn earth() -> ValidParams {
+    ValidParams::earth()
+}
+
+/// Start at perigee of an orbit of eccentricity `e`, tether at `alpha_rad`, spinning at
+/// `spin_rad_s` (inertial).
+pub fn start(e: f64, alpha_rad: f64, spin_rad_s: f64) -> State {
+    State::at_perigee(earth().mu_m3_s2(), PERIGEE_M, e, alpha_rad, spin_rad_s)
+}
+
+/// Orbital period of the default orbit of eccentricity `e` (Kepler, mass center), s.
+pub fn period_s(e: f64) -> f64 {
+    let a = PERIGEE_M / (1.0 - e);
+    core::f64::consts::TAU * (a * a * a / earth().mu_m3_s2()).sqrt()
+}
+
+/// A plant on Earth from `state` with `length`, at `rtol`.
+pub fn plant<L: LengthProfile>(length: L, state: State, rtol: f64) -> Plant<L> {
+    Plant::new(earth(), length, state, 0.0, rtol).expect("valid test case")
+}
+
+/// |a − b| / |b|.
+pub fn rel(a: f64, b: f64) -> f64 {
+    ((a - b) / b).abs()
+}

@@ -1,0 +1,5 @@
+//! Integration tests of the plant (paper Eqs 4–8, 16–19) and of the averaged model
+//! (Eqs 9–15, 22–29): one module per topic.
+
+/// Conservation of M and E with a fixed tether; bookkeeping of the winch work.
+mod conservation;
