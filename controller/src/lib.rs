@@ -27,5 +27,7 @@ pub mod output;
 pub mod tidal;
 /// The integer tick clock.
 pub mod time;
+/// Winch command limiter: length, rate and acceleration limits.
+pub mod winch;
 
 pub use output::WinchCommand;
