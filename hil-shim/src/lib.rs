@@ -1,6 +1,8 @@
 //! Hardware-in-the-loop shim of tidal-tether: where the flight controller meets the winch
 //! hardware and the serial link to the host simulator or test rig.
 //!
+//! - [`adapter`]: the winch driver (motor duty, direction and brake from the controller's
+//!   winch command, with rate and acceleration limits) and the encoder scale.
 //! - [`link`]: the framed, checksummed, sequenced serial protocol (sensor messages in,
 //!   command messages out), a byte-at-a-time receiver with health counters, and a
 //!   staleness monitor that holds the tether when the link falls silent.
@@ -38,5 +40,7 @@
     )
 )]
 
+/// Winch driver and encoder over embedded-hal 1.0.
+pub mod adapter;
 /// The serial link protocol: frames, messages, receiver, transmitter, staleness.
 pub mod link;
