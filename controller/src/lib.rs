@@ -17,12 +17,16 @@ pub mod input;
 pub mod law;
 /// Keplerian propagation of the mass-center orbit.
 pub mod kepler;
+/// Command log ring and its binary encoding.
+pub mod log;
 /// Angle wrapping and guarded arithmetic.
 pub mod math;
 /// Modes and the exhaustive transition table.
 pub mod mode;
 /// The winch command.
 pub mod output;
+/// Fault checks: stale, non-finite, over-limit, averaging.
+pub mod safety;
 /// Averaged tidal force F_r(ρ, l) and its inverse.
 pub mod tidal;
 /// The integer tick clock.
