@@ -6,6 +6,9 @@
 
 use tether_sim::{LengthProfile, Plant, State, ValidParams};
 
+/// The two masses in inertial Cartesian coordinates with the length constraint.
+pub mod cartesian;
+
 /// Perigee radius of the default case, m (400 km altitude).
 pub const PERIGEE_M: f64 = 6_778_000.0;
 /// Inertial spin rate of the default case, rad/s (paper Figs 11–13).
