@@ -1,6 +1,8 @@
 //! Integration tests of the plant (paper Eqs 4–8, 16–19) and of the averaged model
 //! (Eqs 9–15, 22–29): one module per topic.
 
+/// Refusal of bad parameters; the surface event.
+mod bad_input;
 /// The polar equations against inertial Cartesian two-mass equations.
 mod cartesian;
 /// Conservation of M and E with a fixed tether; bookkeeping of the winch work.
