@@ -45,7 +45,7 @@ fn inverted_winch_range_is_refused() {
         rate_max_m_s: 10.0,
         accel_max_m_s2: 0.5,
     };
-    let e = Winch::new(limits, 15e3, 0.0).err().expect("refused");
+    let e = Winch::new(limits, 15e3, 0.0).expect_err("refused");
     assert_eq!((e.field, e.value), (Field::LengthMin, 20e3));
     assert_eq!(
         e.to_string(),
