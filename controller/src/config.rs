@@ -151,9 +151,15 @@ pub struct ValidConfig {
 
 fn check(field: &'static str, value: f32, ok: bool) -> Result<(), ConfigError> {
     if !value.is_finite() {
-        Err(ConfigError { field, problem: Problem::NotFinite })
+        Err(ConfigError {
+            field,
+            problem: Problem::NotFinite,
+        })
     } else if !ok {
-        Err(ConfigError { field, problem: Problem::OutOfRange })
+        Err(ConfigError {
+            field,
+            problem: Problem::OutOfRange,
+        })
     } else {
         Ok(())
     }
@@ -177,7 +183,11 @@ impl Config {
         let rate = c.winch_rate_max_m_s;
         check("winch_rate_max_m_s", rate, rate > 0.0 && rate <= 1_000.0)?;
         let accel = c.winch_accel_max_m_s2;
-        check("winch_accel_max_m_s2", accel, accel > 0.0 && accel <= 1_000.0)?;
+        check(
+            "winch_accel_max_m_s2",
+            accel,
+            accel > 0.0 && accel <= 1_000.0,
+        )?;
         let tick = c.tick_period_us;
         check("tick_period_us", 0.0, (1_000..=10_000_000).contains(&tick))?;
         let mu_ok = c.mu_m3_s2.is_finite() && c.mu_m3_s2 > 0.0 && c.mu_m3_s2 < 1e25;
@@ -205,7 +215,10 @@ impl Config {
         let ecc = c.eccentricity_min;
         check("eccentricity_min", ecc, (0.0..0.5).contains(&ecc))?;
         let tick_s = tick as f32 * 1e-6;
-        Ok(ValidConfig { config: self, tick_s })
+        Ok(ValidConfig {
+            config: self,
+            tick_s,
+        })
     }
 }
 
@@ -255,19 +268,40 @@ mod tests {
     /// Each kind of bad value names its field.
     #[test]
     fn errors_name_the_field() {
-        let c = Config { tether_max_m: 3_000.0, ..Config::default() };
+        let c = Config {
+            tether_max_m: 3_000.0,
+            ..Config::default()
+        };
         assert_eq!(
             c.validate(),
-            Err(ConfigError { field: "tether_max_m", problem: Problem::OutOfRange })
+            Err(ConfigError {
+                field: "tether_max_m",
+                problem: Problem::OutOfRange
+            })
         );
-        let c = Config { lambda1: f32::NAN, ..Config::default() };
+        let c = Config {
+            lambda1: f32::NAN,
+            ..Config::default()
+        };
         assert_eq!(
             c.validate(),
-            Err(ConfigError { field: "lambda1", problem: Problem::NotFinite })
+            Err(ConfigError {
+                field: "lambda1",
+                problem: Problem::NotFinite
+            })
         );
-        let c = Config { tick_period_us: 0, ..Config::default() };
-        assert_eq!(c.validate().map(|_| ()).unwrap_err().field, "tick_period_us");
-        let c = Config { rate_gain: 3.7, ..Config::default() };
+        let c = Config {
+            tick_period_us: 0,
+            ..Config::default()
+        };
+        assert_eq!(
+            c.validate().map(|_| ()).unwrap_err().field,
+            "tick_period_us"
+        );
+        let c = Config {
+            rate_gain: 3.7,
+            ..Config::default()
+        };
         assert_eq!(c.validate().map(|_| ()).unwrap_err().field, "rate_gain");
         let msg = format!("{}", c.validate().map(|_| ()).unwrap_err());
         assert!(msg.contains("rate_gain"), "{msg}");

@@ -90,7 +90,12 @@ fn units_signed_rad(units: i32) -> f32 {
 impl SpinTracker {
     /// A tracker that has seen nothing yet.
     pub const fn new() -> Self {
-        Self { phase: 0, rate_rad_s: 0.0, measurements: 0, last_seen: None }
+        Self {
+            phase: 0,
+            rate_rad_s: 0.0,
+            measurements: 0,
+            last_seen: None,
+        }
     }
 
     /// One tick: predict, then correct with `measurement` if present, finite and fresh.
@@ -98,9 +103,14 @@ impl SpinTracker {
         let dt = cfg.tick_s();
         let c = cfg.config();
         let advance = self.rate_rad_s * dt / TAU * ALPHA_UNITS;
-        let advance = if advance.is_finite() { advance as i32 } else { 0 };
+        let advance = if advance.is_finite() {
+            advance as i32
+        } else {
+            0
+        };
         self.phase = self.phase.wrapping_add(advance as u32);
-        let Some(m) = measurement.filter(|m| m.value.is_finite() && m.age_ticks < c.alpha_timeout_ticks)
+        let Some(m) =
+            measurement.filter(|m| m.value.is_finite() && m.age_ticks < c.alpha_timeout_ticks)
         else {
             return;
         };
@@ -127,19 +137,25 @@ impl SpinTracker {
         if !self.rate_rad_s.is_finite() {
             self.rate_rad_s = 0.0;
         }
-        self.last_seen = Some(Tick::new(now.count().saturating_sub(u64::from(m.age_ticks))));
+        self.last_seen = Some(Tick::new(
+            now.count().saturating_sub(u64::from(m.age_ticks)),
+        ));
     }
 
     /// The current estimate.
     pub fn estimate(&self, now: Tick, cfg: &ValidConfig) -> SpinEstimate {
         let fresh = self.measurements >= 2
-            && self
-                .last_seen
-                .is_some_and(|t| now.saturating_since(t) < u64::from(cfg.config().alpha_timeout_ticks));
+            && self.last_seen.is_some_and(|t| {
+                now.saturating_since(t) < u64::from(cfg.config().alpha_timeout_ticks)
+            });
         SpinEstimate {
             alpha_rad: to_rad(self.phase),
             rate_rad_s: self.rate_rad_s,
-            freshness: if fresh { Freshness::Fresh } else { Freshness::Stale },
+            freshness: if fresh {
+                Freshness::Fresh
+            } else {
+                Freshness::Stale
+            },
         }
     }
 }
@@ -161,7 +177,11 @@ pub struct TetherTracker {
 impl TetherTracker {
     /// A tracker that assumes `initial_length_m` until the first reading.
     pub const fn new(initial_length_m: f32) -> Self {
-        Self { length_m: initial_length_m, rate_m_s: 0.0, last_seen: None }
+        Self {
+            length_m: initial_length_m,
+            rate_m_s: 0.0,
+            last_seen: None,
+        }
     }
 
     /// Takes the reading if present and finite.
@@ -172,18 +192,26 @@ impl TetherTracker {
         {
             self.length_m = r.value.length_m;
             self.rate_m_s = r.value.rate_m_s;
-            self.last_seen = Some(Tick::new(now.count().saturating_sub(u64::from(r.age_ticks))));
+            self.last_seen = Some(Tick::new(
+                now.count().saturating_sub(u64::from(r.age_ticks)),
+            ));
         }
     }
 
     /// The current estimate.
     pub fn estimate(&self, now: Tick, cfg: &ValidConfig) -> TetherEstimate {
         let timeout = u64::from(cfg.config().length_timeout_ticks);
-        let fresh = self.last_seen.is_some_and(|t| now.saturating_since(t) < timeout);
+        let fresh = self
+            .last_seen
+            .is_some_and(|t| now.saturating_since(t) < timeout);
         TetherEstimate {
             length_m: self.length_m,
             rate_m_s: self.rate_m_s,
-            freshness: if fresh { Freshness::Fresh } else { Freshness::Stale },
+            freshness: if fresh {
+                Freshness::Fresh
+            } else {
+                Freshness::Stale
+            },
         }
     }
 }
@@ -225,13 +253,24 @@ mod tests {
                 truth += f64::from(rate) * 0.1;
                 let drop = noise.next(1.0) < -0.4;
                 let z = (truth as f32).rem_euclid(TAU) + noise.next(0.02);
-                let m = if drop { None } else { Some(Reading { value: z, age_ticks: 0 }) };
+                let m = if drop {
+                    None
+                } else {
+                    Some(Reading {
+                        value: z,
+                        age_ticks: 0,
+                    })
+                };
                 tr.update(Tick::new(k), m, &c);
                 if k > 300 {
                     let est = tr.estimate(Tick::new(k), &c);
                     let err = crate::math::wrap_pi(est.alpha_rad - (truth as f32).rem_euclid(TAU));
                     assert!(err.abs() < 0.025, "tick {k}: angle error {err}");
-                    assert!((est.rate_rad_s - rate).abs() < 0.012, "rate {}", est.rate_rad_s);
+                    assert!(
+                        (est.rate_rad_s - rate).abs() < 0.012,
+                        "rate {}",
+                        est.rate_rad_s
+                    );
                 }
             }
         }
@@ -245,7 +284,14 @@ mod tests {
         let mut tr = SpinTracker::new();
         for k in 0..50u64 {
             let z = 0.1 * k as f32 * 0.1;
-            tr.update(Tick::new(k), Some(Reading { value: z, age_ticks: 0 }), &c);
+            tr.update(
+                Tick::new(k),
+                Some(Reading {
+                    value: z,
+                    age_ticks: 0,
+                }),
+                &c,
+            );
         }
         assert_eq!(tr.estimate(Tick::new(49), &c).freshness, Freshness::Fresh);
         for k in 50..69u64 {
@@ -253,10 +299,17 @@ mod tests {
         }
         let est = tr.estimate(Tick::new(68), &c);
         assert_eq!(est.freshness, Freshness::Fresh);
-        assert!((est.alpha_rad - 0.01 * 68.0).abs() < 1e-3, "{}", est.alpha_rad);
+        assert!(
+            (est.alpha_rad - 0.01 * 68.0).abs() < 1e-3,
+            "{}",
+            est.alpha_rad
+        );
         tr.update(Tick::new(69), None, &c);
         assert_eq!(tr.estimate(Tick::new(69), &c).freshness, Freshness::Stale);
-        let nan = Some(Reading { value: f32::NAN, age_ticks: 0 });
+        let nan = Some(Reading {
+            value: f32::NAN,
+            age_ticks: 0,
+        });
         tr.update(Tick::new(70), nan, &c);
         assert_eq!(tr.estimate(Tick::new(70), &c).freshness, Freshness::Stale);
     }

@@ -116,7 +116,11 @@ fn mean_motion(s: &OrbitState) -> f32 {
     let e = s.eccentricity;
     let q = libm::powf(1.0 - e * e, 1.5);
     let c = 1.0 + e * libm::cosf(s.true_anomaly_rad);
-    if c > 0.0 { s.true_anomaly_rate_rad_s * q / (c * c) } else { 0.0 }
+    if c > 0.0 {
+        s.true_anomaly_rate_rad_s * q / (c * c)
+    } else {
+        0.0
+    }
 }
 
 /// Fraction of a turn, in [0, 1), of the angle `rad`, as integer phase units.
@@ -133,7 +137,11 @@ impl Orbit {
     /// # Errors
     /// [`OrbitError`] when a value is non-finite or the orbit is not a supported ellipse.
     pub fn from_elements(el: &Elements, mu_m3_s2: f64, tick_s: f64) -> Result<Self, OrbitError> {
-        let vals = [el.semi_major_axis_m, el.eccentricity, el.argument_of_perigee_rad];
+        let vals = [
+            el.semi_major_axis_m,
+            el.eccentricity,
+            el.argument_of_perigee_rad,
+        ];
         if !vals.iter().all(|v| v.is_finite()) || !el.mean_anomaly_rad.is_finite() {
             return Err(OrbitError::NotFinite);
         }
@@ -149,7 +157,9 @@ impl Orbit {
         Ok(Self {
             semi_major_axis_m: a as f32,
             eccentricity: el.eccentricity as f32,
-            argument_of_perigee_rad: wrap_two_pi(libm::fmod(el.argument_of_perigee_rad, TAU_F64) as f32),
+            argument_of_perigee_rad: wrap_two_pi(
+                libm::fmod(el.argument_of_perigee_rad, TAU_F64) as f32
+            ),
             mean_motion_rad_s: n as f32,
             epoch: el.epoch,
             phase_at_epoch: phase_units(el.mean_anomaly_rad),
@@ -204,7 +214,8 @@ impl Orbit {
     /// arithmetic: no accumulated error).
     pub fn mean_anomaly_phase(&self, now: Tick) -> u64 {
         let dt = now.wrapping_diff(self.epoch);
-        self.phase_at_epoch.wrapping_add(self.phase_per_tick.wrapping_mul(dt))
+        self.phase_at_epoch
+            .wrapping_add(self.phase_per_tick.wrapping_mul(dt))
     }
 
     /// The orbit state at `now`.
@@ -330,15 +341,20 @@ mod tests {
         for _ in 0..50 {
             big_e -= (big_e - e * big_e.sin() - m) / (1.0 - e * big_e.cos());
         }
-        let f = (2.0 * ((1.0 + e).sqrt() * (big_e / 2.0).sin()).atan2((1.0 - e).sqrt() * (big_e / 2.0).cos()))
-            .rem_euclid(TAU_F64);
+        let f = (2.0
+            * ((1.0 + e).sqrt() * (big_e / 2.0).sin())
+                .atan2((1.0 - e).sqrt() * (big_e / 2.0).cos()))
+        .rem_euclid(TAU_F64);
         let rho = 7.0e6 * (1.0 - e * big_e.cos());
         let n = (MU / 7.0e6f64.powi(3)).sqrt();
         let fdot = n * (1.0 + e * f.cos()).powi(2) / (1.0 - e * e).powf(1.5);
         assert!((s.true_anomaly_rad as f64 - f).abs() < 2e-6);
         assert!((s.radius_m as f64 - rho).abs() / rho < 1e-6);
         assert!((s.true_anomaly_rate_rad_s as f64 - fdot).abs() / fdot < 1e-5);
-        assert!((s.max_true_anomaly_rate_rad_s() as f64 - n * 1.69 / 0.91f64.powf(1.5)).abs() / fdot < 1e-4);
+        assert!(
+            (s.max_true_anomaly_rate_rad_s() as f64 - n * 1.69 / 0.91f64.powf(1.5)).abs() / fdot
+                < 1e-4
+        );
     }
 
     /// A fix built from known elements gives them back: a to 1e-6 relative, e to 1e-9,
@@ -354,16 +370,29 @@ mod tests {
         let vr = MU / h * e * f.sin();
         let vt = h / r;
         let vel = [vr * u.cos() - vt * u.sin(), vr * u.sin() + vt * u.cos()];
-        let fix = StateFix { position_m: pos, velocity_m_s: vel, epoch: Tick::new(7) };
+        let fix = StateFix {
+            position_m: pos,
+            velocity_m_s: vel,
+            epoch: Tick::new(7),
+        };
         let orbit = Orbit::from_fix(&fix, MU, 0.1).unwrap();
         let s = orbit.state_at(Tick::new(7));
         assert!((s.semi_major_axis_m as f64 - a).abs() / a < 1e-6);
         assert!((s.eccentricity as f64 - e).abs() < 1e-7);
         assert!((s.argument_of_perigee_rad as f64 - w).abs() < 1e-6);
         assert!((s.true_anomaly_rad as f64 - f).abs() < 2e-6);
-        let retro = StateFix { velocity_m_s: [-vel[0], -vel[1]], ..fix };
-        assert_eq!(Orbit::from_fix(&retro, MU, 0.1), Err(OrbitError::Unsupported));
-        let bad = StateFix { position_m: [f64::NAN, 0.0], ..fix };
+        let retro = StateFix {
+            velocity_m_s: [-vel[0], -vel[1]],
+            ..fix
+        };
+        assert_eq!(
+            Orbit::from_fix(&retro, MU, 0.1),
+            Err(OrbitError::Unsupported)
+        );
+        let bad = StateFix {
+            position_m: [f64::NAN, 0.0],
+            ..fix
+        };
         assert_eq!(Orbit::from_fix(&bad, MU, 0.1), Err(OrbitError::NotFinite));
     }
 }

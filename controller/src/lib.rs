@@ -1,29 +1,71 @@
 //! Flight controller of the spinning tether: decides every tick whether the winch deploys,
 //! retrieves or holds, and at what rate (paper Tables 2–4 and Section V.B).
+//!
+//! Heads up: the physics is in the paper (Baoyin, Yu, Li, "Orbit Maneuver of Spinning
+//! Tether via Tidal Force") and `DESIGN.md`; each module cites the equations it
+//! implements. `no_std`, no heap, no `unsafe`, no panicking path in
+//! [`Controller::step`] (proved at link time by `controller/no-panic`), fixed work per
+//! tick.
+//!
+//! One tick: measurements in → estimator → mode manager (telecommands, faults, limits)
+//! → active law → winch limiter → log record.
+//!
+//! ```
+//! use tether_controller::{Config, Controller, Inputs, Tick, WinchCommand};
+//!
+//! let cfg = Config::default().validate().expect("defaults are valid");
+//! let mut controller = Controller::new(cfg, 7_000.0);
+//! let out = controller.step(Tick::new(0), &Inputs::default());
+//! // Nothing engaged and nothing measured: the winch holds.
+//! assert_eq!(out.command, WinchCommand::Hold);
+//! ```
+//!
+//! Dependencies and where each earns its place:
+//! - `libm`: every transcendental function (sin, atan2, sqrt, pow…) so the host and the
+//!   Cortex-M compute the same bits; `core` has none of them.
+//! - `nalgebra` (no_std, `libm-force`): `Vector2` for the position/velocity fix to
+//!   elements conversion (`kepler.rs`), where dot, norm and the 2-D cross product read as
+//!   the formulas do.
+//! - `heapless`: the fixed-capacity ring of the command log (`log.rs`); its `Deque` needs
+//!   no atomics, so it builds for thumbv6m.
+//! - `crc`: the table-driven CRC-32 of the log header and records.
+//! - `defmt` (optional feature): `Format` on the public types and the trace macros of
+//!   `fmt.rs`.
+//! - `micromath` is not used: libm's accuracy costs nothing the tick budget needs, and
+//!   no approximation error had to be accepted.
 #![cfg_attr(not(test), no_std)]
 #![forbid(unsafe_code)]
 #![cfg_attr(
     not(test),
-    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)
+    deny(
+        clippy::unwrap_used,
+        clippy::expect_used,
+        clippy::panic,
+        clippy::indexing_slicing
+    )
 )]
 
 /// Mission configuration and its validation.
 pub mod config;
+/// The controller step: estimator, modes, laws, limiter, log.
+pub mod controller;
 /// Spin, tether and staleness estimates.
 pub mod estimator;
+/// Logging macros routed to defmt when enabled.
+mod fmt;
 /// One sensor and telecommand snapshot per step.
 pub mod input;
-/// The control laws of Tables 2–4 and Section V.B.
-pub mod law;
 /// Keplerian propagation of the mass-center orbit.
 pub mod kepler;
+/// The control laws of Tables 2–4 and Section V.B.
+pub mod law;
 /// Command log ring and its binary encoding.
 pub mod log;
 /// Angle wrapping and guarded arithmetic.
 pub mod math;
 /// Modes and the exhaustive transition table.
 pub mod mode;
-/// The winch command.
+/// The winch command and the step's telemetry.
 pub mod output;
 /// Fault checks: stale, non-finite, over-limit, averaging.
 pub mod safety;
@@ -34,4 +76,9 @@ pub mod time;
 /// Winch command limiter: length, rate and acceleration limits.
 pub mod winch;
 
-pub use output::WinchCommand;
+pub use config::{Config, ConfigError, ValidConfig};
+pub use controller::Controller;
+pub use input::{Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading};
+pub use mode::{Maneuver, Mode};
+pub use output::{Output, WinchCommand};
+pub use time::Tick;

@@ -510,7 +510,14 @@ impl<'a> RecordReader<'a> {
     /// The header's [`DecodeError`].
     pub fn new(bytes: &'a [u8]) -> Result<(Header, Self), DecodeError> {
         let header = Header::decode(bytes)?;
-        Ok((header, Self { bytes, offset: HEADER_LEN, damage: None }))
+        Ok((
+            header,
+            Self {
+                bytes,
+                offset: HEADER_LEN,
+                damage: None,
+            },
+        ))
     }
 
     /// Byte offset where the first damaged (or truncated) record starts, and why; `None`
@@ -555,7 +562,11 @@ pub struct CommandLog {
 impl CommandLog {
     /// An empty log.
     pub const fn new() -> Self {
-        Self { ring: Deque::new(), next_sequence: 0, dropped: 0 }
+        Self {
+            ring: Deque::new(),
+            next_sequence: 0,
+            dropped: 0,
+        }
     }
 
     /// Appends a record (its sequence number is assigned here), dropping and counting
@@ -602,7 +613,9 @@ impl CommandLog {
         dst.copy_from_slice(&header.encode());
         let mut at = HEADER_LEN;
         while let Some(slot) = out.get_mut(at..at + RECORD_LEN) {
-            let Some(r) = self.ring.pop_front() else { break };
+            let Some(r) = self.ring.pop_front() else {
+                break;
+            };
             slot.copy_from_slice(&r.encode());
             at += RECORD_LEN;
         }
@@ -633,7 +646,8 @@ mod tests {
         7, 0, 0, 0, 0, 0, 0, 0, // tick
         0, 0, 0, 0, // sequence
         4, 2, // mode, command
-        1, 2, 2, 2, 3, 4, // telecommand engage, rejected, law refused, perigee floor, maneuver 4
+        1, 2, 2, 2, 3,
+        4, // telecommand engage, rejected, law refused, perigee floor, maneuver 4
         1, 0, 0, 0, // faults, reserved
         0, 0, 0x48, 0xc1, // −12.5
         0, 0, 0xa0, 0x3f, // 1.25
@@ -650,7 +664,10 @@ mod tests {
         );
         let bytes = record(7, reason).encode();
         assert_eq!(bytes[..40], RECORD_BYTES[..40]);
-        assert_eq!(u32::from_le_bytes(bytes[40..].try_into().unwrap()), CRC32.checksum(&bytes[..40]));
+        assert_eq!(
+            u32::from_le_bytes(bytes[40..].try_into().unwrap()),
+            CRC32.checksum(&bytes[..40])
+        );
         assert_eq!(Record::decode(&bytes), Ok(record(7, reason)));
     }
 
@@ -660,7 +677,10 @@ mod tests {
         let reasons = [
             Reason::Law,
             Reason::Telecommand(CommandKind::Idle, Verdict::Accepted),
-            Reason::Telecommand(CommandKind::ClearSafe, Verdict::Rejected(Rejection::LimitActive(Limit::SpinRate))),
+            Reason::Telecommand(
+                CommandKind::ClearSafe,
+                Verdict::Rejected(Rejection::LimitActive(Limit::SpinRate)),
+            ),
             Reason::Telecommand(CommandKind::Abort, Verdict::Rejected(Rejection::InSafe)),
             Reason::Telecommand(CommandKind::Hold, Verdict::Rejected(Rejection::NotInSafe)),
             Reason::Stop(StopReason::NonFinite),
@@ -708,14 +728,23 @@ mod tests {
         let (_, mut reader) = RecordReader::new(&buf).unwrap();
         let seqs: Vec<u32> = reader.by_ref().map(|r| r.sequence).collect();
         assert_eq!(seqs, [0, 1, 2]);
-        assert_eq!(reader.damage_offset(), Some((HEADER_LEN + 3 * RECORD_LEN, DecodeError::BadChecksum)));
+        assert_eq!(
+            reader.damage_offset(),
+            Some((HEADER_LEN + 3 * RECORD_LEN, DecodeError::BadChecksum))
+        );
 
         let (_, mut short) = RecordReader::new(&buf[..HEADER_LEN + RECORD_LEN + 5]).unwrap();
         assert_eq!(short.by_ref().count(), 1);
-        assert_eq!(short.damage_offset(), Some((HEADER_LEN + RECORD_LEN, DecodeError::Truncated)));
+        assert_eq!(
+            short.damage_offset(),
+            Some((HEADER_LEN + RECORD_LEN, DecodeError::Truncated))
+        );
 
         buf[2] = b'X';
-        assert_eq!(RecordReader::new(&buf).map(|_| ()), Err(DecodeError::BadMagic));
+        assert_eq!(
+            RecordReader::new(&buf).map(|_| ()),
+            Err(DecodeError::BadMagic)
+        );
     }
 
     /// A partial drain writes whole records only and keeps the rest in the ring.
@@ -726,8 +755,14 @@ mod tests {
             log.push(record(k, Reason::Law));
         }
         let mut buf = [0u8; HEADER_LEN + 2 * RECORD_LEN + 10];
-        assert_eq!(log.drain_into(&Config::default(), &mut buf), Ok(HEADER_LEN + 2 * RECORD_LEN));
+        assert_eq!(
+            log.drain_into(&Config::default(), &mut buf),
+            Ok(HEADER_LEN + 2 * RECORD_LEN)
+        );
         assert_eq!(log.len(), 2);
-        assert_eq!(log.drain_into(&Config::default(), &mut [0u8; 10]), Err(EncodeError));
+        assert_eq!(
+            log.drain_into(&Config::default(), &mut [0u8; 10]),
+            Err(EncodeError)
+        );
     }
 }

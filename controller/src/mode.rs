@@ -186,7 +186,9 @@ pub fn next_mode(mode: Mode, event: Event) -> Result<Mode, Rejection> {
         (Mode::Idle, Event::Stop(_) | Event::TargetReached) => Ok(Mode::Idle),
         (Mode::Hold | Mode::Maneuver(_), Event::Stop(_) | Event::TargetReached) => Ok(Mode::Hold),
         (Mode::Safe, Event::Stop(_) | Event::TargetReached) => Ok(Mode::Safe),
-        (Mode::Idle | Mode::Hold | Mode::Maneuver(_) | Mode::Safe, Event::OverLimit(_)) => Ok(Mode::Safe),
+        (Mode::Idle | Mode::Hold | Mode::Maneuver(_) | Mode::Safe, Event::OverLimit(_)) => {
+            Ok(Mode::Safe)
+        }
     }
 }
 
@@ -200,12 +202,18 @@ mod tests {
 
     #[test]
     fn idle_engage_enters_maneuver() {
-        assert_eq!(next_mode(Mode::Idle, Event::Command(Tc::Engage(M))), Ok(Mode::Maneuver(M)));
+        assert_eq!(
+            next_mode(Mode::Idle, Event::Command(Tc::Engage(M))),
+            Ok(Mode::Maneuver(M))
+        );
     }
 
     #[test]
     fn hold_engage_enters_maneuver() {
-        assert_eq!(next_mode(Mode::Hold, Event::Command(Tc::Engage(M))), Ok(Mode::Maneuver(M)));
+        assert_eq!(
+            next_mode(Mode::Hold, Event::Command(Tc::Engage(M))),
+            Ok(Mode::Maneuver(M))
+        );
     }
 
     #[test]
@@ -217,47 +225,78 @@ mod tests {
 
     #[test]
     fn maneuver_abort_holds() {
-        assert_eq!(next_mode(Mode::Maneuver(M), Event::Command(Tc::Abort)), Ok(Mode::Hold));
+        assert_eq!(
+            next_mode(Mode::Maneuver(M), Event::Command(Tc::Abort)),
+            Ok(Mode::Hold)
+        );
     }
 
     #[test]
     fn maneuver_stop_holds() {
-        for r in [StopReason::StaleAlpha, StopReason::StaleOrbit, StopReason::NonFinite] {
+        for r in [
+            StopReason::StaleAlpha,
+            StopReason::StaleOrbit,
+            StopReason::NonFinite,
+        ] {
             assert_eq!(next_mode(Mode::Maneuver(M), Event::Stop(r)), Ok(Mode::Hold));
         }
     }
 
     #[test]
     fn maneuver_target_reached_holds() {
-        assert_eq!(next_mode(Mode::Maneuver(M), Event::TargetReached), Ok(Mode::Hold));
+        assert_eq!(
+            next_mode(Mode::Maneuver(M), Event::TargetReached),
+            Ok(Mode::Hold)
+        );
     }
 
     #[test]
     fn idle_stop_stays_idle() {
-        assert_eq!(next_mode(Mode::Idle, Event::Stop(StopReason::StaleAlpha)), Ok(Mode::Idle));
+        assert_eq!(
+            next_mode(Mode::Idle, Event::Stop(StopReason::StaleAlpha)),
+            Ok(Mode::Idle)
+        );
     }
 
     #[test]
     fn any_over_limit_goes_safe() {
         for m in ALL {
-            assert_eq!(next_mode(m, Event::OverLimit(Limit::Tension)), Ok(Mode::Safe));
+            assert_eq!(
+                next_mode(m, Event::OverLimit(Limit::Tension)),
+                Ok(Mode::Safe)
+            );
         }
     }
 
     #[test]
     fn safe_commands_rejected_until_clear() {
         for tc in [Tc::Idle, Tc::Hold, Tc::Engage(M)] {
-            assert_eq!(next_mode(Mode::Safe, Event::Command(tc)), Err(Rejection::InSafe));
+            assert_eq!(
+                next_mode(Mode::Safe, Event::Command(tc)),
+                Err(Rejection::InSafe)
+            );
         }
-        assert_eq!(next_mode(Mode::Safe, Event::Command(Tc::Abort)), Ok(Mode::Safe));
-        assert_eq!(next_mode(Mode::Safe, Event::Stop(StopReason::StaleAlpha)), Ok(Mode::Safe));
-        assert_eq!(next_mode(Mode::Safe, Event::Command(Tc::ClearSafe)), Ok(Mode::Idle));
+        assert_eq!(
+            next_mode(Mode::Safe, Event::Command(Tc::Abort)),
+            Ok(Mode::Safe)
+        );
+        assert_eq!(
+            next_mode(Mode::Safe, Event::Stop(StopReason::StaleAlpha)),
+            Ok(Mode::Safe)
+        );
+        assert_eq!(
+            next_mode(Mode::Safe, Event::Command(Tc::ClearSafe)),
+            Ok(Mode::Idle)
+        );
     }
 
     #[test]
     fn not_safe_clear_safe_rejected() {
         for m in [Mode::Idle, Mode::Hold, Mode::Maneuver(M)] {
-            assert_eq!(next_mode(m, Event::Command(Tc::ClearSafe)), Err(Rejection::NotInSafe));
+            assert_eq!(
+                next_mode(m, Event::Command(Tc::ClearSafe)),
+                Err(Rejection::NotInSafe)
+            );
         }
     }
 
@@ -267,7 +306,10 @@ mod tests {
             assert_eq!(next_mode(m, Event::Command(Tc::Idle)), Ok(Mode::Idle));
             assert_eq!(next_mode(m, Event::Command(Tc::Hold)), Ok(Mode::Hold));
         }
-        assert_eq!(next_mode(Mode::Idle, Event::Command(Tc::Abort)), Ok(Mode::Idle));
+        assert_eq!(
+            next_mode(Mode::Idle, Event::Command(Tc::Abort)),
+            Ok(Mode::Idle)
+        );
     }
 
     /// Log codes are distinct for every mode and maneuver.
@@ -277,14 +319,20 @@ mod tests {
             Mode::Idle,
             Mode::Hold,
             Mode::Safe,
-            Mode::Maneuver(Maneuver::SpinUp { target_rate_rad_s: 0.0 }),
-            Mode::Maneuver(Maneuver::SpinDown { target_rate_rad_s: 0.0 }),
+            Mode::Maneuver(Maneuver::SpinUp {
+                target_rate_rad_s: 0.0,
+            }),
+            Mode::Maneuver(Maneuver::SpinDown {
+                target_rate_rad_s: 0.0,
+            }),
             Mode::Maneuver(Maneuver::RaiseApsides),
             Mode::Maneuver(Maneuver::LowerApsides),
             Mode::Maneuver(Maneuver::AdvancePerigee),
             Mode::Maneuver(Maneuver::RegressPerigee),
             Mode::Maneuver(Maneuver::KeepForce { force_m_s2: 0.0 }),
-            Mode::Maneuver(Maneuver::Freeze { amplitude_m_s2: 0.0 }),
+            Mode::Maneuver(Maneuver::Freeze {
+                amplitude_m_s2: 0.0,
+            }),
         ];
         let mut codes: Vec<u8> = modes.iter().map(Mode::code).collect();
         codes.sort_unstable();

@@ -2,7 +2,13 @@
 //!
 //! Summary: [`WinchCommand`] is the one actuator command of the flight code. It is always
 //! finite and, when produced by the controller, already inside the length, rate and
-//! acceleration limits of the configured winch (see `winch.rs`).
+//! acceleration limits of the configured winch (see `winch.rs`). [`Output`] carries it
+//! with the telemetry of the step: mode, faults, the law's target and the estimates.
+
+use crate::estimator::SpinEstimate;
+use crate::kepler::OrbitState;
+use crate::mode::Mode;
+use crate::safety::Faults;
 
 /// What the winch is told to do this tick (rates are magnitudes, m/s, finite, ≥ 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -34,6 +40,28 @@ impl WinchCommand {
     }
 }
 
+/// Everything one step produces.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Output {
+    /// The winch command, inside every limit.
+    pub command: WinchCommand,
+    /// Mode after the step.
+    pub mode: Mode,
+    /// Fault conditions seen this step.
+    pub faults: Faults,
+    /// The active law's target length, m (`None` when no law flies).
+    pub target_length_m: Option<f32>,
+    /// The active law's expected efficiency against instantaneous switching.
+    pub expected_efficiency: Option<f32>,
+    /// Spin estimate acted on.
+    pub spin: SpinEstimate,
+    /// Orbit state acted on (`None` when stale or never received).
+    pub orbit: Option<OrbitState>,
+    /// Log records dropped so far because the ring was full.
+    pub log_dropped: u32,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -42,7 +70,13 @@ mod tests {
     #[test]
     fn signed_rate_follows_direction() {
         assert_eq!(WinchCommand::Hold.signed_rate_m_s(), 0.0);
-        assert_eq!(WinchCommand::Deploy { rate_m_s: 0.5 }.signed_rate_m_s(), 0.5);
-        assert_eq!(WinchCommand::Retrieve { rate_m_s: 0.5 }.signed_rate_m_s(), -0.5);
+        assert_eq!(
+            WinchCommand::Deploy { rate_m_s: 0.5 }.signed_rate_m_s(),
+            0.5
+        );
+        assert_eq!(
+            WinchCommand::Retrieve { rate_m_s: 0.5 }.signed_rate_m_s(),
+            -0.5
+        );
     }
 }

@@ -55,7 +55,9 @@ impl Faults {
 /// Whether any value in this tick's inputs is NaN or ∞.
 pub fn any_non_finite(inputs: &Inputs) -> bool {
     let alpha = inputs.alpha_rad.is_some_and(|r| !r.value.is_finite());
-    let tether = inputs.tether.is_some_and(|r| !(r.value.length_m.is_finite() && r.value.rate_m_s.is_finite()));
+    let tether = inputs
+        .tether
+        .is_some_and(|r| !(r.value.length_m.is_finite() && r.value.rate_m_s.is_finite()));
     let tension = inputs.tension_n.is_some_and(|r| !r.value.is_finite());
     let orbit = match inputs.orbit {
         None => false,
@@ -67,7 +69,11 @@ pub fn any_non_finite(inputs: &Inputs) -> bool {
         ]
         .iter()
         .all(|v| v.is_finite()),
-        Some(OrbitUpdate::Fix(f)) => !f.position_m.iter().chain(f.velocity_m_s.iter()).all(|v| v.is_finite()),
+        Some(OrbitUpdate::Fix(f)) => !f
+            .position_m
+            .iter()
+            .chain(f.velocity_m_s.iter())
+            .all(|v| v.is_finite()),
     };
     alpha || tether || tension || orbit
 }
@@ -143,8 +149,16 @@ mod tests {
 
     fn fresh(rate: f32, length: f32) -> (SpinEstimate, TetherEstimate) {
         (
-            SpinEstimate { alpha_rad: 0.0, rate_rad_s: rate, freshness: Freshness::Fresh },
-            TetherEstimate { length_m: length, rate_m_s: 0.0, freshness: Freshness::Fresh },
+            SpinEstimate {
+                alpha_rad: 0.0,
+                rate_rad_s: rate,
+                freshness: Freshness::Fresh,
+            },
+            TetherEstimate {
+                length_m: length,
+                rate_m_s: 0.0,
+                freshness: Freshness::Fresh,
+            },
         )
     }
 
@@ -154,23 +168,62 @@ mod tests {
         let cfg = Config::default().validate().unwrap();
         let (spin, tether) = fresh(0.5, 10_000.0);
         let inputs = Inputs::default();
-        let ok = SafetyInputs { inputs: &inputs, spin, tether, orbit: Some(orbit()) };
+        let ok = SafetyInputs {
+            inputs: &inputs,
+            spin,
+            tether,
+            orbit: Some(orbit()),
+        };
         assert_eq!(check(&ok, &cfg), Faults(0));
 
-        let hot = Inputs { tension_n: Some(Reading { value: 2_500.0, age_ticks: 0 }), ..Inputs::default() };
-        assert_eq!(check(&SafetyInputs { inputs: &hot, ..ok }, &cfg), Faults(Faults::TENSION));
-        let old = Inputs { tension_n: Some(Reading { value: 2_500.0, age_ticks: 10 }), ..Inputs::default() };
-        assert_eq!(check(&SafetyInputs { inputs: &old, ..ok }, &cfg), Faults(0), "old tension ignored");
+        let hot = Inputs {
+            tension_n: Some(Reading {
+                value: 2_500.0,
+                age_ticks: 0,
+            }),
+            ..Inputs::default()
+        };
+        assert_eq!(
+            check(&SafetyInputs { inputs: &hot, ..ok }, &cfg),
+            Faults(Faults::TENSION)
+        );
+        let old = Inputs {
+            tension_n: Some(Reading {
+                value: 2_500.0,
+                age_ticks: 10,
+            }),
+            ..Inputs::default()
+        };
+        assert_eq!(
+            check(&SafetyInputs { inputs: &old, ..ok }, &cfg),
+            Faults(0),
+            "old tension ignored"
+        );
 
         let (fast, _) = fresh(1.5, 10_000.0);
-        assert_eq!(check(&SafetyInputs { spin: fast, ..ok }, &cfg), Faults(Faults::SPIN_RATE));
+        assert_eq!(
+            check(&SafetyInputs { spin: fast, ..ok }, &cfg),
+            Faults(Faults::SPIN_RATE)
+        );
 
         // 0.5 rad/s at 10 km referred to 10 km: ratio 460 ≫ 20; at 0.02 rad/s: 18.4 < 20.
         let (slow, _) = fresh(0.02, 10_000.0);
-        assert_eq!(check(&SafetyInputs { spin: slow, ..ok }, &cfg), Faults(Faults::SPIN_TOO_SLOW));
+        assert_eq!(
+            check(&SafetyInputs { spin: slow, ..ok }, &cfg),
+            Faults(Faults::SPIN_TOO_SLOW)
+        );
 
-        let nan = Inputs { alpha_rad: Some(Reading { value: f32::NAN, age_ticks: 0 }), ..Inputs::default() };
-        assert_eq!(check(&SafetyInputs { inputs: &nan, ..ok }, &cfg), Faults(Faults::NON_FINITE));
+        let nan = Inputs {
+            alpha_rad: Some(Reading {
+                value: f32::NAN,
+                age_ticks: 0,
+            }),
+            ..Inputs::default()
+        };
+        assert_eq!(
+            check(&SafetyInputs { inputs: &nan, ..ok }, &cfg),
+            Faults(Faults::NON_FINITE)
+        );
         let el = Elements {
             semi_major_axis_m: f64::INFINITY,
             eccentricity: 0.0,
@@ -178,14 +231,41 @@ mod tests {
             mean_anomaly_rad: 0.0,
             epoch: Tick::new(0),
         };
-        let bad_orbit = Inputs { orbit: Some(OrbitUpdate::Elements(el)), ..Inputs::default() };
-        assert!(check(&SafetyInputs { inputs: &bad_orbit, ..ok }, &cfg).contains(Faults::NON_FINITE));
+        let bad_orbit = Inputs {
+            orbit: Some(OrbitUpdate::Elements(el)),
+            ..Inputs::default()
+        };
+        assert!(
+            check(
+                &SafetyInputs {
+                    inputs: &bad_orbit,
+                    ..ok
+                },
+                &cfg
+            )
+            .contains(Faults::NON_FINITE)
+        );
 
         let stale = SafetyInputs { orbit: None, ..ok };
-        assert_eq!(check(&stale, &cfg), Faults(Faults::STALE_ORBIT | Faults::SPIN_TOO_SLOW));
-        let stale_spin = SpinEstimate { freshness: Freshness::Stale, ..spin };
-        let f = check(&SafetyInputs { spin: stale_spin, ..ok }, &cfg);
+        assert_eq!(
+            check(&stale, &cfg),
+            Faults(Faults::STALE_ORBIT | Faults::SPIN_TOO_SLOW)
+        );
+        let stale_spin = SpinEstimate {
+            freshness: Freshness::Stale,
+            ..spin
+        };
+        let f = check(
+            &SafetyInputs {
+                spin: stale_spin,
+                ..ok
+            },
+            &cfg,
+        );
         assert_eq!(f, Faults(Faults::STALE_ALPHA | Faults::SPIN_TOO_SLOW));
-        assert_eq!(f.newly_set(Faults(Faults::STALE_ALPHA)), Faults(Faults::SPIN_TOO_SLOW));
+        assert_eq!(
+            f.newly_set(Faults(Faults::STALE_ALPHA)),
+            Faults(Faults::SPIN_TOO_SLOW)
+        );
     }
 }

@@ -137,7 +137,9 @@ mod tests {
     /// accurate: 2048 points resolve l/ρ ≤ 0.1 to rounding), f64.
     fn averaged_reference(rho: f64, l: f64, l1: f64) -> f64 {
         let n = 2048;
-        let sum: f64 = (0..n).map(|k| eq4_radial(rho, l, k as f64 * std::f64::consts::TAU / n as f64, l1)).sum();
+        let sum: f64 = (0..n)
+            .map(|k| eq4_radial(rho, l, k as f64 * std::f64::consts::TAU / n as f64, l1))
+            .sum();
         sum / n as f64 + MU / (rho * rho)
     }
 
@@ -168,7 +170,11 @@ mod tests {
                     let want = averaged_reference(rho, l, l1);
                     let got = model.radial_force_m_s2(rho as f32, l as f32) as f64;
                     let rel = (got - want).abs() / want.abs();
-                    let tol = if x < 5e-4 { 2e-6 + 1e-16 * MU / (rho * rho) / want.abs() } else { 2e-6 };
+                    let tol = if x < 5e-4 {
+                        2e-6 + 1e-16 * MU / (rho * rho) / want.abs()
+                    } else {
+                        2e-6
+                    };
                     assert!(rel < tol, "λ1={l1} ρ={rho} l/ρ={x}: rel err {rel:e}");
                 }
             }
@@ -206,7 +212,11 @@ mod tests {
         }
         assert_eq!(model.length_for_force_m(7e6, 0.0), None);
         assert_eq!(model.length_for_force_m(7e6, f32::NAN), None);
-        assert_eq!(model.length_for_force_m(7e6, -1.0), None, "l > 0.1 ρ is refused");
+        assert_eq!(
+            model.length_for_force_m(7e6, -1.0),
+            None,
+            "l > 0.1 ρ is refused"
+        );
         assert!(model.radial_force_m_s2(0.0, 1.0).is_nan());
     }
 }

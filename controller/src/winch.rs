@@ -47,14 +47,21 @@ fn stopping_speed(distance_m: f32, accel: f32, dt: f32) -> f32 {
     let k = libm::floorf((libm::sqrtf(1.0 + 8.0 * big_d) - 1.0) * 0.5);
     let r = clamp(big_d / (k + 1.0) - k * 0.5, 0.0, 1.0);
     let v = accel * dt * (k + r);
-    if v.is_finite() { v.min(distance_m / dt) } else { 0.0 }
+    if v.is_finite() {
+        v.min(distance_m / dt)
+    } else {
+        0.0
+    }
 }
 
 impl WinchLimiter {
     /// A stopped winch believed to be at `length_m` (clamped into the limits).
     pub fn new(length_m: f32, cfg: &ValidConfig) -> Self {
         let c = cfg.config();
-        Self { rate_m_s: 0.0, length_m: clamp(length_m, c.tether_min_m, c.tether_max_m) }
+        Self {
+            rate_m_s: 0.0,
+            length_m: clamp(length_m, c.tether_min_m, c.tether_max_m),
+        }
     }
 
     /// The last commanded signed rate, m/s.
@@ -69,7 +76,12 @@ impl WinchLimiter {
 
     /// One tick. `measured_length_m` is the fresh encoder length if any; `target_m` the
     /// law's target length, or `None` to stop.
-    pub fn command(&mut self, measured_length_m: Option<f32>, target_m: Option<f32>, cfg: &ValidConfig) -> WinchCommand {
+    pub fn command(
+        &mut self,
+        measured_length_m: Option<f32>,
+        target_m: Option<f32>,
+        cfg: &ValidConfig,
+    ) -> WinchCommand {
         let c = cfg.config();
         let dt = cfg.tick_s();
         let (v_max, a) = (c.winch_rate_max_m_s, c.winch_accel_max_m_s2);
@@ -87,7 +99,11 @@ impl WinchLimiter {
             }
             Some(_) | None => 0.0,
         };
-        let prev = if self.rate_m_s.is_finite() { self.rate_m_s } else { 0.0 };
+        let prev = if self.rate_m_s.is_finite() {
+            self.rate_m_s
+        } else {
+            0.0
+        };
         let slewed = clamp(goal, prev - a * dt, prev + a * dt);
         let up = v_max.min(stopping_speed(c.tether_max_m - l, a, dt));
         let down = v_max.min(stopping_speed(l - c.tether_min_m, a, dt));
@@ -132,7 +148,10 @@ mod tests {
             let cmd = w.command(Some(l), Some(10_000.0), &c);
             let v = cmd.signed_rate_m_s();
             assert!(v.abs() <= 50.0 + 1e-4);
-            assert!((v - prev).abs() <= 20.0 * 0.1 * 1.01, "tick {k}: {prev} -> {v}");
+            assert!(
+                (v - prev).abs() <= 20.0 * 0.1 * 1.01,
+                "tick {k}: {prev} -> {v}"
+            );
             prev = v;
             l += v * 0.1;
             assert!(l <= 10_000.001, "overshoot {l}");
@@ -142,7 +161,10 @@ mod tests {
         }
         let ticks = arrived.expect("never arrived");
         let predicted = crate::law::switching::transition_time_s(6_000.0, 50.0, 20.0) / 0.1;
-        assert!((ticks as f32 - predicted).abs() <= 2.0, "{ticks} vs {predicted}");
+        assert!(
+            (ticks as f32 - predicted).abs() <= 2.0,
+            "{ticks} vs {predicted}"
+        );
     }
 
     proptest! {

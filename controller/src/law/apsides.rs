@@ -25,7 +25,11 @@ use crate::mode::StopReason;
 /// ḟ_max·t_tr). Shared by Tables 3 and 4.
 pub fn orbit_law_plan(inputs: &LawInputs<'_>) -> (f32, f32) {
     let c = inputs.cfg.config();
-    let t = transition_time_s(inputs.cfg.swing_m(), c.winch_rate_max_m_s, c.winch_accel_max_m_s2);
+    let t = transition_time_s(
+        inputs.cfg.swing_m(),
+        c.winch_rate_max_m_s,
+        c.winch_accel_max_m_s2,
+    );
     let width = inputs.orbit.max_true_anomaly_rate_rad_s() * t;
     (t, ramp_efficiency(width, 2, c.tether_min_m, c.tether_max_m))
 }
@@ -57,9 +61,16 @@ pub fn fly(sense: Sense, inputs: &LawInputs<'_>) -> LawResult {
     if !(efficiency >= c.efficiency_min) {
         return Err(StopReason::WinchTooSlow);
     }
-    let f = lookahead_phase_rad(inputs.orbit.true_anomaly_rad, inputs.orbit.true_anomaly_rate_rad_s, t);
+    let f = lookahead_phase_rad(
+        inputs.orbit.true_anomaly_rad,
+        inputs.orbit.true_anomaly_rate_rad_s,
+        t,
+    );
     let short = (libm::sinf(f) > 0.0) == (sense == Sense::Increase);
-    Ok(LawOutput { target_length_m: extreme(inputs.cfg, !short), efficiency })
+    Ok(LawOutput {
+        target_length_m: extreme(inputs.cfg, !short),
+        efficiency,
+    })
 }
 
 #[cfg(test)]
@@ -102,7 +113,10 @@ mod tests {
             inputs.orbit.semi_major_axis_m = 6_371_000.0 + 300_000.0;
             assert_eq!(fly(Sense::Increase, &inputs), Err(StopReason::PerigeeFloor));
             let circular = inputs_at(cfg, tidal, 1.0, 0.0);
-            assert_eq!(fly(Sense::Decrease, &circular), Err(StopReason::ForceOutOfRange));
+            assert_eq!(
+                fly(Sense::Decrease, &circular),
+                Err(StopReason::ForceOutOfRange)
+            );
         });
     }
 }

@@ -45,7 +45,10 @@ pub fn frozen_amplitude_range_m_s2(inputs: &LawInputs<'_>) -> (f32, f32) {
     let o = &inputs.orbit;
     let p = o.semi_latus_rectum_m();
     let g = |rho: f32, l: f32| t.radial_force_m_s2(rho, l) * (rho / p) * (rho / p);
-    (g(o.apogee_radius_m(), c.tether_max_m), g(o.perigee_radius_m(), c.tether_min_m))
+    (
+        g(o.apogee_radius_m(), c.tether_max_m),
+        g(o.perigee_radius_m(), c.tether_min_m),
+    )
 }
 
 fn length_for(inputs: &LawInputs<'_>, force_m_s2: f32) -> LawResult {
@@ -55,7 +58,10 @@ fn length_for(inputs: &LawInputs<'_>, force_m_s2: f32) -> LawResult {
         .length_for_force_m(inputs.orbit.radius_m, force_m_s2)
         .ok_or(StopReason::ForceOutOfRange)?;
     let target_length_m = crate::math::clamp(l, c.tether_min_m, c.tether_max_m);
-    Ok(LawOutput { target_length_m, efficiency: 1.0 })
+    Ok(LawOutput {
+        target_length_m,
+        efficiency: 1.0,
+    })
 }
 
 fn inside(x: f32, (lo, hi): (f32, f32)) -> bool {
@@ -111,8 +117,14 @@ mod tests {
                 lengths[k] = out.target_length_m;
             }
             assert!(lengths[1] > lengths[0], "{lengths:?}");
-            assert_eq!(fly_constant(hi * 0.5, &base), Err(StopReason::ForceOutOfRange));
-            assert_eq!(fly_constant(lo * 2.0, &base), Err(StopReason::ForceOutOfRange));
+            assert_eq!(
+                fly_constant(hi * 0.5, &base),
+                Err(StopReason::ForceOutOfRange)
+            );
+            assert_eq!(
+                fly_constant(lo * 2.0, &base),
+                Err(StopReason::ForceOutOfRange)
+            );
         });
     }
 
@@ -134,10 +146,18 @@ mod tests {
                 let g = 1.0 + e * libm::cosf(f);
                 assert!(((fr / (g * g) - a) / a).abs() < 5e-6, "f={f}");
                 let c = cfg.config();
-                assert!(out.target_length_m >= c.tether_min_m && out.target_length_m <= c.tether_max_m);
+                assert!(
+                    out.target_length_m >= c.tether_min_m && out.target_length_m <= c.tether_max_m
+                );
             }
-            assert_eq!(fly_frozen(lo * 1.01, &base), Err(StopReason::ForceOutOfRange));
-            assert_eq!(fly_frozen(hi * 0.99, &base), Err(StopReason::ForceOutOfRange));
+            assert_eq!(
+                fly_frozen(lo * 1.01, &base),
+                Err(StopReason::ForceOutOfRange)
+            );
+            assert_eq!(
+                fly_frozen(hi * 0.99, &base),
+                Err(StopReason::ForceOutOfRange)
+            );
         });
     }
 }

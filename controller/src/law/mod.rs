@@ -73,7 +73,11 @@ pub type LawResult = Result<LawOutput, StopReason>;
 
 /// l_max or l_min as the target of a bang-bang law.
 fn extreme(cfg: &ValidConfig, long: bool) -> f32 {
-    if long { cfg.config().tether_max_m } else { cfg.config().tether_min_m }
+    if long {
+        cfg.config().tether_max_m
+    } else {
+        cfg.config().tether_min_m
+    }
 }
 
 /// Fixtures shared by the law tests.
@@ -94,7 +98,12 @@ pub(crate) mod tests_support {
 
     /// Law inputs on a 7000 km orbit of eccentricity `e` at true anomaly `f`, with a
     /// fast prograde spin (0.5 rad/s) and the tether at 7 km.
-    pub fn inputs_at<'a>(cfg: &'a ValidConfig, tidal: &'a TidalModel, f: f32, e: f32) -> LawInputs<'a> {
+    pub fn inputs_at<'a>(
+        cfg: &'a ValidConfig,
+        tidal: &'a TidalModel,
+        f: f32,
+        e: f32,
+    ) -> LawInputs<'a> {
         let a = 7.0e6f32;
         let mu = cfg.mu_f32();
         let n = libm::sqrtf(mu / (a * a * a));
@@ -108,7 +117,17 @@ pub(crate) mod tests_support {
             eccentricity: e,
             argument_of_perigee_rad: 0.0,
         };
-        let spin = SpinEstimate { alpha_rad: 0.0, rate_rad_s: 0.5, freshness: Freshness::Fresh };
-        LawInputs { cfg, tidal, spin, length_m: 7_000.0, orbit }
+        let spin = SpinEstimate {
+            alpha_rad: 0.0,
+            rate_rad_s: 0.5,
+            freshness: Freshness::Fresh,
+        };
+        LawInputs {
+            cfg,
+            tidal,
+            spin,
+            length_m: 7_000.0,
+            orbit,
+        }
     }
 }

@@ -32,9 +32,16 @@ pub fn fly(sense: Sense, inputs: &LawInputs<'_>) -> LawResult {
     if !(efficiency >= c.efficiency_min) {
         return Err(StopReason::WinchTooSlow);
     }
-    let f = lookahead_phase_rad(inputs.orbit.true_anomaly_rad, inputs.orbit.true_anomaly_rate_rad_s, t);
+    let f = lookahead_phase_rad(
+        inputs.orbit.true_anomaly_rad,
+        inputs.orbit.true_anomaly_rate_rad_s,
+        t,
+    );
     let short = (libm::cosf(f) < 0.0) == (sense == Sense::Increase);
-    Ok(LawOutput { target_length_m: extreme(inputs.cfg, !short), efficiency })
+    Ok(LawOutput {
+        target_length_m: extreme(inputs.cfg, !short),
+        efficiency,
+    })
 }
 
 #[cfg(test)]
@@ -71,7 +78,10 @@ mod tests {
     fn perigee_law_refused_on_circular_orbit() {
         with(|cfg, tidal| {
             let inputs = inputs_at(cfg, tidal, 1.0, 0.0);
-            assert_eq!(fly(Sense::Increase, &inputs), Err(StopReason::ForceOutOfRange));
+            assert_eq!(
+                fly(Sense::Increase, &inputs),
+                Err(StopReason::ForceOutOfRange)
+            );
         });
     }
 }

@@ -66,7 +66,11 @@ pub struct SpinPlan {
 
 /// The quadrant boundaries (α₁, α₂) of Eq 20, rad: cos α = (λ₂ − λ₁)l/(2ρ).
 pub fn boundaries_rad(lambda1: f32, length_m: f32, radius_m: f32) -> (f32, f32) {
-    let c = crate::math::clamp((1.0 - 2.0 * lambda1) * length_m / (2.0 * radius_m), -1.0, 1.0);
+    let c = crate::math::clamp(
+        (1.0 - 2.0 * lambda1) * length_m / (2.0 * radius_m),
+        -1.0,
+        1.0,
+    );
     let a1 = libm::acosf(c);
     (a1, TAU - a1)
 }
@@ -90,11 +94,23 @@ pub fn plan(inputs: &LawInputs<'_>) -> SpinPlan {
     let shortest = c.tether_min_m;
     let ratio = inputs.length_m / shortest;
     let fastest = inputs.spin.rate_rad_s.abs() * ratio * ratio;
-    let transition_s = transition_time_s(inputs.cfg.swing_m(), c.winch_rate_max_m_s, c.winch_accel_max_m_s2);
-    let quarter_spin_s = if fastest > 0.0 { FRAC_PI_2 / fastest } else { f32::INFINITY };
+    let transition_s = transition_time_s(
+        inputs.cfg.swing_m(),
+        c.winch_rate_max_m_s,
+        c.winch_accel_max_m_s2,
+    );
+    let quarter_spin_s = if fastest > 0.0 {
+        FRAC_PI_2 / fastest
+    } else {
+        f32::INFINITY
+    };
     let width = 2.0 * fastest * transition_s;
     let efficiency = ramp_efficiency(width, 4, shortest, c.tether_max_m);
-    SpinPlan { transition_s, quarter_spin_s, efficiency }
+    SpinPlan {
+        transition_s,
+        quarter_spin_s,
+        efficiency,
+    }
 }
 
 /// Spin rate referred to the full length, |α̇|·(l/l_max)², rad/s (the spin maneuvers'
@@ -124,7 +140,10 @@ pub fn fly(sense: Sense, inputs: &LawInputs<'_>) -> LawResult {
     let ahead = lookahead_phase_rad(inputs.spin.alpha_rad, rate, p.transition_s);
     let spin_direction = crate::math::sign(rate);
     let long = torque_sign(ahead, a1, a2) * spin_direction * sense.sign() > 0.0;
-    Ok(LawOutput { target_length_m: extreme(inputs.cfg, long), efficiency: p.efficiency })
+    Ok(LawOutput {
+        target_length_m: extreme(inputs.cfg, long),
+        efficiency: p.efficiency,
+    })
 }
 
 #[cfg(test)]
@@ -150,9 +169,13 @@ mod tests {
     /// A winch fast enough for a 0.05 rad/s spin: 6 km in 7 s, against a 31 s quarter
     /// spin at 4 km (fraction 0.22 ≤ 0.25).
     fn fast_winch() -> ValidConfig {
-        Config { winch_rate_max_m_s: 1_000.0, winch_accel_max_m_s2: 1_000.0, ..Config::default() }
-            .validate()
-            .unwrap()
+        Config {
+            winch_rate_max_m_s: 1_000.0,
+            winch_accel_max_m_s2: 1_000.0,
+            ..Config::default()
+        }
+        .validate()
+        .unwrap()
     }
 
     fn at(cfg: &ValidConfig, alpha: f32, rate: f32) -> Result<f32, StopReason> {
@@ -160,7 +183,11 @@ mod tests {
         let inputs = LawInputs {
             cfg,
             tidal: &tidal,
-            spin: SpinEstimate { alpha_rad: alpha, rate_rad_s: rate, freshness: Freshness::Fresh },
+            spin: SpinEstimate {
+                alpha_rad: alpha,
+                rate_rad_s: rate,
+                freshness: Freshness::Fresh,
+            },
             length_m: 4_000.0,
             orbit: orbit(),
         };
@@ -187,7 +214,10 @@ mod tests {
             assert_eq!(rhs6(a).signum() as f32, s, "α = {a}");
         }
         for b in [a1 as f64, a2 as f64] {
-            assert!(rhs6(b - 1e-4).signum() != rhs6(b + 1e-4).signum(), "no sign change at {b}");
+            assert!(
+                rhs6(b - 1e-4).signum() != rhs6(b + 1e-4).signum(),
+                "no sign change at {b}"
+            );
         }
     }
 
@@ -217,8 +247,18 @@ mod tests {
     fn spin_up_near_boundary_starts_early() {
         let cfg = fast_winch();
         let tidal = TidalModel::new(0.5, 3.986e14);
-        let spin = SpinEstimate { alpha_rad: 1.0, rate_rad_s: 0.05, freshness: Freshness::Fresh };
-        let inputs = LawInputs { cfg: &cfg, tidal: &tidal, spin, length_m: 4_000.0, orbit: orbit() };
+        let spin = SpinEstimate {
+            alpha_rad: 1.0,
+            rate_rad_s: 0.05,
+            freshness: Freshness::Fresh,
+        };
+        let inputs = LawInputs {
+            cfg: &cfg,
+            tidal: &tidal,
+            spin,
+            length_m: 4_000.0,
+            orbit: orbit(),
+        };
         let half = 0.05 * plan(&inputs).transition_s / 2.0;
         assert!(half > 0.01);
         assert_eq!(at(&cfg, FRAC_PI_2 - 0.5 * half, 0.05), Ok(10_000.0));

@@ -139,6 +139,8 @@ mod tests {
     #[test]
     fn lookahead_centres_the_ramp() {
         assert!((lookahead_phase_rad(1.0, 0.5, 2.0) - 1.5).abs() < 1e-6);
-        assert!((lookahead_phase_rad(0.1, -0.5, 2.0) - (core::f32::consts::TAU - 0.4)).abs() < 1e-5);
+        assert!(
+            (lookahead_phase_rad(0.1, -0.5, 2.0) - (core::f32::consts::TAU - 0.4)).abs() < 1e-5
+        );
     }
 }

@@ -1,0 +1,531 @@
+//! Controller tests: one fixture world, tests named `<mode>_<event>_<outcome>`.
+
+use super::*;
+use crate::config::Config;
+use crate::input::{Elements, Reading, TetherReading};
+use crate::log::Record;
+use proptest::prelude::*;
+
+const MU: f64 = 3.986_004_418e14;
+
+/// A world around the controller: a 7000 km orbit (e = 0.01) uplinked at tick 0, a spin
+/// of `spin_rate` rad/s measured every tick, a perfect winch following the commands,
+/// and a tension sensor.
+struct World {
+    ctl: Controller,
+    tick: u64,
+    length_m: f32,
+    alpha_rad: f64,
+    spin_rate: f64,
+    tension_n: f32,
+    alpha_ok: bool,
+    alpha_value: Option<f32>,
+}
+
+fn elements(a: f64, e: f64) -> Elements {
+    Elements {
+        semi_major_axis_m: a,
+        eccentricity: e,
+        argument_of_perigee_rad: 0.0,
+        mean_anomaly_rad: 0.2,
+        epoch: Tick::new(0),
+    }
+}
+
+impl World {
+    fn new(cfg: Config) -> Self {
+        let mut w = Self {
+            ctl: Controller::new(cfg.validate().unwrap(), 7_000.0),
+            tick: 0,
+            length_m: 7_000.0,
+            alpha_rad: 0.0,
+            spin_rate: 0.5,
+            tension_n: 100.0,
+            alpha_ok: true,
+            alpha_value: None,
+        };
+        w.step_with(Some(OrbitUpdate::Elements(elements(7.0e6, 0.01))), None);
+        w.run(5);
+        w
+    }
+
+    fn inputs(&self, orbit: Option<OrbitUpdate>, tc: Option<Telecommand>) -> Inputs {
+        let alpha = self.alpha_value.unwrap_or(self.alpha_rad as f32);
+        Inputs {
+            alpha_rad: self.alpha_ok.then_some(Reading {
+                value: alpha,
+                age_ticks: 0,
+            }),
+            tether: Some(Reading {
+                value: TetherReading {
+                    length_m: self.length_m,
+                    rate_m_s: 0.0,
+                },
+                age_ticks: 0,
+            }),
+            tension_n: Some(Reading {
+                value: self.tension_n,
+                age_ticks: 0,
+            }),
+            orbit,
+            telecommand: tc,
+        }
+    }
+
+    fn step_with(&mut self, orbit: Option<OrbitUpdate>, tc: Option<Telecommand>) -> Output {
+        let inputs = self.inputs(orbit, tc);
+        let out = self.ctl.step(Tick::new(self.tick), &inputs);
+        self.length_m += out.command.signed_rate_m_s() * 0.1;
+        self.alpha_rad = (self.alpha_rad + self.spin_rate * 0.1).rem_euclid(std::f64::consts::TAU);
+        self.tick += 1;
+        out
+    }
+
+    fn command(&mut self, tc: Telecommand) -> Output {
+        self.step_with(None, Some(tc))
+    }
+
+    fn run(&mut self, n: usize) -> Output {
+        let mut out = self.step_with(None, None);
+        for _ in 1..n {
+            out = self.step_with(None, None);
+        }
+        out
+    }
+
+    fn records(&mut self) -> Vec<Record> {
+        core::iter::from_fn(|| self.ctl.log_mut().pop()).collect()
+    }
+}
+
+fn default_world() -> World {
+    World::new(Config::default())
+}
+
+/// Table 2 needs each length change to fit in a small part of a quarter spin: a fast
+/// winch (1 km/s, 1 km/s²) over a 0.5 km swing takes 1.4 s, against a 31 s quarter spin
+/// at 0.05 rad/s.
+fn spin_world() -> World {
+    let cfg = Config {
+        tether_min_m: 4_000.0,
+        tether_max_m: 4_500.0,
+        winch_rate_max_m_s: 1_000.0,
+        winch_accel_max_m_s2: 1_000.0,
+        transition_fraction_max: 1.0,
+        ..Config::default()
+    };
+    let mut w = World::new(cfg);
+    w.spin_rate = 0.05;
+    w.length_m = 4_200.0;
+    w.run(400);
+    w
+}
+
+#[test]
+fn idle_no_inputs_holds() {
+    let cfg = Config::default().validate().unwrap();
+    let mut ctl = Controller::new(cfg, 7_000.0);
+    let out = ctl.step(Tick::new(0), &Inputs::default());
+    assert_eq!(out.command, WinchCommand::Hold);
+    assert_eq!(out.mode, Mode::Idle);
+    assert!(
+        out.faults
+            .contains(Faults::STALE_ALPHA | Faults::STALE_LENGTH | Faults::STALE_ORBIT)
+    );
+}
+
+/// Raising a: engaged from idle, the winch moves to the length Table 3 asks for at this f
+/// (f ≈ 0.2 rad after the uplink: short), at the configured rate limit at most.
+#[test]
+fn idle_engage_raise_apsides_flies_table_3() {
+    let mut w = default_world();
+    let out = w.command(Telecommand::Engage(Maneuver::RaiseApsides));
+    assert_eq!(out.mode, Mode::Maneuver(Maneuver::RaiseApsides));
+    assert_eq!(out.target_length_m, Some(4_000.0));
+    let eff = out.expected_efficiency.unwrap();
+    assert!(eff > 0.99 && eff <= 1.0, "{eff}");
+    let out = w.run(20);
+    assert!(matches!(out.command, WinchCommand::Retrieve { rate_m_s } if rate_m_s <= 50.0));
+    let recs = w.records();
+    assert!(recs.iter().any(|r| matches!(
+        r.reason,
+        Reason::Telecommand(CommandKind::Engage(4), Verdict::Accepted)
+    )));
+    assert!(
+        recs.iter()
+            .any(|r| r.reason == Reason::Law && r.command != WinchCommand::Hold)
+    );
+}
+
+#[test]
+fn maneuver_stale_alpha_holds() {
+    let mut w = default_world();
+    w.command(Telecommand::Engage(Maneuver::AdvancePerigee));
+    w.alpha_ok = false;
+    let out = w.run(25);
+    assert_eq!(out.mode, Mode::Hold);
+    assert!(
+        w.records()
+            .iter()
+            .any(|r| r.reason == Reason::Stop(StopReason::StaleAlpha) && r.mode_code == 1)
+    );
+}
+
+#[test]
+fn maneuver_stale_orbit_holds() {
+    let mut w = World::new(Config {
+        orbit_timeout_ticks: 50,
+        ..Config::default()
+    });
+    let out = w.command(Telecommand::Engage(Maneuver::RaiseApsides));
+    assert_eq!(out.mode, Mode::Maneuver(Maneuver::RaiseApsides));
+    let out = w.run(50);
+    assert_eq!(out.mode, Mode::Hold);
+    assert!(out.faults.contains(Faults::STALE_ORBIT));
+    assert!(
+        w.records()
+            .iter()
+            .any(|r| r.reason == Reason::Stop(StopReason::StaleOrbit))
+    );
+}
+
+/// |α̇| = 0.02 rad/s at 7 km is 0.0098 rad/s referred to 10 km, below 20·ḟ_max = 0.022:
+/// orbit laws refused; once engaged, slowing the spin stops them.
+#[test]
+fn idle_engage_orbit_law_spin_too_slow_refused() {
+    let mut w = default_world();
+    w.spin_rate = 0.02;
+    w.run(200);
+    let out = w.command(Telecommand::Engage(Maneuver::LowerApsides));
+    assert_eq!(out.mode, Mode::Idle);
+    let refused = Reason::Telecommand(
+        CommandKind::Engage(5),
+        Verdict::Rejected(Rejection::LawRefused(StopReason::SpinTooSlow)),
+    );
+    assert!(w.records().iter().any(|r| r.reason == refused));
+}
+
+#[test]
+fn maneuver_spin_slows_stops_orbit_law() {
+    let mut w = default_world();
+    assert_eq!(
+        w.command(Telecommand::Engage(Maneuver::LowerApsides)).mode,
+        Mode::Maneuver(Maneuver::LowerApsides)
+    );
+    w.spin_rate = 0.02;
+    let out = w.run(300);
+    assert_eq!(out.mode, Mode::Hold);
+    assert!(
+        w.records()
+            .iter()
+            .any(|r| r.reason == Reason::Stop(StopReason::SpinTooSlow))
+    );
+}
+
+/// Perigee at 6 671 km − 6 371 km = 300 km is at the floor: raising a (which lowers the
+/// perigee) is refused; lowering is allowed.
+#[test]
+fn idle_engage_raise_below_perigee_floor_refused() {
+    let mut w = default_world();
+    w.step_with(
+        Some(OrbitUpdate::Elements(elements(6_671_000.0 / 0.99, 0.01))),
+        None,
+    );
+    let out = w.command(Telecommand::Engage(Maneuver::RaiseApsides));
+    assert_eq!(out.mode, Mode::Idle);
+    let out = w.command(Telecommand::Engage(Maneuver::LowerApsides));
+    assert_eq!(out.mode, Mode::Maneuver(Maneuver::LowerApsides));
+}
+
+#[test]
+fn maneuver_tension_over_limit_goes_safe_and_deploys() {
+    let mut w = default_world();
+    w.command(Telecommand::Engage(Maneuver::AdvancePerigee));
+    w.tension_n = 2_500.0;
+    let out = w.run(1);
+    assert_eq!(out.mode, Mode::Safe);
+    assert_eq!(out.target_length_m, Some(10_000.0));
+    let out = w.run(10);
+    assert!(matches!(out.command, WinchCommand::Deploy { .. }));
+    let out = w.command(Telecommand::ClearSafe);
+    assert_eq!(out.mode, Mode::Safe, "clear refused while over limit");
+    let out = w.command(Telecommand::Engage(Maneuver::RaiseApsides));
+    assert_eq!(out.mode, Mode::Safe);
+    w.tension_n = 100.0;
+    assert_eq!(w.command(Telecommand::ClearSafe).mode, Mode::Idle);
+    let recs = w.records();
+    let kinds: Vec<Reason> = recs
+        .iter()
+        .map(|r| r.reason)
+        .filter(|r| *r != Reason::Law)
+        .collect();
+    assert!(kinds.contains(&Reason::OverLimit(Limit::Tension)));
+    assert!(kinds.contains(&Reason::Telecommand(
+        CommandKind::ClearSafe,
+        Verdict::Rejected(Rejection::LimitActive(Limit::Tension))
+    )));
+    assert!(kinds.contains(&Reason::Telecommand(
+        CommandKind::Engage(4),
+        Verdict::Rejected(Rejection::InSafe)
+    )));
+    assert!(kinds.contains(&Reason::Telecommand(
+        CommandKind::ClearSafe,
+        Verdict::Accepted
+    )));
+    let over = kinds
+        .iter()
+        .filter(|r| **r == Reason::OverLimit(Limit::Tension))
+        .count();
+    assert_eq!(over, 1, "a persisting condition is logged once");
+}
+
+#[test]
+fn idle_spin_rate_over_limit_goes_safe_holding_when_configured() {
+    let mut w = World::new(Config {
+        safe_reaction: SafeReaction::HoldLength,
+        ..Config::default()
+    });
+    w.spin_rate = 1.2;
+    let out = w.run(100);
+    assert_eq!(out.mode, Mode::Safe);
+    assert_eq!(out.target_length_m, None);
+    assert_eq!(out.command, WinchCommand::Hold);
+}
+
+#[test]
+fn maneuver_nan_input_holds_and_flags() {
+    let mut w = default_world();
+    w.command(Telecommand::Engage(Maneuver::RegressPerigee));
+    w.alpha_value = Some(f32::NAN);
+    let out = w.run(1);
+    assert_eq!(out.mode, Mode::Hold);
+    assert!(out.faults.contains(Faults::NON_FINITE));
+    assert!(
+        w.records()
+            .iter()
+            .any(|r| r.reason == Reason::Stop(StopReason::NonFinite))
+    );
+}
+
+#[test]
+fn idle_engage_nan_target_refused() {
+    let mut w = default_world();
+    let out = w.command(Telecommand::Engage(Maneuver::KeepForce {
+        force_m_s2: f32::NAN,
+    }));
+    assert_eq!(out.mode, Mode::Idle);
+}
+
+#[test]
+fn idle_bad_orbit_update_rejected_and_logged() {
+    let mut w = default_world();
+    w.step_with(Some(OrbitUpdate::Elements(elements(7.0e6, 1.5))), None);
+    let recs = w.records();
+    assert!(
+        recs.iter()
+            .any(|r| r.reason == Reason::OrbitUpdate(Verdict::Rejected(Rejection::BadOrbit)))
+    );
+    assert!(
+        recs.iter()
+            .any(|r| r.reason == Reason::OrbitUpdate(Verdict::Accepted))
+    );
+}
+
+/// Constant F_r in the middle of its range is accepted and the length settles on the
+/// solved value within 0.5 m (the limiter's final approach and ρ's slow drift); a force
+/// outside the range is refused.
+#[test]
+fn idle_engage_keep_force_tracks_solved_length() {
+    let mut w = default_world();
+    let tidal = TidalModel::new(0.5, MU as f32);
+    let force = tidal.radial_force_m_s2(7.0e6, 7_000.0);
+    let out = w.command(Telecommand::Engage(Maneuver::KeepForce {
+        force_m_s2: force,
+    }));
+    assert_eq!(
+        out.mode,
+        Mode::Maneuver(Maneuver::KeepForce { force_m_s2: force })
+    );
+    let out = w.run(600);
+    let target = out.target_length_m.unwrap();
+    let rho = out.orbit.unwrap().radius_m;
+    assert!((tidal.radial_force_m_s2(rho, target) - force).abs() < 1e-5 * force.abs());
+    assert!(
+        (w.length_m - target).abs() < 0.5,
+        "{} vs {}",
+        w.length_m,
+        target
+    );
+    let out = w.command(Telecommand::Engage(Maneuver::Freeze {
+        amplitude_m_s2: force * 100.0,
+    }));
+    assert_eq!(
+        out.mode,
+        Mode::Maneuver(Maneuver::KeepForce { force_m_s2: force }),
+        "refused: stays"
+    );
+}
+
+#[test]
+fn maneuver_abort_holds_and_idle_command_idles() {
+    let mut w = default_world();
+    w.command(Telecommand::Engage(Maneuver::AdvancePerigee));
+    assert_eq!(w.command(Telecommand::Abort).mode, Mode::Hold);
+    assert_eq!(
+        w.command(Telecommand::Engage(Maneuver::AdvancePerigee))
+            .mode,
+        Mode::Maneuver(Maneuver::AdvancePerigee)
+    );
+    assert_eq!(w.command(Telecommand::Idle).mode, Mode::Idle);
+    assert_eq!(w.command(Telecommand::Hold).mode, Mode::Hold);
+}
+
+/// The default 50 m/s winch cannot fly Table 2 at 0.5 rad/s: refused with WinchTooSlow.
+#[test]
+fn idle_engage_spin_up_slow_winch_refused() {
+    let mut w = default_world();
+    let out = w.command(Telecommand::Engage(Maneuver::SpinUp {
+        target_rate_rad_s: 1.0,
+    }));
+    assert_eq!(out.mode, Mode::Idle);
+    let refused = Verdict::Rejected(Rejection::LawRefused(StopReason::WinchTooSlow));
+    assert!(
+        w.records()
+            .iter()
+            .any(|r| matches!(r.reason, Reason::Telecommand(_, v) if v == refused))
+    );
+}
+
+/// With a fast winch and a 0.5 km swing, spin-up is admitted, switches between the two
+/// lengths several times per turn, and a target below the current rate ends it at once.
+#[test]
+fn idle_engage_spin_up_switches_and_target_reached_holds() {
+    let mut w = spin_world();
+    let out = w.command(Telecommand::Engage(Maneuver::SpinUp {
+        target_rate_rad_s: 1.0,
+    }));
+    assert_eq!(
+        out.mode,
+        Mode::Maneuver(Maneuver::SpinUp {
+            target_rate_rad_s: 1.0
+        })
+    );
+    let mut targets = Vec::new();
+    for _ in 0..1_300 {
+        let out = w.run(1);
+        if targets.last() != out.target_length_m.as_ref() {
+            targets.push(out.target_length_m.unwrap());
+        }
+    }
+    // 1300 ticks at 0.05 rad/s is ~1 turn: 4 switches (±1 at the ends).
+    assert!((4..=6).contains(&targets.len()), "{targets:?}");
+    let out = w.command(Telecommand::Engage(Maneuver::SpinDown {
+        target_rate_rad_s: 0.01,
+    }));
+    assert_eq!(
+        out.mode,
+        Mode::Maneuver(Maneuver::SpinDown {
+            target_rate_rad_s: 0.01
+        })
+    );
+    let out = w.command(Telecommand::Engage(Maneuver::SpinUp {
+        target_rate_rad_s: 0.01,
+    }));
+    assert_eq!(out.mode, Mode::Hold);
+    assert!(
+        w.records()
+            .iter()
+            .any(|r| r.reason == Reason::TargetReached)
+    );
+}
+
+fn any_reading() -> impl Strategy<Value = Option<Reading<f32>>> {
+    prop::option::of(
+        (any::<f32>(), 0u32..40).prop_map(|(value, age_ticks)| Reading { value, age_ticks }),
+    )
+}
+
+fn any_telecommand() -> impl Strategy<Value = Option<Telecommand>> {
+    prop::option::weighted(
+        0.2,
+        prop_oneof![
+            Just(Telecommand::Idle),
+            Just(Telecommand::Hold),
+            Just(Telecommand::Abort),
+            Just(Telecommand::ClearSafe),
+            Just(Telecommand::Engage(Maneuver::RaiseApsides)),
+            Just(Telecommand::Engage(Maneuver::AdvancePerigee)),
+            any::<f32>().prop_map(|t| Telecommand::Engage(Maneuver::SpinUp {
+                target_rate_rad_s: t
+            })),
+            any::<f32>().prop_map(|f| Telecommand::Engage(Maneuver::KeepForce { force_m_s2: f })),
+            any::<f32>().prop_map(|a| Telecommand::Engage(Maneuver::Freeze { amplitude_m_s2: a })),
+        ],
+    )
+}
+
+fn any_orbit() -> impl Strategy<Value = Option<OrbitUpdate>> {
+    prop::option::weighted(
+        0.05,
+        (
+            any::<f64>(),
+            any::<f64>(),
+            any::<f64>(),
+            prop_oneof![Just(7.0e6), 6.0e6f64..8.0e6],
+            0.0f64..0.95,
+        )
+            .prop_map(|(w, m, x, a, e)| {
+                let el = Elements {
+                    semi_major_axis_m: a,
+                    eccentricity: e,
+                    argument_of_perigee_rad: w,
+                    mean_anomaly_rad: m,
+                    epoch: Tick::new(0),
+                };
+                if x > 0.0 {
+                    OrbitUpdate::Elements(el)
+                } else {
+                    OrbitUpdate::Elements(Elements {
+                        semi_major_axis_m: x,
+                        ..el
+                    })
+                }
+            }),
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// Arbitrary input streams (NaN, ∞, stale, out-of-range, random telecommands and
+    /// orbit updates), fed through a winch that follows the commands: every command is
+    /// finite, within ±v_max and never deploys at or beyond l_max nor retrieves at or
+    /// below l_min (of the length the controller acted on), and the consistent winch
+    /// stays inside [l_min, l_max] (1 mm: f32 rounding).
+    #[test]
+    fn any_inputs_command_stays_inside_limits(
+        steps in prop::collection::vec(
+            (any_reading(), any::<bool>(), any_reading(), any_orbit(), any_telecommand(), any::<f32>()),
+            1..300,
+        )
+    ) {
+        let cfg = Config::default().validate().unwrap();
+        let mut ctl = Controller::new(cfg, 7_000.0);
+        let mut l = 7_000.0f32;
+        for (k, (alpha, encoder_ok, tension, orbit, tc, noise)) in steps.into_iter().enumerate() {
+            let measured = if noise.is_finite() { l } else { noise };
+            let inputs = Inputs {
+                alpha_rad: alpha,
+                tether: encoder_ok.then_some(Reading { value: TetherReading { length_m: measured, rate_m_s: 0.0 }, age_ticks: 0 }),
+                tension_n: tension,
+                orbit,
+                telecommand: tc,
+            };
+            let out = ctl.step(Tick::new(k as u64), &inputs);
+            let v = out.command.signed_rate_m_s();
+            prop_assert!(v.is_finite() && v.abs() <= 50.0);
+            l += v * 0.1;
+            prop_assert!((4_000.0 - 1e-3..=10_000.0 + 1e-3).contains(&l), "l = {}", l);
+        }
+    }
+}
