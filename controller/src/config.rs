@@ -1,9 +1,9 @@
-//! Mission configuration, validated once into the trusted [`ValidConfig`].
+//! Mission configuration, validated once into the trusted [`ValidConfig`](crate::config::ValidConfig).
 //!
-//! Summary: [`Config`] is a plain struct, one field per physical parameter, each with its
-//! unit, accepted range and default. [`Config::validate`] checks every field once and
-//! returns a [`ValidConfig`] (with derived quantities such as the tick period in seconds)
-//! or a [`ConfigError`] naming the offending field. The controller only accepts the
+//! Summary: [`Config`](crate::config::Config) is a plain struct, one field per physical parameter, each with its
+//! unit, accepted range and default. [`Config::validate`](crate::config::Config::validate) checks every field once and
+//! returns a [`ValidConfig`](crate::config::ValidConfig) (with derived quantities such as the tick period in seconds)
+//! or a [`ConfigError`](crate::config::ConfigError) naming the offending field. The controller only accepts the
 //! validated type, so no step ever re-checks the configuration.
 //!
 //! Defaults describe the paper's Fig. 9 case (tether 4–10 km, equal masses, LEO) with a

@@ -1,7 +1,7 @@
 //! The controller: one fixed-work step per tick, sans-IO.
 //!
-//! Summary: [`Controller::step`] takes the tick and this tick's [`Inputs`] and returns
-//! the [`Output`] (winch command and telemetry). It never reads a clock or touches
+//! Summary: [`Controller::step`](crate::controller::Controller::step) takes the tick and this tick's [`Inputs`](crate::input::Inputs) and returns
+//! the [`Output`](crate::output::Output) (winch command and telemetry). It never reads a clock or touches
 //! hardware. One step: estimator → orbit update → fault checks → telecommand → fault
 //! events → active law → winch limiter → log records.
 //!

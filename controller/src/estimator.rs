@@ -4,7 +4,7 @@
 //! dropouts; the winch encoder gives l and l̇; the orbit comes from [`crate::kepler`].
 //! Every estimate carries its freshness so the safety checks can react to stale data.
 //!
-//! I/O: in, the sensor part of [`Inputs`]; out, [`Estimate`].
+//! I/O: in, the sensor part of [`Inputs`](crate::input::Inputs); out, [`SpinEstimate`](crate::estimator::SpinEstimate) and [`TetherEstimate`](crate::estimator::TetherEstimate).
 //!
 //! Algorithm (α–β tracker on a wrapped angle): the angle is an integer phase, 2³² units
 //! per turn, so wrap-around is exact (`u32` wrapping arithmetic) and no `f32` angle ever

@@ -2,9 +2,9 @@
 //!
 //! Summary: each sensor reading is an `Option<Reading<T>>`: `None` when the sensor
 //! delivered nothing this tick (dropout), otherwise the value and its age in ticks at the
-//! time of the step. Orbit knowledge arrives occasionally as an [`OrbitUpdate`] (uplinked
+//! time of the step. Orbit knowledge arrives occasionally as an [`OrbitUpdate`](crate::input::OrbitUpdate) (uplinked
 //! elements with their epoch, or a position/velocity fix); telecommands arrive as a
-//! [`Telecommand`]. Nothing here is trusted: the estimator and the safety checks reject
+//! [`Telecommand`](crate::input::Telecommand). Nothing here is trusted: the estimator and the safety checks reject
 //! non-finite and stale values.
 
 use crate::mode::Maneuver;

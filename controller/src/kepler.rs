@@ -1,10 +1,10 @@
 //! Keplerian propagation of the mass-center orbit between orbit updates.
 //!
-//! Summary: turns uplinked elements (or a position/velocity fix) into an [`Orbit`], and
+//! Summary: turns uplinked elements (or a position/velocity fix) into an [`Orbit`](crate::kepler::Orbit), and
 //! gives at any tick the true anomaly f, the radius ρ and the anomaly rate ḟ that the
 //! orbit laws switch on (paper Eqs 23–29 are written in f; Eq 20 needs ρ).
 //!
-//! I/O: in, [`Elements`] or a [`StateFix`]; out, [`OrbitState`] at a [`Tick`].
+//! I/O: in, [`Elements`](crate::input::Elements) or a [`StateFix`](crate::input::StateFix); out, [`OrbitState`](crate::kepler::OrbitState) at a [`Tick`](crate::time::Tick).
 //!
 //! Algorithm:
 //! - Mean anomaly without an accumulator. M(t) = M₀ + n·(t − t₀) is kept as an integer
@@ -14,7 +14,7 @@
 //!   error is the rounding of `inc` (≤ 2⁻⁶⁵ turn per tick: 5e-12 rad after 30 days at
 //!   10 Hz) and of M₀; nothing grows with the number of steps taken.
 //! - Kepler's equation M = E − e sin E by Newton's method with a fixed count of
-//!   [`NEWTON_STEPS`] from Danby's start E₀ = M + 0.85·e·sign(sin M); converged to f32
+//!   [`NEWTON_STEPS`](crate::kepler::NEWTON_STEPS) from Danby's start E₀ = M + 0.85·e·sign(sin M); converged to f32
 //!   precision for e ≤ 0.9 (tested).
 //! - f = 2·atan2(√(1+e)·sin(E/2), √(1−e)·cos(E/2)), ρ = a(1 − e cos E),
 //!   ḟ = n(1 + e cos f)²/(1 − e²)^{3/2}.
@@ -146,7 +146,7 @@ impl Orbit {
             return Err(OrbitError::NotFinite);
         }
         let a = el.semi_major_axis_m;
-        if !(a > 0.0 && a < 1e12) || !(0.0..=ECCENTRICITY_MAX).contains(&el.eccentricity) {
+        if !(a > 0.0 && a < 1e12 && (0.0..=ECCENTRICITY_MAX).contains(&el.eccentricity)) {
             return Err(OrbitError::Unsupported);
         }
         let n = libm::sqrt(mu_m3_s2 / (a * a * a));

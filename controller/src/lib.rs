@@ -35,6 +35,12 @@
 //!   no approximation error had to be accepted.
 #![cfg_attr(not(test), no_std)]
 #![forbid(unsafe_code)]
+// `!(x > y)` is deliberate throughout: it is true when x is NaN, so a NaN input takes the
+// refusing branch. The lint's suggested `partial_cmp` form hides that.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Tests compare exact sentinels the code assigns (0, 1, l_min, l_max, ±1 signs) with `==`;
+// computed quantities are compared with stated tolerances.
+#![cfg_attr(test, allow(clippy::float_cmp))]
 #![cfg_attr(
     not(test),
     deny(

@@ -1,16 +1,16 @@
 //! The winch command log: a fixed-capacity ring of records and its binary encoding.
 //!
-//! Summary: the controller appends a [`Record`] on every change of winch command
+//! Summary: the controller appends a [`Record`](crate::log::Record) on every change of winch command
 //! direction, every mode transition, every telecommand (accepted or rejected), every
-//! orbit update and every newly raised fault. The ring ([`CommandLog`], heapless, no
-//! heap) keeps the newest [`LOG_CAPACITY`] records; when full the oldest is dropped and
+//! orbit update and every newly raised fault. The ring ([`CommandLog`](crate::log::CommandLog), heapless, no
+//! heap) keeps the newest [`LOG_CAPACITY`](crate::log::LOG_CAPACITY) records; when full the oldest is dropped and
 //! counted, and sequence numbers are consecutive, so a reader sees every loss as a gap.
 //! The same module encodes and decodes the bytes (no alloc), so the host log tool reads
 //! exactly this layout.
 //!
-//! Byte layout (little-endian; format version [`FORMAT_VERSION`]):
+//! Byte layout (little-endian; format version [`FORMAT_VERSION`](crate::log::FORMAT_VERSION)):
 //!
-//! Header, [`HEADER_LEN`] = 72 bytes:
+//! Header, [`HEADER_LEN`](crate::log::HEADER_LEN) = 72 bytes:
 //!
 //! | offset | size | field |
 //! |---|---|---|
@@ -32,7 +32,7 @@
 //! | 64 | 4 | records dropped before the first record that follows (u32) |
 //! | 68 | 4 | CRC-32/ISO-HDLC of bytes 0..68 |
 //!
-//! Record, [`RECORD_LEN`] = 44 bytes, each with its own CRC:
+//! Record, [`RECORD_LEN`](crate::log::RECORD_LEN) = 44 bytes, each with its own CRC:
 //!
 //! | offset | size | field |
 //! |---|---|---|
@@ -55,9 +55,9 @@
 //! | 40 | 4 | CRC-32/ISO-HDLC of bytes 0..40 |
 //!
 //! A reader decodes the header, then records until one fails its CRC or a field check,
-//! and reports the byte offset where the damage starts ([`RecordReader::damage_offset`]).
+//! and reports the byte offset where the damage starts ([`RecordReader::damage_offset`](crate::log::RecordReader::damage_offset)).
 //!
-//! Parameters: [`LOG_CAPACITY`]. The `crc` crate provides the table-driven CRC (1 KiB of
+//! Parameters: [`LOG_CAPACITY`](crate::log::LOG_CAPACITY). The `crc` crate provides the table-driven CRC (1 KiB of
 //! table in flash).
 
 use crc::{CRC_32_ISO_HDLC, Crc};
@@ -356,7 +356,7 @@ impl Record {
         }
         let rate = f32_at(b, 24);
         let command = match (take::<1>(b, 13), rate) {
-            ([0], r) if r == 0.0 => WinchCommand::Hold,
+            ([0], 0.0) => WinchCommand::Hold,
             ([1], r) if r > 0.0 => WinchCommand::Deploy { rate_m_s: r },
             ([2], r) if r < 0.0 => WinchCommand::Retrieve { rate_m_s: -r },
             _ => return Err(DecodeError::BadField),

@@ -31,9 +31,7 @@ pub fn finite_or(value: f32, fallback: f32) -> f32 {
 
 /// `x` clamped to [lo, hi]; NaN maps to `lo`.
 pub fn clamp(x: f32, lo: f32, hi: f32) -> f32 {
-    if x.is_nan() {
-        lo
-    } else if x < lo {
+    if x.is_nan() || x < lo {
         lo
     } else if x > hi {
         hi

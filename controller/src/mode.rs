@@ -1,6 +1,6 @@
 //! Operating modes and the transitions between them.
 //!
-//! Summary: one [`Mode`] is active; it changes only through [`next_mode`], an exhaustive
+//! Summary: one [`Mode`](crate::mode::Mode) is active; it changes only through [`next_mode`](crate::mode::next_mode), an exhaustive
 //! `match (mode, event)` without a catch-all arm, so adding a mode or an event forces a
 //! decision for every pair. The controller logs every transition and every rejection
 //! with its reason.
@@ -33,13 +33,13 @@ pub enum Maneuver {
         /// Spin rate |α̇| at which the maneuver ends, rad/s.
         target_rate_rad_s: f32,
     },
-    /// Table 3, [ȧ]max: raise a and e (lowers perigee: the perigee floor applies).
+    /// Table 3, \[ȧ\]max: raise a and e (lowers perigee: the perigee floor applies).
     RaiseApsides,
-    /// Table 3, [ȧ]min: lower a and e.
+    /// Table 3, \[ȧ\]min: lower a and e.
     LowerApsides,
-    /// Table 4, [ω̇]max: advance the argument of perigee.
+    /// Table 4, \[ω̇\]max: advance the argument of perigee.
     AdvancePerigee,
-    /// Table 4, [ω̇]min: regress the argument of perigee.
+    /// Table 4, \[ω̇\]min: regress the argument of perigee.
     RegressPerigee,
     /// Section V.B: hold mean a and e with a constant F_r, m/s² (negative).
     KeepForce {

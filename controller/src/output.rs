@@ -1,8 +1,8 @@
 //! What the controller tells the winch each tick.
 //!
-//! Summary: [`WinchCommand`] is the one actuator command of the flight code. It is always
+//! Summary: [`WinchCommand`](crate::output::WinchCommand) is the one actuator command of the flight code. It is always
 //! finite and, when produced by the controller, already inside the length, rate and
-//! acceleration limits of the configured winch (see `winch.rs`). [`Output`] carries it
+//! acceleration limits of the configured winch (see `winch.rs`). [`Output`](crate::output::Output) carries it
 //! with the telemetry of the step: mode, faults, the law's target and the estimates.
 
 use crate::estimator::SpinEstimate;

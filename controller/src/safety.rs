@@ -1,6 +1,6 @@
 //! Fault checks: stale, non-finite and over-limit inputs, and the averaging condition.
 //!
-//! Summary: each tick [`check`] sets one bit per condition in [`Faults`]; the
+//! Summary: each tick [`check`](crate::safety::check) sets one bit per condition in [`Faults`](crate::safety::Faults); the
 //! controller turns them into mode events in a fixed priority: over-limit (tension,
 //! spin rate → safe), non-finite input (→ hold, flagged), stale α, stale length, stale
 //! orbit (→ hold), spin too slow for the averaged model (orbit laws → hold), then the

@@ -26,12 +26,12 @@
 //! term ρ^{−(2n+1)} and gives 3/4. The tests pin it against a numerical average of the
 //! exact Eq 4 force.)
 //!
-//! Truncation: [`TERMS`] = 4 terms are kept. With s_n ≤ λ₁λ₂ and c_n ≤ 0.67 for n ≥ 5,
+//! Truncation: [`TERMS`](crate::tidal::TERMS) = 4 terms are kept. With s_n ≤ λ₁λ₂ and c_n ≤ 0.67 for n ≥ 5,
 //! the remainder relative to the first term is at most Σ_{n≥5} (c_n/c₁)(l/ρ)^{2n−2} ≤
 //! 0.89·(l/ρ)⁸/(1 − (l/ρ)²), i.e. ≤ 9.0e-9 for l/ρ ≤ 0.1: below the `f32` rounding
 //! (6e-8). The configuration enforces l_max ≤ 0.1·(perigee floor radius).
 //!
-//! Inverse: l(F_r) solves P(y) = −F_r ρ²/μ for y = (l/ρ)² by [`INVERSE_NEWTON_STEPS`]
+//! Inverse: l(F_r) solves P(y) = −F_r ρ²/μ for y = (l/ρ)² by [`INVERSE_NEWTON_STEPS`](crate::tidal::INVERSE_NEWTON_STEPS)
 //! Newton steps from the quadrupole guess y₀ = q/(c₁s₁), q = −F_rρ²/μ. The guess is off by at most the relative size of the n ≥ 2 terms (≤ 1 % at l/ρ = 0.1),
 //! so three quadratically converging steps reach `f32` precision.
 //!

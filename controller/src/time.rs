@@ -1,6 +1,6 @@
 //! On-board time: an integer tick count.
 //!
-//! Summary: the controller never reads a clock; the caller passes the current [`Tick`] to
+//! Summary: the controller never reads a clock; the caller passes the current [`Tick`](crate::time::Tick) to
 //! every step. Time is never accumulated in `f32` (at 8192 s one `f32` ulp is already about
 //! 1 ms): durations are integer tick differences, converted to seconds only when small.
 

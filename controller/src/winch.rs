@@ -2,7 +2,7 @@
 //! acceleration limits, whatever the inputs.
 //!
 //! Summary: a law names a target length (or none, to stop); the limiter turns it into a
-//! [`WinchCommand`] whose rate |v| ≤ v_max changes by at most a·Δt per tick, that never
+//! [`WinchCommand`](crate::output::WinchCommand) whose rate |v| ≤ v_max changes by at most a·Δt per tick, that never
 //! deploys at or beyond l_max nor retrieves at or below l_min, and that decelerates
 //! before the limits and before the target.
 //!

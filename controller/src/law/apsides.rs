@@ -5,7 +5,7 @@
 //! (≈ −3μλ₁λ₂l²/(4ρ⁴)). By Eq 27, ȧ_avg ∝ ∫ sin f · F_r/(1 + e cos f)² df: to raise a, make
 //! F_r least negative (short tether) where sin f > 0, f ∈ (0, π), and most negative (long)
 //! where sin f < 0. So raise: at f = 0 l_max → l_min, at f = π l_min → l_max — exactly the
-//! paper's Table 3 [ȧ]max rows; lower is the reverse ([ȧ]min). Eq 28 has the same
+//! paper's Table 3 \[ȧ\]max rows; lower is the reverse (\[ȧ\]min). Eq 28 has the same
 //! integral, so e rises with a; a radial force keeps p = a(1 − e²), so raising a lowers
 //! the perigee p/(1 + e): the perigee floor is checked every tick.
 //!

@@ -18,7 +18,7 @@
 //!   because A(1 + e cos f)² = A·p²/ρ².
 //!
 //! (The paper writes the range as −F_max < F_r < −F_min.) Outside it the law refuses
-//! with [`StopReason::ForceOutOfRange`]; it re-checks every tick, so a new orbit update
+//! with [`StopReason::ForceOutOfRange`](crate::mode::StopReason::ForceOutOfRange); it re-checks every tick, so a new orbit update
 //! that makes the target unreachable stops it.
 //!
 //! Assumptions and limitations: averaged model; the winch tracks l(t) (the required

@@ -1,7 +1,7 @@
 //! The control laws: pure functions from estimates to a target tether length.
 //!
-//! Summary: each law reads the estimates in [`LawInputs`] and returns a [`LawOutput`]
-//! (target length and the efficiency it expects) or the [`StopReason`] why it cannot
+//! Summary: each law reads the estimates in [`LawInputs`](crate::law::LawInputs) and returns a [`LawOutput`](crate::law::LawOutput)
+//! (target length and the efficiency it expects) or the [`StopReason`](crate::mode::StopReason) why it cannot
 //! fly now. The same function admits a law at engagement and keeps checking it every
 //! tick, so a law that becomes unflyable stops with its reason. Laws never command the
 //! winch directly: `winch.rs` moves the length toward the target inside the limits.

@@ -4,14 +4,14 @@
 //! Summary: by Eq 29, ω̇_avg ∝ ∫ −cos f · F_r/(1 + e cos f)² df with F_r < 0 growing in
 //! magnitude with l. To advance ω, make F_r least negative (short) where −cos f > 0,
 //! f ∈ (π/2, 3π/2), and most negative (long) where cos f > 0. So advance: at f = π/2
-//! l_max → l_min, at f = 3π/2 l_min → l_max — the paper's Table 4 [ω̇]max rows; regress is
+//! l_max → l_min, at f = 3π/2 l_min → l_max — the paper's Table 4 \[ω̇\]max rows; regress is
 //! the reverse. The integrand is orthogonal to Eq 27's, so a and e stay put on average.
 //!
 //! Finite winch: as in Table 3 (`apsides.rs`), centred with ḟ and with the same
 //! expected efficiency.
 //!
 //! Assumptions and limitations: averaged model; e ≥ `eccentricity_min` (ω̇ ∝ 1/e and ω is
-//! undefined on a circle: [`StopReason::ForceOutOfRange`] below it).
+//! undefined on a circle: [`StopReason::ForceOutOfRange`](crate::mode::StopReason::ForceOutOfRange) below it).
 
 use super::apsides::orbit_law_plan;
 use super::switching::lookahead_phase_rad;

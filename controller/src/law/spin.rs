@@ -39,10 +39,10 @@
 //! (shortest tether, α̇·(l/l_min)²): t_tr ≤ `transition_fraction_max`·(π/2)/|α̇_fast|,
 //! and the expected efficiency (ramp width 2·|α̇_fast|·t_tr in the argument of sin 2α,
 //! p = 4) is at least `efficiency_min`. Otherwise it refuses with
-//! [`StopReason::WinchTooSlow`]: a slower winch shrinks the effect and can reverse it.
+//! [`StopReason::WinchTooSlow`](crate::mode::StopReason::WinchTooSlow): a slower winch shrinks the effect and can reverse it.
 //!
 //! Assumptions and limitations: fast spin: the spin law requires |α̇| > |ḟ| (α turns
-//! one way in the orbit frame), else [`StopReason::SpinTooSlow`]. The target of a
+//! one way in the orbit frame), else [`StopReason::SpinTooSlow`](crate::mode::StopReason::SpinTooSlow). The target of a
 //! spin maneuver is the spin rate referred to the full length, |α̇|·(l/l_max)², which is
 //! nearly constant within a turn (h_s ∝ l²α̇) while α̇ itself varies (l_max/l_min)².
 

@@ -3,10 +3,10 @@
 //!
 //! Summary: every bang-bang law switches between l_min and l_max at ideal phases (α
 //! quadrant boundaries for Table 2, f = 0, π for Table 3, f = π/2, 3π/2 for Table 4). A
-//! real winch needs [`transition_time_s`] for the full swing, so the law starts the
+//! real winch needs [`transition_time_s`](crate::law::switching::transition_time_s) for the full swing, so the law starts the
 //! change half a transition early: it evaluates its schedule at the look-ahead phase
-//! [`lookahead_phase_rad`] = phase + rate·t_tr/2, which centres the ramp on the ideal
-//! point. The ramp still loses some effect: [`ramp_efficiency`].
+//! [`lookahead_phase_rad`](crate::law::switching::lookahead_phase_rad) = phase + rate·t_tr/2, which centres the ramp on the ideal
+//! point. The ramp still loses some effect: [`ramp_efficiency`](crate::law::switching::ramp_efficiency).
 //!
 //! Algorithm (transition time): a rate-limited, acceleration-limited move of Δl takes
 //! Δl/v + v/a when Δl ≥ v²/a (trapezoid), else 2√(Δl/a) (triangle).
@@ -25,7 +25,7 @@
 //! the same for the up and the down switch (mirror symmetry), and there is one switch
 //! per half period, so the expected efficiency is η = 1 − L(W)/2. For p = 1 this is
 //! closed form: L = 2(1 − cos(W/2)) − (4/W)(sin(W/2) − (W/2)cos(W/2)) ≈ W²/12. It is
-//! evaluated by a [`QUADRATURE_POINTS`]-point midpoint rule (fixed count). Ramps wider
+//! evaluated by a [`QUADRATURE_POINTS`](crate::law::switching::QUADRATURE_POINTS)-point midpoint rule (fixed count). Ramps wider
 //! than π overlap the next switch: efficiency 0 (the law refuses).
 //!
 //! Assumptions and limitations: the ramp is taken linear in phase (constant winch rate
@@ -66,7 +66,7 @@ pub fn lookahead_phase_rad(phase_rad: f32, rate_rad_s: f32, transition_s: f32) -
 /// integrand's sine argument) between `l_min_m` and `l_max_m`, when the effect scales as
 /// l^`power`. In [0, 1]; 0 for widths ≥ π or invalid input.
 pub fn ramp_efficiency(width_rad: f32, power: i32, l_min_m: f32, l_max_m: f32) -> f32 {
-    if !(width_rad >= 0.0 && width_rad < PI && l_max_m > l_min_m && l_min_m > 0.0) {
+    if !((0.0..PI).contains(&width_rad) && l_max_m > l_min_m && l_min_m > 0.0) {
         return 0.0;
     }
     if width_rad == 0.0 {
