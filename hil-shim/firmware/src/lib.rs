@@ -1,0 +1,24 @@
+//! Firmware support for the emulated Cortex-M4F of the HIL rig (QEMU `mps2-an386`,
+//! `thumbv7em-none-eabihf`): the console UART and the exit to the host.
+//!
+//! Each check is a binary in `src/bin/<check>.rs` with its expected console output in
+//! `src/bin/<check>.out`; run one with `cargo run --release --bin <check>` from this
+//! folder (the runner in `.cargo/config.toml` starts QEMU) and compare its output with the
+//! `.out` file. A panic prints its message through semihosting and exits QEMU with status
+//! 1 (`panic-semihosting`, feature `exit`).
+//!
+//! Unsafe code: this crate denies `unsafe_code` and allows it in three audited one-line
+//! blocks: the volatile register read and write of the UART ([`uart`]), because no
+//! register-access crate (PAC) exists for this FPGA image's UART, and the semihosting
+//! `SYS_EXIT_EXTENDED` call ([`exit`]), because `cortex-m-semihosting` only offers a safe
+//! exit with status 0 or 1. The shim library it runs stays
+//! `forbid(unsafe_code)`.
+#![no_std]
+#![deny(unsafe_code)]
+
+/// Process exit through semihosting with any status code.
+pub mod exit;
+/// Transmit side of the CMSDK APB UART0 of the mps2-an386 board (the console).
+pub mod uart;
+
+use panic_semihosting as _;
