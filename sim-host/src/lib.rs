@@ -37,6 +37,8 @@ pub mod length;
 pub mod params;
 /// The plant a runner advances tick by tick.
 pub mod plant;
+/// Averaged tidal force F_C, F_r and potential U (Eqs 9, 11, 22).
+pub mod tidal;
 /// Plant state (ρ, ρ̇, φ, φ̇, α, α̇) and angle conventions.
 pub mod state;
 /// Rate- and acceleration-limited winch.
