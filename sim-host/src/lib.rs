@@ -33,14 +33,18 @@ pub mod gravity;
 pub mod integrator;
 /// Tether length profiles l(t) with their break times.
 pub mod length;
+/// Mean-element rates under a length schedule l(f) and their propagator (Eqs 27–29).
+pub mod mean_elements;
 /// Physical parameters, validated into a trusted type.
 pub mod params;
 /// The plant a runner advances tick by tick.
 pub mod plant;
-/// Averaged tidal force F_C, F_r and potential U (Eqs 9, 11, 22).
-pub mod tidal;
+/// Reduced radial motion: V(ρ), turning points, apsidal angle, perigee drift (Eqs 11–15).
+pub mod radial;
 /// Plant state (ρ, ρ̇, φ, φ̇, α, α̇) and angle conventions.
 pub mod state;
+/// Averaged tidal force F_C, F_r and potential U (Eqs 9, 11, 22).
+pub mod tidal;
 /// Rate- and acceleration-limited winch.
 pub mod winch;
 

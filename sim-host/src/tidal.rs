@@ -109,7 +109,9 @@ pub fn perturbation_potential(params: &ValidParams, rho_m: f64, length_m: f64) -
 pub fn perturbation_force_gradient(params: &ValidParams, rho_m: f64, length_m: f64) -> f64 {
     // At fixed l the n-th term of F_r is ∝ ρ^{−2n−2}: ∂/∂ρ multiplies it by −(2n+2)/ρ.
     params.mu_m3_s2() / (rho_m * rho_m * rho_m)
-        * ring_series(params, rho_m, length_m, |n| (2.0 * n + 1.0) * (2.0 * n + 2.0))
+        * ring_series(params, rho_m, length_m, |n| {
+            (2.0 * n + 1.0) * (2.0 * n + 2.0)
+        })
 }
 
 #[cfg(test)]
