@@ -125,8 +125,9 @@ fn mean_motion(s: &OrbitState) -> f32 {
 
 /// Fraction of a turn, in [0, 1), of the angle `rad`, as integer phase units.
 fn phase_units(rad: f64) -> u64 {
-    let turns = libm::fmod(rad / TAU_F64, 1.0);
-    let turns = if turns < 0.0 { turns + 1.0 } else { turns };
+    // floor rather than libm's f64 fmod, whose generic code keeps panic branches.
+    let turns = rad / TAU_F64;
+    let turns = turns - libm::floor(turns);
     // `as` saturates: 1.0 − ulp maps to at most u64::MAX.
     (turns * TURN_UNITS) as u64
 }
@@ -157,9 +158,8 @@ impl Orbit {
         Ok(Self {
             semi_major_axis_m: a as f32,
             eccentricity: el.eccentricity as f32,
-            argument_of_perigee_rad: wrap_two_pi(
-                libm::fmod(el.argument_of_perigee_rad, TAU_F64) as f32
-            ),
+            argument_of_perigee_rad: (phase_units(el.argument_of_perigee_rad) >> 40) as f32
+                * (TAU / 16_777_216.0),
             mean_motion_rad_s: n as f32,
             epoch: el.epoch,
             phase_at_epoch: phase_units(el.mean_anomaly_rad),
