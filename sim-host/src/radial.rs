@@ -146,10 +146,10 @@ impl RadialMotion {
     /// The root of the energy gap between `outside` (gap ≤ 0) and `inside` (gap > 0).
     fn bisect(&self, mut outside: f64, mut inside: f64) -> f64 {
         for _ in 0..200 {
-            let mid = 0.5 * (outside + inside);
-            if mid == outside || mid == inside {
+            if (inside - outside).abs() <= 2.0 * f64::EPSILON * inside {
                 break;
             }
+            let mid = 0.5 * (outside + inside);
             if self.energy_gap(mid) > 0.0 {
                 inside = mid;
             } else {

@@ -22,7 +22,7 @@
 //! F_r = −(μ/ρ²) Σ_{n≥1} (2n+1) P_2n(0)² [λ1 η2^{2n} + λ2 η1^{2n}],
 //! first term −3μλ1λ2 l²/(4ρ⁴) (the quadrupole). (The factor is 2n+1, from −∂/∂ρ of
 //! ρ^{−2n−1}; a (4n+1) would give 5/4 instead of 3/4 for the quadrupole.) The series is
-//! summed until the terms stop changing the sum; for x ≤ 0.1 that is about 8 terms.
+//! summed until a term is below a quarter ulp of the sum; for x ≤ 0.1 that is about 8 terms.
 //!
 //! Assumptions: planar motion, l < ρ (x < 1; the plant allows at most 10 % of perigee).
 
@@ -85,9 +85,8 @@ fn ring_series(params: &ValidParams, rho_m: f64, length_m: f64, c: impl Fn(f64) 
         px *= x2;
         py *= y2;
         let term = c(nf) * p_sq_root * p_sq_root * (w1 * px + w2 * py);
-        let before = sum;
         sum += term;
-        if sum == before {
+        if term.abs() <= 0.25 * f64::EPSILON * sum.abs() {
             break;
         }
     }
