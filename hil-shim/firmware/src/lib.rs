@@ -4,8 +4,10 @@
 //! Each check is a binary in `src/bin/<check>.rs` with its expected console output in
 //! `src/bin/<check>.out`; run one with `cargo run --release --bin <check>` from this
 //! folder (the runner in `.cargo/config.toml` starts QEMU) and compare its output with the
-//! `.out` file. A panic prints its message through semihosting and exits QEMU with status
-//! 1 (`panic-semihosting`, feature `exit`).
+//! `.out` file (`run-checks` does both for every check). Each binary picks its panic
+//! handler: `panic-semihosting` (message on the host, QEMU exits with status 1) for
+//! checks, `panic-never` (no handler: the link fails if any panic path survives) for the
+//! no-panic proof.
 //!
 //! Unsafe code: this crate denies `unsafe_code` and allows it in three audited one-line
 //! blocks: the volatile register read and write of the UART ([`uart`]), because no
@@ -20,5 +22,3 @@
 pub mod exit;
 /// Transmit side of the CMSDK APB UART0 of the mps2-an386 board (the console).
 pub mod uart;
-
-use panic_semihosting as _;

@@ -7,8 +7,11 @@
 //! the next delimited good frame is accepted.
 //!
 //! Algorithm, per delimited run of bytes (see [`frame`](crate::link::frame) for the layout):
-//! 1. longer than [`STUFFED_LEN_MAX`](crate::link::transmitter::STUFFED_LEN_MAX): `oversize` (the rest of the run is skipped);
-//! 2. COBS decode in place: `framing`;
+//! 1. COBS is undone byte by byte as the bytes arrive, by the `cobs` crate's state machine
+//!    (`DecoderState`; its slice decoders index in ways the compiler cannot prove in
+//!    bounds, which the firmware's no-panic proof rejects). Broken stuffing: `framing`;
+//! 2. more than [`FRAME_LEN_MAX`](crate::link::transmitter::FRAME_LEN_MAX) decoded bytes:
+//!    `oversize` (the rest of the run is skipped);
 //! 3. shorter than header plus CRC: `truncated`;
 //! 4. CRC: `crc`; then version: `version`; kind: `unknown_kind`; direction:
 //!    `wrong_direction`; payload: `malformed`;
@@ -25,7 +28,8 @@
 use super::frame::{Frame, VERSION};
 use super::health::RxCounters;
 use super::message::{Direction, Kind, Message, ParseError};
-use super::transmitter::STUFFED_LEN_MAX;
+use super::transmitter::FRAME_LEN_MAX;
+use cobs::{DecodeResult, DecoderState};
 
 /// A validated message and its sequence number.
 #[derive(Clone, Debug, PartialEq)]
@@ -68,7 +72,7 @@ pub enum ReceiveError {
 impl core::fmt::Display for ReceiveError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
-            Self::Oversize => write!(f, "frame longer than {STUFFED_LEN_MAX} bytes"),
+            Self::Oversize => write!(f, "frame longer than {FRAME_LEN_MAX} bytes"),
             Self::Framing => write!(f, "invalid COBS stuffing"),
             Self::Truncated => write!(f, "frame shorter than header and CRC"),
             Self::Crc => write!(f, "CRC mismatch"),
@@ -85,12 +89,26 @@ impl core::fmt::Display for ReceiveError {
 
 impl core::error::Error for ReceiveError {}
 
+/// Where the receiver is in the current run of bytes between delimiters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Run {
+    /// No byte since the last delimiter.
+    Idle,
+    /// Decoding.
+    Receiving,
+    /// The COBS structure broke; skipping to the next delimiter.
+    Invalid,
+    /// Longer than the buffer; skipping to the next delimiter.
+    Overflowed,
+}
+
 /// Fixed-buffer receiver of one endpoint.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Receiver {
-    buffer: [u8; STUFFED_LEN_MAX],
+    decoder: DecoderState,
+    buffer: [u8; FRAME_LEN_MAX],
     len: usize,
-    overflowed: bool,
+    run: Run,
     accepts: Direction,
     last_sequence: Option<u32>,
     counters: RxCounters,
@@ -100,9 +118,10 @@ impl Receiver {
     /// A receiver for the endpoint that messages of direction `accepts` are sent to.
     pub const fn new(accepts: Direction) -> Self {
         Self {
-            buffer: [0; STUFFED_LEN_MAX],
+            decoder: DecoderState::Idle,
+            buffer: [0; FRAME_LEN_MAX],
             len: 0,
-            overflowed: false,
+            run: Run::Idle,
             accepts,
             last_sequence: None,
             counters: RxCounters {
@@ -129,32 +148,50 @@ impl Receiver {
     /// Takes one byte; at the end of a non-empty frame returns its verdict.
     pub fn push(&mut self, byte: u8) -> Option<Result<Received, ReceiveError>> {
         if byte != 0 {
-            match self.buffer.get_mut(self.len) {
-                Some(slot) => {
-                    *slot = byte;
-                    self.len += 1;
-                }
-                None => self.overflowed = true,
-            }
+            self.unstuff(byte);
             return None;
         }
-        let verdict = match (self.overflowed, self.len) {
-            (true, _) => Some(Err(ReceiveError::Oversize)),
-            (false, 0) => None,
-            (false, _) => Some(self.decode()),
+        let verdict = match self.run {
+            Run::Idle => None,
+            Run::Overflowed => Some(Err(ReceiveError::Oversize)),
+            Run::Invalid => Some(Err(ReceiveError::Framing)),
+            Run::Receiving => Some(match self.decoder.feed(0) {
+                Ok(DecodeResult::DataComplete) => self.decode(),
+                _ => Err(ReceiveError::Framing),
+            }),
         };
+        self.decoder = DecoderState::Idle;
         self.len = 0;
-        self.overflowed = false;
+        self.run = Run::Idle;
         if let Some(result) = &verdict {
             self.count(result);
         }
         verdict
     }
 
+    /// Feeds one non-delimiter byte to the COBS state machine (`cobs` crate) and stores
+    /// the decoded byte it yields, if any.
+    fn unstuff(&mut self, byte: u8) {
+        match self.run {
+            Run::Invalid | Run::Overflowed => return,
+            Run::Idle | Run::Receiving => self.run = Run::Receiving,
+        }
+        match self.decoder.feed(byte) {
+            Ok(DecodeResult::DataContinue(decoded)) => match self.buffer.get_mut(self.len) {
+                Some(slot) => {
+                    *slot = decoded;
+                    self.len += 1;
+                }
+                None => self.run = Run::Overflowed,
+            },
+            Ok(DecodeResult::DataStart) => self.len = 0,
+            Ok(DecodeResult::NoData | DecodeResult::DataComplete) => {}
+            Err(_) => self.run = Run::Invalid,
+        }
+    }
+
     fn decode(&mut self) -> Result<Received, ReceiveError> {
-        let stuffed = self.buffer.get_mut(..self.len).unwrap_or(&mut []);
-        let len = cobs::decode_in_place(stuffed).map_err(|_| ReceiveError::Framing)?;
-        let raw = stuffed.get(..len).unwrap_or(&[]);
+        let raw = self.buffer.get(..self.len).unwrap_or(&[]);
         let frame = Frame::new_checked(raw).map_err(|_| ReceiveError::Truncated)?;
         if !frame.verify_crc() {
             return Err(ReceiveError::Crc);

@@ -66,7 +66,16 @@ pub fn encode_frame(
     frame.set_kind(message.kind().into());
     frame.set_sequence(sequence);
     frame.fill_crc();
-    cobs::try_encode_including_sentinels(raw, out).map_err(|_| EncodeError::OutputTooSmall)
+    // The delimiters are placed here: `cobs::try_encode_including_sentinels` indexes past
+    // its buffer (a panic) when the stuffed bytes fit but the closing delimiter does not.
+    let (opening, rest) = out.split_first_mut().ok_or(EncodeError::OutputTooSmall)?;
+    *opening = 0;
+    let stuffed_capacity = rest.len().saturating_sub(1);
+    let stuffed = rest.get_mut(..stuffed_capacity).unwrap_or(&mut []);
+    let len = cobs::try_encode(raw, stuffed).map_err(|_| EncodeError::OutputTooSmall)?;
+    let closing = rest.get_mut(len).ok_or(EncodeError::OutputTooSmall)?;
+    *closing = 0;
+    Ok(len + 2)
 }
 
 /// The sending end of one direction: numbers frames 0, 1, 2, … (wrapping).
@@ -110,6 +119,23 @@ mod tests {
         assert_eq!(encoded.first(), Some(&0));
         assert_eq!(encoded.last(), Some(&0));
         assert!(encoded[1..len - 1].iter().all(|&byte| byte != 0));
+    }
+
+    /// Every output length from 0 to one byte short of the frame is refused, none panics,
+    /// and the exact length succeeds (`cobs::try_encode_including_sentinels` panicked at
+    /// one byte short).
+    #[test]
+    fn every_short_output_is_refused_and_exact_fits() {
+        let mut full = [0_u8; ENCODED_LEN_MAX];
+        let needed = encode_frame(&fixture::sensor(3), 0, &mut full).unwrap();
+        for len in 0..needed {
+            let mut out = vec![0_u8; len];
+            let result = encode_frame(&fixture::sensor(3), 0, &mut out);
+            assert_eq!(result, Err(EncodeError::OutputTooSmall), "length {len}");
+        }
+        let mut exact = vec![0_u8; needed];
+        assert_eq!(encode_frame(&fixture::sensor(3), 0, &mut exact), Ok(needed));
+        assert_eq!(exact, full[..needed]);
     }
 
     #[test]

@@ -7,6 +7,7 @@
 
 use core::fmt::Write;
 use cortex_m_rt::entry;
+use panic_semihosting as _;
 use tether_controller::input::{
     Elements, Inputs, OrbitUpdate, Reading, Telecommand, TetherReading,
 };
