@@ -7,3 +7,5 @@ mod bad_input;
 mod cartesian;
 /// Conservation of M and E with a fixed tether; bookkeeping of the winch work.
 mod conservation;
+/// The averaged force against the spin average of the exact force.
+mod tidal;
