@@ -6,6 +6,8 @@
 
 use tether_sim::{LengthProfile, Plant, State, ValidParams};
 
+/// Numerical integration of the averaged equations; per-orbit mean elements.
+pub mod averaged;
 /// The two masses in inertial Cartesian coordinates with the length constraint.
 pub mod cartesian;
 

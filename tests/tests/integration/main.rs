@@ -1,6 +1,8 @@
 //! Integration tests of the plant (paper Eqs 4–8, 16–19) and of the averaged model
 //! (Eqs 9–15, 22–29): one module per topic.
 
+/// The averaged model against integrations of the averaged and full equations.
+mod averaged;
 /// Refusal of bad parameters; the surface event.
 mod bad_input;
 /// The polar equations against inertial Cartesian two-mass equations.
