@@ -21,7 +21,10 @@
 //!
 //! whose first term is −3μλ₁λ₂l²/(4ρ⁴) (s₁ = λ₁λ₂). This is the hypergeometric series of
 //! Eq 9's K and E about parameter m = 0, summed to a fixed order: the fixed-count
-//! elliptic method. (The brief for this module wrote the coefficient as (4n+1); that
+//! elliptic method. Eq 9 itself holds with its printed argument 2√x/(1+x) read as the
+//! modulus k (parameter m = k² = 4x/(1+x)²), and F(−η) = F(η) (imaginary-modulus
+//! transformation); read as the parameter it is wrong. The tests check both against
+//! the numerical average of Eq 4. (The brief for this module wrote the coefficient as (4n+1); that
 //! contradicts its own first term 3/4; (2n+1) is the derivative of the n-th potential
 //! term ρ^{−(2n+1)} and gives 3/4. The tests pin it against a numerical average of the
 //! exact Eq 4 force.)
@@ -179,6 +182,50 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// K(m), E(m) with parameter m = k², by the arithmetic-geometric mean (f64).
+    fn elliptic_k_e(m: f64) -> (f64, f64) {
+        let (mut a, mut b, mut c) = (1.0f64, (1.0 - m).sqrt(), m.sqrt());
+        let (mut sum, mut pow) = (0.5 * c * c, 1.0f64);
+        for _ in 0..40 {
+            (a, b, c) = ((a + b) / 2.0, (a * b).sqrt(), (a - b) / 2.0);
+            pow *= 2.0;
+            sum += pow * c * c / 2.0;
+        }
+        let k = std::f64::consts::PI / (2.0 * a);
+        (k, k * (1.0 - sum))
+    }
+
+    /// Paper Eq 9 with F(x) = K/(1+x) + E/(1−x), the argument q = 2√x/(1+x) taken as the
+    /// modulus (m = q²) or, wrongly, as the parameter (m = q), evaluated at |η|.
+    fn eq9(rho: f64, l: f64, l1: f64, modulus: bool) -> f64 {
+        let f = |x: f64| {
+            let q = 2.0 * x.sqrt() / (1.0 + x);
+            let (k, e) = elliptic_k_e(if modulus { q * q } else { q });
+            k / (1.0 + x) + e / (1.0 - x)
+        };
+        let l2 = 1.0 - l1;
+        -MU / (std::f64::consts::PI * rho * rho) * (l1 * f(l2 * l / rho) + l2 * f(l1 * l / rho))
+    }
+
+    /// Eq 9 read with the modulus reproduces the numerical average of Eq 4 (F_C to 1e-12
+    /// relative: f64 AGM and trapezoid), and F_r = F_C + μ/ρ² from it matches the series
+    /// to 1e-9 relative at l/ρ = 0.05: F_C's ~1e-15 relative f64 error is amplified by
+    /// |F_C/F_r| ≈ 2.5e3 in the difference, ~3e-12. Read as the parameter, Eq 9 is off
+    /// by more than 100 % of F_r.
+    #[test]
+    fn eq9_holds_with_modulus_reading_only() {
+        let (rho, l1) = (7.0e6f64, 0.3f64);
+        let l = 0.05 * rho;
+        let reference = averaged_reference(rho, l, l1) - MU / (rho * rho);
+        let modulus = eq9(rho, l, l1, true);
+        assert!(((modulus - reference) / reference).abs() < 1e-12);
+        let fr_series = series_f64(rho, l, l1, 40);
+        let fr_eq9 = modulus + MU / (rho * rho);
+        assert!(((fr_eq9 - fr_series) / fr_series).abs() < 1e-9, "{fr_eq9} vs {fr_series}");
+        let parameter = eq9(rho, l, l1, false) + MU / (rho * rho);
+        assert!(((parameter - fr_series) / fr_series).abs() > 1.0);
     }
 
     /// The truncation bound stated in the module doc: 4 terms against 40 (f64) differ by
