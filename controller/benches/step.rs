@@ -40,7 +40,10 @@ fn inputs(k: u64, tc: Option<Telecommand>) -> Inputs {
 
 fn ready() -> (Controller, u64) {
     // Millions of iterations: keep the uplinked orbit fresh for all of them.
-    let cfg = Config { orbit_timeout_ticks: u32::MAX, ..Config::default() };
+    let cfg = Config {
+        orbit_timeout_ticks: u32::MAX,
+        ..Config::default()
+    };
     let cfg = cfg.validate().expect("defaults are valid");
     let mut ctl = Controller::new(cfg, 7_000.0);
     let el = Elements {
@@ -82,7 +85,10 @@ fn bench_step(c: &mut Criterion) {
             black_box(ctl.step(Tick::new(k), black_box(&inputs(k, None))))
         })
     });
-    assert_eq!(ctl.mode(), tether_controller::Mode::Maneuver(Maneuver::RaiseApsides));
+    assert_eq!(
+        ctl.mode(),
+        tether_controller::Mode::Maneuver(Maneuver::RaiseApsides)
+    );
     let (mut ctl, mut k) = ready();
     group.bench_function("telecommand_logged", |b| {
         b.iter(|| {

@@ -160,8 +160,15 @@ impl Controller {
 
     /// One tick: decide the winch command from this tick's inputs.
     pub fn step(&mut self, now: Tick, inputs: &Inputs) -> Output {
-        self.spin.update(now, inputs.alpha_rad, &self.cfg);
         self.tether.update(now, inputs);
+        let tether = self.tether.estimate(now, &self.cfg);
+        let length_rate = match tether.freshness {
+            Freshness::Fresh => tether.rate_m_s,
+            Freshness::Stale => self.winch.rate_m_s(),
+        };
+        let relative_rate = length_rate / self.winch.length_m().max(self.cfg.config().tether_min_m);
+        self.spin
+            .update(now, inputs.alpha_rad, relative_rate, &self.cfg);
         let mut snap = self.snapshot(now, inputs);
         if let Some(update) = inputs.orbit {
             self.take_orbit(&update, &mut snap, inputs);

@@ -8,15 +8,18 @@
 //!
 //! Algorithm (α–β tracker on a wrapped angle): the angle is an integer phase, 2³² units
 //! per turn, so wrap-around is exact (`u32` wrapping arithmetic) and no `f32` angle ever
-//! grows. Each tick: predict α⁻ = α + α̇·Δt; if a fresh finite measurement z arrived,
+//! grows. Each tick: predict α⁻ = α + α̇·Δt and α̇⁻ = α̇·(1 − 2(l̇/l)·Δt), the feed-forward
+//! of a length change (h_s = λ₁λ₂l²(φ̇ + α̇) is conserved by the tension, so for a fast
+//! spin α̇ ∝ 1/l² and dα̇/dt = −2α̇·l̇/l); if a fresh finite measurement z arrived,
 //! the residual r = wrap_[−π,π)(z − α⁻) updates α = α⁻ + g_α·r and α̇ = α̇ + g_β·r/Δt.
 //! Without a measurement it coasts on α̇. The gains (g_α, g_β) are the configuration's
 //! `alpha_gain`, `rate_gain` (stable for 0 < g_α < 1, 0 < g_β < 4 − 2g_α). The first
 //! two measurements initialise α and a finite-difference α̇.
 //!
-//! Assumptions and limitations: α̇ is nearly constant over a few ticks (true between
-//! length changes; during a length change α̇ varies as 1/l², which the tracker follows
-//! with a lag set by g_β). The per-tick rotation must stay below π (|α̇|·Δt < π).
+//! Assumptions and limitations: between length changes α̇ is nearly constant over a few
+//! ticks (the gravity-gradient torque modulates it at 2α by a relative ~3(ḟ/α̇)²); the
+//! feed-forward neglects φ̇ against α̇. The per-tick rotation must stay below π
+//! (|α̇|·Δt < π).
 //!
 //! Parameters: `alpha_gain`, `rate_gain`, `alpha_timeout_ticks`,
 //! `length_timeout_ticks`, `tension_timeout_ticks`.
@@ -98,8 +101,16 @@ impl SpinTracker {
         }
     }
 
-    /// One tick: predict, then correct with `measurement` if present, finite and fresh.
-    pub fn update(&mut self, now: Tick, measurement: Option<Reading<f32>>, cfg: &ValidConfig) {
+    /// One tick: predict (with the relative length rate `length_rate_per_s` = l̇/l, 1/s,
+    /// ignored unless finite), then correct with `measurement` if present, finite and
+    /// fresh.
+    pub fn update(
+        &mut self,
+        now: Tick,
+        measurement: Option<Reading<f32>>,
+        length_rate_per_s: f32,
+        cfg: &ValidConfig,
+    ) {
         let dt = cfg.tick_s();
         let c = cfg.config();
         let advance = self.rate_rad_s * dt / TAU * ALPHA_UNITS;
@@ -109,6 +120,10 @@ impl SpinTracker {
             0
         };
         self.phase = self.phase.wrapping_add(advance as u32);
+        let scale = 1.0 - 2.0 * crate::math::finite_or(length_rate_per_s, 0.0) * dt;
+        if scale.is_finite() && scale > 0.0 {
+            self.rate_rad_s *= scale;
+        }
         let Some(m) =
             measurement.filter(|m| m.value.is_finite() && m.age_ticks < c.alpha_timeout_ticks)
         else {
@@ -261,7 +276,7 @@ mod tests {
                         age_ticks: 0,
                     })
                 };
-                tr.update(Tick::new(k), m, &c);
+                tr.update(Tick::new(k), m, 0.0, &c);
                 if k > 300 {
                     let est = tr.estimate(Tick::new(k), &c);
                     let err = crate::math::wrap_pi(est.alpha_rad - (truth as f32).rem_euclid(TAU));
@@ -274,6 +289,49 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Through a full retrieval 10 → 4 km at 50 m/s (the spin speeds up from 0.08 to
+    /// 0.5 rad/s, truth α̇ = ω₀(l₀/l)²), noise-free measurements every tick: with the l̇/l
+    /// feed-forward the rate error stays below 2e-3 rad/s: one tick of the ramp, since the
+    /// truth's rate at tick k already includes that tick's length step (2α̇·|l̇|/l·Δt =
+    /// 1.25e-3 rad/s at 4 km), plus the second-order term of (l/(l + Δl))². Without it the
+    /// same tracker lags by more than 0.01 rad/s (measured 0.022; feed-forward 0.0012).
+    #[test]
+    fn feed_forward_follows_length_change() {
+        let c = cfg();
+        let worst = |feed_forward: bool| {
+            let mut tr = SpinTracker::new();
+            let (mut l, mut truth, w0, l0) = (10_000.0f64, 0.0f64, 0.08f64, 10_000.0f64);
+            let mut worst = 0.0f32;
+            for k in 0..2_000u64 {
+                let rate_l = if (200..1_400).contains(&k) && l > 4_000.0 {
+                    -50.0
+                } else {
+                    0.0
+                };
+                l += rate_l * 0.1;
+                let w = w0 * (l0 / l).powi(2);
+                truth += w * 0.1;
+                let ratio = if feed_forward {
+                    (rate_l / l) as f32
+                } else {
+                    0.0
+                };
+                let z = Some(Reading {
+                    value: truth.rem_euclid(std::f64::consts::TAU) as f32,
+                    age_ticks: 0,
+                });
+                tr.update(Tick::new(k), z, ratio, &c);
+                if k > 100 {
+                    worst = worst.max((tr.estimate(Tick::new(k), &c).rate_rad_s - w as f32).abs());
+                }
+            }
+            worst
+        };
+        let (with, without) = (worst(true), worst(false));
+        assert!(with < 2e-3, "with feed-forward: {with}");
+        assert!(without > 0.01, "without: {without}");
     }
 
     /// α goes stale after `alpha_timeout_ticks` without a measurement and coasts on α̇
@@ -290,12 +348,13 @@ mod tests {
                     value: z,
                     age_ticks: 0,
                 }),
+                0.0,
                 &c,
             );
         }
         assert_eq!(tr.estimate(Tick::new(49), &c).freshness, Freshness::Fresh);
         for k in 50..69u64 {
-            tr.update(Tick::new(k), None, &c);
+            tr.update(Tick::new(k), None, 0.0, &c);
         }
         let est = tr.estimate(Tick::new(68), &c);
         assert_eq!(est.freshness, Freshness::Fresh);
@@ -304,13 +363,13 @@ mod tests {
             "{}",
             est.alpha_rad
         );
-        tr.update(Tick::new(69), None, &c);
+        tr.update(Tick::new(69), None, 0.0, &c);
         assert_eq!(tr.estimate(Tick::new(69), &c).freshness, Freshness::Stale);
         let nan = Some(Reading {
             value: f32::NAN,
             age_ticks: 0,
         });
-        tr.update(Tick::new(70), nan, &c);
+        tr.update(Tick::new(70), nan, 0.0, &c);
         assert_eq!(tr.estimate(Tick::new(70), &c).freshness, Freshness::Stale);
     }
 }

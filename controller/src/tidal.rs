@@ -223,7 +223,10 @@ mod tests {
         assert!(((modulus - reference) / reference).abs() < 1e-12);
         let fr_series = series_f64(rho, l, l1, 40);
         let fr_eq9 = modulus + MU / (rho * rho);
-        assert!(((fr_eq9 - fr_series) / fr_series).abs() < 1e-9, "{fr_eq9} vs {fr_series}");
+        assert!(
+            ((fr_eq9 - fr_series) / fr_series).abs() < 1e-9,
+            "{fr_eq9} vs {fr_series}"
+        );
         let parameter = eq9(rho, l, l1, false) + MU / (rho * rho);
         assert!(((parameter - fr_series) / fr_series).abs() > 1.0);
     }
