@@ -243,11 +243,15 @@ impl Controller {
     }
 
     fn law_inputs(&self, snap: &Snapshot) -> Option<LawInputs<'_>> {
+        let length_m = match snap.tether.freshness {
+            Freshness::Fresh => snap.tether.length_m,
+            Freshness::Stale => self.winch.length_m(),
+        };
         snap.orbit.map(|orbit| LawInputs {
             cfg: &self.cfg,
             tidal: &self.tidal,
             spin: snap.spin,
-            length_m: self.winch.length_m(),
+            length_m,
             orbit,
         })
     }

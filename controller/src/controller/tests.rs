@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::config::Config;
-use crate::input::{Elements, Reading, TetherReading};
+use crate::input::{Elements, Reading, StateFix, TetherReading};
 use crate::log::Record;
 use proptest::prelude::*;
 
@@ -20,6 +20,7 @@ struct World {
     tension_n: f32,
     alpha_ok: bool,
     alpha_value: Option<f32>,
+    encoder_ok: bool,
 }
 
 fn elements(a: f64, e: f64) -> Elements {
@@ -43,6 +44,7 @@ impl World {
             tension_n: 100.0,
             alpha_ok: true,
             alpha_value: None,
+            encoder_ok: true,
         };
         w.step_with(Some(OrbitUpdate::Elements(elements(7.0e6, 0.01))), None);
         w.run(5);
@@ -56,7 +58,7 @@ impl World {
                 value: alpha,
                 age_ticks: 0,
             }),
-            tether: Some(Reading {
+            tether: self.encoder_ok.then_some(Reading {
                 value: TetherReading {
                     length_m: self.length_m,
                     rate_m_s: 0.0,
@@ -168,6 +170,64 @@ fn maneuver_stale_alpha_holds() {
         w.records()
             .iter()
             .any(|r| r.reason == Reason::Stop(StopReason::StaleAlpha) && r.mode_code == 1)
+    );
+}
+
+/// The encoder falls silent: after `length_timeout_ticks` (10) the law stops and the
+/// winch decelerates to a stop on the dead-reckoned length.
+#[test]
+fn maneuver_stale_length_holds() {
+    let mut w = default_world();
+    w.command(Telecommand::Engage(Maneuver::RaiseApsides));
+    w.run(30);
+    w.encoder_ok = false;
+    let out = w.run(11);
+    assert_eq!(out.mode, Mode::Hold);
+    assert!(out.faults.contains(Faults::STALE_LENGTH));
+    assert!(
+        w.records()
+            .iter()
+            .any(|r| r.reason == Reason::Stop(StopReason::StaleLength))
+    );
+    let out = w.run(40);
+    assert_eq!(out.command, WinchCommand::Hold);
+}
+
+/// A position/velocity fix on the same orbit as the uplinked elements is accepted and
+/// gives the same true anomaly (to 1e-5 rad: f64 conversion, f32 storage).
+#[test]
+fn idle_fix_update_accepted_matches_elements() {
+    let mut w = default_world();
+    let (a, e) = (7.0e6f64, 0.01f64);
+    let tick = w.tick;
+    let now = w
+        .ctl
+        .step(Tick::new(tick), &w.inputs(None, None))
+        .orbit
+        .unwrap();
+    let f = f64::from(now.true_anomaly_rad);
+    let p = a * (1.0 - e * e);
+    let r = p / (1.0 + e * f.cos());
+    let h = (MU * p).sqrt();
+    let (vr, vt) = (MU / h * e * f.sin(), h / r);
+    let fix = StateFix {
+        position_m: [r * f.cos(), r * f.sin()],
+        velocity_m_s: [vr * f.cos() - vt * f.sin(), vr * f.sin() + vt * f.cos()],
+        epoch: Tick::new(tick),
+    };
+    let out = w.ctl.step(
+        Tick::new(tick),
+        &w.inputs(Some(OrbitUpdate::Fix(fix)), None),
+    );
+    let got = out.orbit.unwrap();
+    assert!((got.true_anomaly_rad - now.true_anomaly_rad).abs() < 1e-5);
+    assert!((got.semi_major_axis_m - 7.0e6).abs() < 1.0);
+    assert!(
+        w.records()
+            .iter()
+            .filter(|r| r.reason == Reason::OrbitUpdate(Verdict::Accepted))
+            .count()
+            >= 2
     );
 }
 
