@@ -10,6 +10,8 @@ use tether_sim::{LengthProfile, Plant, State, ValidParams};
 pub mod averaged;
 /// The two masses in inertial Cartesian coordinates with the length constraint.
 pub mod cartesian;
+/// Table 3 flown open-loop in time on the full model.
+pub mod switching;
 
 /// Perigee radius of the default case, m (400 km altitude).
 pub const PERIGEE_M: f64 = 6_778_000.0;

@@ -9,5 +9,7 @@ mod bad_input;
 mod cartesian;
 /// Conservation of M and E with a fixed tether; bookkeeping of the winch work.
 mod conservation;
+/// Table 3 on the full model and the mean-element propagator.
+mod table3;
 /// The averaged force against the spin average of the exact force.
 mod tidal;
