@@ -25,13 +25,15 @@
 //!
 //! Reading of the paper's Table 2. Its '1+'/'1−' cells and the text on Figs 9–10
 //! ("deploys at (0, α₁), (π, α₂) and retrieves at (α₁, π), (α₂, 2π)" for ΔL > 0, with α
-//! increasing) are consistent with this schedule only if '1+' means "deploy during
-//! this quadrant, finishing at its upper boundary", so that the tether is long through
-//! the next, positive-torque quadrant. Reading '1+' as "long in this quadrant" gives
-//! the reverse sign (spin down), and a deployment spread symmetrically over the quadrant
-//! cancels to first order. We implement the torque-derived schedule; the SIL tests
-//! prove its sign on the full model. The Fig. 10 caption says "increase" where, by the
-//! same torque, it must mean decrease.
+//! increasing) agree with this schedule only if '1+' in a quadrant means a quick
+//! deployment at the END of that quadrant (and '1−' a quick retrieval at its end), so that
+//! the tether is long through the following, positive-torque quadrant. The other two
+//! readings fail: '1+' as "long in this quadrant" is exactly the reverse (spin down), and
+//! a deployment spread over the whole quadrant makes l(α) a triangle wave symmetric
+//! about α₁ and α₂, against which the antisymmetric sin 2α integrates to zero at first
+//! order. We implement the torque-derived schedule (changes centred on the boundaries);
+//! the SIL tests prove its sign on the full model. The Fig. 10 caption says "increase"
+//! for the reversed schedule where, by the same torque, it must mean decrease.
 //!
 //! Finite winch: each change is centred on its boundary by evaluating the schedule at
 //! the look-ahead angle α + α̇·t_tr/2 (`switching.rs`). The law is flyable only if the
