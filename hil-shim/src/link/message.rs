@@ -22,12 +22,16 @@ use tether_controller::input::Inputs;
 use tether_controller::mode::Mode;
 use tether_controller::time::Tick;
 
-/// Most log-record bytes one command message carries.
-pub const LOG_BYTES_MAX: usize = 256;
+/// Most controller log records one command message carries (more wait in the
+/// controller's ring for the next tick).
+pub const LOG_RECORDS_MAX: usize = 5;
 
-/// Most payload bytes of any message: the largest [`CommandMessage`] (at most 338 bytes
-/// with a full log, see the test `largest_command_fits_payload_bound`) rounded up.
-pub const PAYLOAD_LEN_MAX: usize = 384;
+/// Most log-record bytes one command message carries: whole records only.
+pub const LOG_BYTES_MAX: usize = LOG_RECORDS_MAX * tether_controller::log::RECORD_LEN;
+
+/// Most payload bytes of any message: the largest [`CommandMessage`] (304 bytes with a
+/// full log, see the test `largest_command_is_304_bytes_and_fits`) rounded up.
+pub const PAYLOAD_LEN_MAX: usize = 320;
 
 /// The controller's log records of one tick, as opaque encoded bytes.
 pub type LogBytes = heapless::Vec<u8, LOG_BYTES_MAX>;
@@ -111,7 +115,8 @@ pub struct CommandMessage {
     pub mode: Mode,
     /// Link health of the target.
     pub health: Health,
-    /// The controller's log records of this tick, opaque.
+    /// The controller's log records of this tick, each in the controller's own encoding
+    /// (see [`records`](crate::link::records)); opaque to the link.
     pub log: LogBytes,
 }
 
@@ -241,18 +246,52 @@ mod tests {
         assert_eq!(tension.age_ticks, 2);
     }
 
-    /// The largest body (every counter at `u32::MAX`, a full log, the largest tick) fits
-    /// [`PAYLOAD_LEN_MAX`]: the bound on which every buffer size of the link rests.
+    /// The largest command body is 304 bytes: tick 10 (a `u64::MAX` varint), winch
+    /// command 5, mode 6 (a maneuver with its `f32`), health 61 (11 counters and the
+    /// episode count at 5 varint bytes each, the state 1), log 222 (a 2-byte length and
+    /// five 44-byte records). It fits [`PAYLOAD_LEN_MAX`], on which every buffer size of
+    /// the link rests; the exact figure catches an encoding change.
     #[test]
-    fn largest_command_fits_payload_bound() {
+    fn largest_command_is_304_bytes_and_fits() {
         let mut command = fixture::command_body(u64::MAX);
+        command.mode = Mode::Maneuver(Maneuver::Freeze {
+            amplitude_m_s2: -1.0,
+        });
         command.health.rx = saturated_counters();
         command.health.stale_episodes = u32::MAX;
         command.log.clear();
         command.log.resize(LOG_BYTES_MAX, 0xFF).unwrap();
         let mut buffer = [0_u8; PAYLOAD_LEN_MAX];
         let len = Message::Command(command).emit(&mut buffer).unwrap();
-        assert!(len <= PAYLOAD_LEN_MAX, "{len} bytes");
+        assert_eq!(len, 304);
+    }
+
+    /// The largest sensor body is 95 bytes: tick 10, α 10 and tension 10 (tag, `f32`, age
+    /// at 5 varint bytes), tether 14, orbit 44 (tag, variant, four `f64`, epoch 10),
+    /// telecommand 7 (tag, `Engage`, maneuver, `f32`).
+    #[test]
+    fn largest_sensor_is_95_bytes() {
+        let age_ticks = u32::MAX;
+        let mut sensor = fixture::sensor_body(u64::MAX);
+        let inputs = &mut sensor.inputs;
+        inputs.alpha_rad = Some(Reading {
+            value: 1.0,
+            age_ticks,
+        });
+        inputs.tension_n = Some(Reading {
+            value: 1.0,
+            age_ticks,
+        });
+        inputs.tether = inputs.tether.map(|reading| Reading {
+            age_ticks,
+            ..reading
+        });
+        if let Some(OrbitUpdate::Elements(elements)) = &mut inputs.orbit {
+            elements.epoch = Tick::new(u64::MAX);
+        }
+        let mut buffer = [0_u8; PAYLOAD_LEN_MAX];
+        let len = Message::Sensor(sensor).emit(&mut buffer).unwrap();
+        assert_eq!(len, 95);
     }
 
     /// Every variant of every mirrored enum survives a round trip (the mirrors are

@@ -24,6 +24,8 @@ pub mod message;
 pub mod monitor;
 /// Byte-at-a-time receiver with error counters.
 pub mod receiver;
+/// The controller's log records in command messages.
+pub mod records;
 /// Frame encoding and the sending sequence counter.
 pub mod transmitter;
 /// Serde mirrors of the controller's types that cross the link.
