@@ -275,4 +275,123 @@ mod tests {
         assert_eq!(at(&cfg, 0.5, 0.05), Err(StopReason::WinchTooSlow));
         assert_eq!(at(&fast_winch(), 0.5, 1e-4), Err(StopReason::SpinTooSlow));
     }
+
+    /// Planar Eqs 4–6 in f64: (ρ, φ, α, ρ̇, φ̇, α̇) → derivatives, for length l and rate l̇.
+    fn eqs_4_to_6(s: [f64; 6], l: f64, ld: f64) -> [f64; 6] {
+        let (mu, l1, l2) = (3.986_004_418e14f64, 0.5f64, 0.5f64);
+        let [rho, _, al, rd, pd, ad] = s;
+        let (c, sn) = (al.cos(), al.sin());
+        let d1 = (rho * rho - 2.0 * rho * l2 * l * c + (l2 * l).powi(2)).powf(1.5);
+        let d2 = (rho * rho + 2.0 * rho * l1 * l * c + (l1 * l).powi(2)).powf(1.5);
+        let r4 = -mu * l1 * (rho - l2 * l * c) / d1 - mu * l2 * (rho + l1 * l * c) / d2;
+        let r5 = mu * l1 * l2 * l * sn / d1 - mu * l1 * l2 * l * sn / d2;
+        let r6 = -mu * rho * sn / d1 + mu * rho * sn / d2;
+        let pdd = (r5 - 2.0 * rd * pd) / rho;
+        [
+            rd,
+            pd,
+            ad,
+            rho * pd * pd + r4,
+            pdd,
+            (r6 - 2.0 * ld * (pd + ad)) / l - pdd,
+        ]
+    }
+
+    /// Flies the law for 1500 s on the full model (RK4, 5 substeps per 0.1 s tick, the
+    /// real winch limiter) and returns the relative change of |h_s| and its averaged
+    /// prediction.
+    fn fly_on_full_model(sense: Sense, spin: f64) -> (f64, f64) {
+        let cfg = Config {
+            tether_min_m: 4_000.0,
+            tether_max_m: 4_500.0,
+            winch_rate_max_m_s: 500.0,
+            winch_accel_max_m_s2: 1_000.0,
+            ..Config::default()
+        }
+        .validate()
+        .unwrap();
+        let tidal = TidalModel::new(0.5, 3.986e14);
+        let mut winch = crate::winch::WinchLimiter::new(4_250.0, &cfg);
+        let rho0 = 7.0e6f64;
+        let mut s = [
+            rho0,
+            0.0,
+            0.3,
+            0.0,
+            (3.986_004_418e14 / rho0.powi(3)).sqrt(),
+            spin,
+        ];
+        let mut l = 4_250.0f64;
+        let h = |s: &[f64; 6], l: f64| 0.25 * l * l * (s[4] + s[5]);
+        let h0 = h(&s, l);
+        let mut turns = 0.0f64;
+        let mut efficiency = 0.0f32;
+        for _ in 0..15_000 {
+            let inputs = LawInputs {
+                cfg: &cfg,
+                tidal: &tidal,
+                spin: SpinEstimate {
+                    alpha_rad: s[2].rem_euclid(std::f64::consts::TAU) as f32,
+                    rate_rad_s: s[5] as f32,
+                    freshness: Freshness::Fresh,
+                },
+                length_m: l as f32,
+                orbit: OrbitState {
+                    radius_m: s[0] as f32,
+                    true_anomaly_rate_rad_s: s[4] as f32,
+                    ..orbit()
+                },
+            };
+            let out = fly(sense, &inputs).unwrap();
+            efficiency = out.efficiency;
+            let ld = f64::from(
+                winch
+                    .command(Some(l as f32), Some(out.target_length_m), &cfg)
+                    .signed_rate_m_s(),
+            );
+            let dt = 0.02;
+            for _ in 0..5 {
+                let add =
+                    |a: [f64; 6], k: [f64; 6], f: f64| core::array::from_fn(|i| a[i] + f * k[i]);
+                let k1 = eqs_4_to_6(s, l, ld);
+                let k2 = eqs_4_to_6(add(s, k1, dt / 2.0), l + ld * dt / 2.0, ld);
+                let k3 = eqs_4_to_6(add(s, k2, dt / 2.0), l + ld * dt / 2.0, ld);
+                let k4 = eqs_4_to_6(add(s, k3, dt), l + ld * dt, ld);
+                s = core::array::from_fn(|i| {
+                    s[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                });
+                l += ld * dt;
+                turns += s[5].abs() * dt / std::f64::consts::TAU;
+            }
+        }
+        // Averaged prediction: per turn |Δh| = (3μ/2ρ³)(λ₁λ₂)²/|h|·2(l_max⁴ − l_min⁴)·η.
+        let per_turn = 1.5 * 3.986_004_418e14 / rho0.powi(3) * 0.0625 / h0.abs()
+            * 2.0
+            * (4_500.0f64.powi(4) - 4_000.0f64.powi(4))
+            * f64::from(efficiency);
+        (
+            (h(&s, l).abs() - h0.abs()) / h0.abs(),
+            sense.sign() as f64 * per_turn * turns / h0.abs(),
+        )
+    }
+
+    /// On the full model (paper Eqs 4–6, f64 RK4, not the first-order torque the schedule
+    /// was derived from) spin-up raises |h_s| and spin-down lowers it, for both spin
+    /// directions, and the change (about 0.8 % in 1500 s, 12 turns) agrees with the
+    /// averaged prediction (3μ/2ρ³)(λ₁λ₂)²·2(l_max⁴ − l_min⁴)·η/|h_s| per turn within 10 %
+    /// (the prediction holds ρ, α₁ = π/2 and α̇ ∝ 1/l² fixed within a turn and ignores the
+    /// O(l/ρ) terms of the torque). Measured in Python on the same setup: +0.78 %, −0.80 %.
+    #[test]
+    fn spin_law_sign_on_full_model() {
+        for spin in [0.05, -0.05] {
+            for sense in [Sense::Increase, Sense::Decrease] {
+                let (got, want) = fly_on_full_model(sense, spin);
+                assert!(got * want > 0.0, "{sense:?} spin {spin}: {got} vs {want}");
+                assert!(
+                    ((got - want) / want).abs() < 0.1,
+                    "{sense:?} spin {spin}: {got} vs {want}"
+                );
+            }
+        }
+    }
 }
