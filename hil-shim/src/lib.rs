@@ -7,13 +7,19 @@
 //!   command messages out), a byte-at-a-time receiver with health counters, and a
 //!   staleness monitor that holds the tether when the link falls silent.
 //!
-//! `no_std`, no heap, no `unsafe`, no panicking path: every buffer is fixed and every
-//! access is checked. The host side (the simulator's HIL runner) uses the same code.
+//! `no_std`, no heap, no `unsafe`; every buffer is fixed and every access is checked
+//! (clippy denies `unwrap`, `expect`, `panic` and indexing outside tests). The firmware's
+//! `no_panic` check (`hil-shim/firmware`) proves at link time that the receiver, the
+//! staleness monitor, the winch driver and the encoder have no panic path left; the
+//! transmitter keeps postcard's varint bounds checks, which cannot fail but are not
+//! optimised away. The host side (the simulator's HIL runner) uses the same code.
 //!
 //! ```
 //! use tether_controller::input::{Inputs, Reading};
 //! use tether_controller::time::Tick;
-//! use tether_hil::link::{Direction, Message, Receiver, SensorMessage, Transmitter, ENCODED_LEN_MAX};
+//! use tether_hil::link::{
+//!     Direction, ENCODED_LEN_MAX, Message, Receiver, SensorMessage, Transmitter,
+//! };
 //!
 //! let alpha = Reading { value: 0.5_f32, age_ticks: 0 };
 //! let inputs = Inputs { alpha_rad: Some(alpha), ..Inputs::default() };

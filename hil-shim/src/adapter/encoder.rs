@@ -1,7 +1,7 @@
 //! Tether length and rate from the winch encoder count.
 //!
-//! Summary: [`Encoder::update`](crate::adapter::Encoder::update) turns the raw count of a quadrature counter, read once per
-//! tick, into the controller's [`TetherReading`](tether_controller::input::TetherReading): length
+//! Summary: [`Encoder::update`] turns the raw count of a quadrature counter, read once per
+//! tick, into the controller's [`TetherReading`]: length
 //! `l = length_at_zero_m + (count − zero_count) · metres_per_count` and rate
 //! `dl/dt = (count − previous count) · metres_per_count / tick_s`.
 //!
@@ -14,6 +14,9 @@
 //! estimator filters it. `f32` holds counts exactly up to 2²⁴ from the zero, beyond that
 //! the length is rounded to the nearest representable `f32` (at most 2 counts' error
 //! below 2²⁵ counts).
+//!
+//! [`Encoder::update`]: crate::adapter::Encoder::update
+//! [`TetherReading`]: tether_controller::input::TetherReading
 
 use tether_controller::input::TetherReading;
 

@@ -1,8 +1,8 @@
-//! Winch driver: turns the controller's [`WinchCommand`](tether_controller::WinchCommand)
+//! Winch driver: turns the controller's [`WinchCommand`]
 //! into motor duty, direction and brake outputs over embedded-hal 1.0.
 //!
-//! Summary: [`WinchDriver`](crate::adapter::WinchDriver) owns a PWM channel ([`SetDutyCycle`](embedded_hal::pwm::SetDutyCycle)) for motor speed and two
-//! [`OutputPin`](embedded_hal::digital::OutputPin)s for direction and brake. Each tick, [`WinchDriver::apply`](crate::adapter::WinchDriver::apply) moves the
+//! Summary: [`WinchDriver`] owns a PWM channel ([`SetDutyCycle`]) for motor speed and two
+//! [`OutputPin`]s for direction and brake. Each tick, [`WinchDriver::apply`] moves the
 //! commanded reel rate towards the command's signed rate by at most
 //! `max_accel_m_s2 · tick_s`, clamps it to `max_rate_m_s`, and writes all three outputs
 //! (re-asserted every tick, so a glitched output register heals at the next tick).
@@ -11,18 +11,28 @@
 //! zero for one tick before the direction pin changes, so the H-bridge never switches
 //! direction under load. The brake engages when the command holds (target rate zero) and
 //! the ramp has reached zero: duty goes to zero first, then the brake. On a fault (an
-//! output error, a non-finite command, or [`WinchDriver::fault`](crate::adapter::WinchDriver::fault)) the driver stops at once,
+//! output error, a non-finite command, or [`WinchDriver::fault`]) the driver stops at once,
 //! without ramping (the brake takes the load), and stays stopped until
-//! [`WinchDriver::clear_fault`](crate::adapter::WinchDriver::clear_fault).
+//! [`WinchDriver::clear_fault`].
 //!
-//! Errors: each bus error is wrapped in [`WinchError`](crate::adapter::WinchError) with the portable kind from the
+//! Errors: each bus error is wrapped in [`WinchError`] with the portable kind from the
 //! HAL error's `.kind()`, naming the output that failed.
 //!
 //! Assumptions and limitations: open-loop rate (duty proportional to rate); closing the
 //! loop on the encoder belongs to the controller's winch model. The controller already
 //! limits rate and acceleration; the driver's limits are the hardware's, a second guard.
 //!
-//! Parameters: [`WinchConfig`](crate::adapter::WinchConfig).
+//! Parameters: [`WinchConfig`].
+//!
+//! [`WinchCommand`]: tether_controller::WinchCommand
+//! [`WinchDriver`]: crate::adapter::WinchDriver
+//! [`SetDutyCycle`]: embedded_hal::pwm::SetDutyCycle
+//! [`OutputPin`]: embedded_hal::digital::OutputPin
+//! [`WinchDriver::apply`]: crate::adapter::WinchDriver::apply
+//! [`WinchDriver::fault`]: crate::adapter::WinchDriver::fault
+//! [`WinchDriver::clear_fault`]: crate::adapter::WinchDriver::clear_fault
+//! [`WinchError`]: crate::adapter::WinchError
+//! [`WinchConfig`]: crate::adapter::WinchConfig
 
 use embedded_hal::digital::{self, OutputPin, PinState};
 use embedded_hal::pwm::{self, SetDutyCycle};

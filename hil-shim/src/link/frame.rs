@@ -1,8 +1,8 @@
 //! Wire layout of one link frame, before COBS byte stuffing (smoltcp `wire` style).
 //!
-//! Summary: a [`Frame`](crate::link::frame::Frame) is a view over a byte buffer with checked length and typed field
+//! Summary: a [`Frame`] is a view over a byte buffer with checked length and typed field
 //! accessors; the message body is an opaque payload here (its encoding lives in
-//! [`message`](crate::link::message)).
+//! [`message`]).
 //!
 //! ```text
 //!  0         1        2               6                       n-4          n
@@ -19,6 +19,9 @@
 //!
 //! Assumptions and limitations: `new_checked` checks only the length (as in smoltcp); the
 //! receiver checks CRC, version, kind and sequence in that order.
+//!
+//! [`Frame`]: crate::link::frame::Frame
+//! [`message`]: crate::link::message
 
 use crc::{CRC_32_ISCSI, Crc};
 

@@ -1,8 +1,12 @@
 //! Health of the link as the target reports it: receive counters and link state.
 //!
-//! Summary: [`RxCounters`](crate::link::RxCounters) counts every frame the receiver accepted and every rejection by
-//! kind; [`LinkState`](crate::link::LinkState) is the staleness verdict of the monitor; [`Health`](crate::link::Health) is what the
+//! Summary: [`RxCounters`] counts every frame the receiver accepted and every rejection by
+//! kind; [`LinkState`] is the staleness verdict of the monitor; [`Health`] is what the
 //! target sends back in each command message.
+//!
+//! [`RxCounters`]: crate::link::RxCounters
+//! [`LinkState`]: crate::link::LinkState
+//! [`Health`]: crate::link::Health
 
 use serde::{Deserialize, Serialize};
 

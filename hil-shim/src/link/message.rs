@@ -1,18 +1,28 @@
 //! The messages of the link and their payload encoding (postcard over serde).
 //!
-//! Summary: the host sends one [`SensorMessage`](crate::link::SensorMessage) per controller tick (measurements and at
-//! most one telecommand); the target answers with one [`CommandMessage`](crate::link::CommandMessage) (winch command,
+//! Summary: the host sends one [`SensorMessage`] per controller tick (measurements and at
+//! most one telecommand); the target answers with one [`CommandMessage`] (winch command,
 //! mode, health and the controller's log records of that tick as opaque bytes). A
-//! [`Message`](crate::link::Message) is either; its [`Kind`](crate::link::Kind) byte goes in the frame header, its body is the
+//! [`Message`] is either; its [`Kind`] byte goes in the frame header, its body is the
 //! frame payload.
 //!
 //! Encoding: postcard 1 (stable, documented wire format: varint integers, `f32` as 4
 //! little-endian bytes, `Option` as a 0/1 tag, enums as a varint variant index). Parsing is
 //! strict: trailing bytes after the body are an error. Field order and variant order are
-//! the wire format: changing them changes [`VERSION`](crate::link::frame::VERSION).
+//! the wire format: changing them changes [`VERSION`].
 //!
-//! The bodies carry the controller's own types ([`Inputs`](tether_controller::input::Inputs), [`Mode`](tether_controller::mode::Mode), [`WinchCommand`](tether_controller::WinchCommand))
-//! through the serde mirrors of [`wire`](crate::link::wire), bit for bit.
+//! The bodies carry the controller's own types ([`Inputs`], [`Mode`], [`WinchCommand`])
+//! through the serde mirrors of [`wire`], bit for bit.
+//!
+//! [`SensorMessage`]: crate::link::SensorMessage
+//! [`CommandMessage`]: crate::link::CommandMessage
+//! [`Message`]: crate::link::Message
+//! [`Kind`]: crate::link::Kind
+//! [`VERSION`]: crate::link::frame::VERSION
+//! [`Inputs`]: tether_controller::input::Inputs
+//! [`Mode`]: tether_controller::mode::Mode
+//! [`WinchCommand`]: tether_controller::WinchCommand
+//! [`wire`]: crate::link::wire
 
 use super::health::Health;
 use super::wire;

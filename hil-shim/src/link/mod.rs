@@ -1,18 +1,24 @@
 //! The serial link protocol a hardware-in-the-loop rig speaks (issue 5).
 //!
-//! Summary: the host sends one [`SensorMessage`](crate::link::SensorMessage) per tick, the target answers with one
-//! [`CommandMessage`](crate::link::CommandMessage). Each message travels as one frame: a version byte, a kind byte, a
+//! Summary: the host sends one [`SensorMessage`] per tick, the target answers with one
+//! [`CommandMessage`]. Each message travels as one frame: a version byte, a kind byte, a
 //! sequence number, the postcard-encoded body and a CRC-32, COBS-stuffed between two 0x00
 //! delimiters. The same code runs in the firmware and in the host's HIL runner.
 //!
-//! I/O: [`Transmitter::encode`](crate::link::Transmitter::encode) writes the bytes of a frame into a buffer;
-//! [`Receiver::push`](crate::link::Receiver::push) takes received bytes one at a time and yields validated messages,
-//! counting each kind of bad input; [`LinkMonitor`](crate::link::LinkMonitor) holds the tether when the link falls
+//! I/O: [`Transmitter::encode`] writes the bytes of a frame into a buffer;
+//! [`Receiver::push`] takes received bytes one at a time and yields validated messages,
+//! counting each kind of bad input; [`LinkMonitor`] holds the tether when the link falls
 //! silent.
 //!
 //! Dependencies: `postcard` + `serde` for the bodies (documented, stable encoding),
 //! `cobs` for the byte stuffing, `crc` for the checksum; the frame header follows the
 //! smoltcp `wire` pattern by hand because it is six bytes.
+//!
+//! [`SensorMessage`]: crate::link::SensorMessage
+//! [`CommandMessage`]: crate::link::CommandMessage
+//! [`Transmitter::encode`]: crate::link::Transmitter::encode
+//! [`Receiver::push`]: crate::link::Receiver::push
+//! [`LinkMonitor`]: crate::link::LinkMonitor
 
 /// Wire layout of one frame: header fields, payload, CRC.
 pub mod frame;

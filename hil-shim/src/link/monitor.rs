@@ -1,14 +1,20 @@
 //! Link staleness: how long since the last good frame, and the hold it forces.
 //!
-//! Summary: [`LinkMonitor`](crate::link::LinkMonitor) is told each tick whether a good frame arrived; when none has
+//! Summary: [`LinkMonitor`] is told each tick whether a good frame arrived; when none has
 //! arrived for more than the configured timeout (in target ticks) the link is
-//! [`LinkState::Stale`](crate::link::LinkState::Stale) and [`LinkMonitor::guard`](crate::link::LinkMonitor::guard) replaces any winch command by
-//! [`WinchCommand::Hold`](tether_controller::WinchCommand::Hold). Before the first good frame the link is
-//! [`LinkState::Waiting`](crate::link::LinkState::Waiting), which holds too. Good frames make it fresh again at once.
+//! [`LinkState::Stale`] and [`LinkMonitor::guard`] replaces any winch command by
+//! [`WinchCommand::Hold`]. Before the first good frame the link is
+//! [`LinkState::Waiting`], which holds too. Good frames make it fresh again at once.
 //!
 //! Assumptions: the tick count is the target's own, monotonic clock (not the host tick in
 //! the messages, which stops when the link does). A tick earlier than the last good one
 //! (impossible with a monotonic clock) counts as zero age.
+//!
+//! [`LinkMonitor`]: crate::link::LinkMonitor
+//! [`LinkState::Stale`]: crate::link::LinkState::Stale
+//! [`LinkMonitor::guard`]: crate::link::LinkMonitor::guard
+//! [`WinchCommand::Hold`]: tether_controller::WinchCommand::Hold
+//! [`LinkState::Waiting`]: crate::link::LinkState::Waiting
 
 use super::health::LinkState;
 use tether_controller::WinchCommand;

@@ -1,16 +1,16 @@
 //! The byte-at-a-time receiver: from a serial byte stream to validated messages.
 //!
-//! Summary: [`Receiver::push`](crate::link::Receiver::push) takes one byte (as a UART delivers it) and, at each frame
-//! delimiter, yields either a validated [`Received`](crate::link::Received) message or the [`ReceiveError`](crate::link::ReceiveError) that
-//! rejected the frame. Every rejection is counted by kind in [`RxCounters`](crate::link::RxCounters); a rejected
+//! Summary: [`Receiver::push`] takes one byte (as a UART delivers it) and, at each frame
+//! delimiter, yields either a validated [`Received`] message or the [`ReceiveError`] that
+//! rejected the frame. Every rejection is counted by kind in [`RxCounters`]; a rejected
 //! frame is never acted on. The receiver needs no reset: whatever garbage came before,
 //! the next delimited good frame is accepted.
 //!
-//! Algorithm, per delimited run of bytes (see [`frame`](crate::link::frame) for the layout):
+//! Algorithm, per delimited run of bytes (see [`frame`] for the layout):
 //! 1. COBS is undone byte by byte as the bytes arrive, by the `cobs` crate's state machine
 //!    (`DecoderState`; its slice decoders index in ways the compiler cannot prove in
 //!    bounds, which the firmware's no-panic proof rejects). Broken stuffing: `framing`;
-//! 2. more than [`FRAME_LEN_MAX`](crate::link::transmitter::FRAME_LEN_MAX) decoded bytes:
+//! 2. more than [`FRAME_LEN_MAX`] decoded bytes:
 //!    `oversize` (the rest of the run is skipped);
 //! 3. shorter than header plus CRC: `truncated`;
 //! 4. CRC: `crc`; then version: `version`; kind: `unknown_kind`; direction:
@@ -24,6 +24,13 @@
 //! Assumptions and limitations: the first accepted frame sets the sequence origin, so the
 //! sender must not restart its numbering while the receiver runs (a restarted host is
 //! rejected as a replay until its numbers pass the old ones).
+//!
+//! [`Receiver::push`]: crate::link::Receiver::push
+//! [`Received`]: crate::link::Received
+//! [`ReceiveError`]: crate::link::ReceiveError
+//! [`RxCounters`]: crate::link::RxCounters
+//! [`frame`]: crate::link::frame
+//! [`FRAME_LEN_MAX`]: crate::link::transmitter::FRAME_LEN_MAX
 
 use super::frame::{Frame, VERSION};
 use super::health::RxCounters;

@@ -1,15 +1,21 @@
-//! The controller's command-log records as carried in a [`CommandMessage`](crate::link::CommandMessage).
+//! The controller's command-log records as carried in a [`CommandMessage`].
 //!
 //! Summary: the target moves the oldest records of the controller's
-//! [`CommandLog`](tether_controller::log::CommandLog) into the message's log bytes with
-//! [`drain_records`](crate::link::records::drain_records), whole records only (each is the controller's own 44-byte encoding,
-//! `Record::encode`, with its CRC); the host gets them back with [`records`](crate::link::records::records). The log
+//! [`CommandLog`] into the message's log bytes with
+//! [`drain_records`], whole records only (each is the controller's own 44-byte encoding,
+//! `Record::encode`, with its CRC); the host gets them back with [`records`]. The log
 //! header (format version, build id, configuration) is not sent: the host writes it from
 //! the same configuration, so that the PIL `commands.log` is built exactly as in SIL.
 //!
-//! Assumptions and limitations: at most [`LOG_RECORDS_MAX`](crate::link::message::LOG_RECORDS_MAX)
+//! Assumptions and limitations: at most [`LOG_RECORDS_MAX`]
 //! records a tick leave the target; more stay in the controller's ring for the next
 //! ticks (the ring counts what it has to drop).
+//!
+//! [`CommandMessage`]: crate::link::CommandMessage
+//! [`CommandLog`]: tether_controller::log::CommandLog
+//! [`drain_records`]: crate::link::records::drain_records
+//! [`records`]: crate::link::records::records
+//! [`LOG_RECORDS_MAX`]: crate::link::message::LOG_RECORDS_MAX
 
 use super::message::LogBytes;
 use tether_controller::log::{CommandLog, DecodeError, RECORD_LEN, Record};

@@ -1,12 +1,18 @@
 //! Encoding messages into delimited, stuffed frames, and the sending sequence counter.
 //!
-//! Summary: [`encode_frame`](crate::link::encode_frame) writes `0x00, COBS(header, payload, CRC), 0x00` into a caller
-//! buffer of [`ENCODED_LEN_MAX`](crate::link::ENCODED_LEN_MAX) bytes; [`Transmitter`](crate::link::Transmitter) numbers the frames of one direction.
+//! Summary: [`encode_frame`] writes `0x00, COBS(header, payload, CRC), 0x00` into a caller
+//! buffer of [`ENCODED_LEN_MAX`] bytes; [`Transmitter`] numbers the frames of one
+//! direction.
 //!
 //! Algorithm: postcard body into the payload field, header, CRC-32 over header and payload
-//! ([`frame`](crate::link::frame)), then COBS (`cobs` crate) so that 0x00 only ever delimits.
+//! ([`frame`]), then COBS (`cobs` crate) so that 0x00 only ever delimits.
 //! The leading delimiter makes a frame cut short upstream end at the start of the next one,
 //! so the receiver loses only the cut frame, not the good one after it.
+//!
+//! [`encode_frame`]: crate::link::encode_frame
+//! [`ENCODED_LEN_MAX`]: crate::link::ENCODED_LEN_MAX
+//! [`Transmitter`]: crate::link::Transmitter
+//! [`frame`]: crate::link::frame
 
 use super::frame::{self, Frame, HEADER_LEN, VERSION};
 use super::message::{EmitError, Message, PAYLOAD_LEN_MAX};

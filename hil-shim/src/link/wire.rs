@@ -3,7 +3,7 @@
 //!
 //! Summary: the controller crate has no serde (it need not know about the link); each of
 //! its types that crosses the link has a private mirror here with the same fields, and the
-//! `with` modules ([`tick`](crate::link::wire::tick), [`inputs`](crate::link::wire::inputs), [`mode`](crate::link::wire::mode), [`winch_command`](crate::link::wire::winch_command)) serialize the
+//! `with` modules ([`tick`], [`inputs`], [`mode`], [`winch_command`]) serialize the
 //! controller's type through its mirror. Conversions are exhaustive struct literals and
 //! matches with no `_` arm: a change of a controller type breaks this build rather than the
 //! wire. `f64` orbit values and `f32` readings travel as their exact bits, so the firmware
@@ -11,8 +11,14 @@
 //!
 //! Assumptions and limitations: the mirrors follow the controller's field and variant
 //! order; reordering them is a wire change and bumps
-//! [`VERSION`](crate::link::frame::VERSION). A `serde` feature in the controller would
+//! [`VERSION`]. A `serde` feature in the controller would
 //! make this module unnecessary.
+//!
+//! [`tick`]: crate::link::wire::tick
+//! [`inputs`]: crate::link::wire::inputs
+//! [`mode`]: crate::link::wire::mode
+//! [`winch_command`]: crate::link::wire::winch_command
+//! [`VERSION`]: crate::link::frame::VERSION
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use tether_controller::WinchCommand;
@@ -314,12 +320,18 @@ macro_rules! with_mirror {
             use super::*;
 
             /// Serializes through the mirror.
-            pub fn serialize<S: Serializer>(value: &$ty, serializer: S) -> Result<S::Ok, S::Error> {
+            pub fn serialize<S>(value: &$ty, serializer: S) -> Result<S::Ok, S::Error>
+            where
+                S: Serializer,
+            {
                 <$wire>::from(*value).serialize(serializer)
             }
 
             /// Deserializes through the mirror.
-            pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<$ty, D::Error> {
+            pub fn deserialize<'de, D>(deserializer: D) -> Result<$ty, D::Error>
+            where
+                D: Deserializer<'de>,
+            {
                 <$wire>::deserialize(deserializer).map(<$ty>::from)
             }
         }

@@ -7,7 +7,8 @@ use crate::link::frame::Frame;
 use crate::link::transmitter::{ENCODED_LEN_MAX, encode_frame};
 use proptest::prelude::*;
 
-/// `fixture::sensor(7)` with sequence 0, as encoded by version 1 (golden: a change of these bytes is a change of the wire format).
+/// `fixture::sensor(7)` with sequence 0, as encoded by version 1 (golden: a change of these
+/// bytes is a change of the wire format; `firmware/src/bin/link_check.rs` holds a copy).
 static SENSOR_SEQ_0: [u8; 79] = [
     0x00, 0x03, 0x01, 0x01, 0x01, 0x01, 0x01, 0x07, 0x07, 0x01, 0x19, 0x04, 0x9E, 0x3F, 0x02, 0x01,
     0x04, 0x50, 0x9A, 0x44, 0x01, 0x05, 0x80, 0xBE, 0x01, 0x01, 0x01, 0x03, 0x48, 0x41, 0x02, 0x01,
@@ -369,7 +370,9 @@ proptest! {
     /// Arbitrary bytes never panic the receiver, and any frame it accepts has a matching
     /// CRC: checked by re-decoding each delimited run independently.
     #[test]
-    fn arbitrary_bytes_never_panic_nor_yield_bad_crc(stream in proptest::collection::vec(any::<u8>(), 0..2048)) {
+    fn arbitrary_bytes_never_panic_nor_yield_bad_crc(
+        stream in proptest::collection::vec(any::<u8>(), 0..2048)
+    ) {
         let mut rx = target();
         let verdicts = feed(&mut rx, &stream);
         let delimited: Vec<&[u8]> = {
@@ -391,7 +394,10 @@ proptest! {
     /// one that was sent, in sending order, and every intact frame after a gap is accepted.
     #[test]
     fn damaged_stream_yields_only_sent_messages(
-        damage in proptest::collection::vec((any::<u8>(), proptest::collection::vec(any::<u8>(), 0..40)), 1..30)
+        damage in proptest::collection::vec(
+            (any::<u8>(), proptest::collection::vec(any::<u8>(), 0..40)),
+            1..30,
+        )
     ) {
         let mut rx = target();
         let mut out = [0_u8; ENCODED_LEN_MAX];
