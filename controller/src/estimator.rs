@@ -14,7 +14,8 @@
 //! the residual r = wrap_[−π,π)(z − α⁻) updates α = α⁻ + g_α·r and α̇ = α̇ + g_β·r/Δt.
 //! Without a measurement it coasts on α̇. The gains (g_α, g_β) are the configuration's
 //! `alpha_gain`, `rate_gain` (stable for 0 < g_α < 1, 0 < g_β < 4 − 2g_α). The first
-//! two measurements initialise α and a finite-difference α̇.
+//! two measurements initialise α and a finite-difference α̇; the estimate counts as fresh
+//! after [`SETTLE_MEASUREMENTS`](crate::estimator::SETTLE_MEASUREMENTS).
 //!
 //! Assumptions and limitations: between length changes α̇ is nearly constant over a few
 //! ticks (the gravity-gradient torque modulates it at 2α by a relative ~3(ḟ/α̇)²); the
@@ -29,6 +30,11 @@ use core::f32::consts::TAU;
 use crate::config::ValidConfig;
 use crate::input::{Inputs, Reading};
 use crate::time::Tick;
+
+/// Measurements before the spin estimate counts as fresh: the first two initialise α and
+/// a raw finite-difference α̇ (noise/Δt: ±0.2 rad/s for ±0.02 rad at 10 Hz, enough to
+/// trip the spin-rate limit); the α–β filter needs ~1/√β ticks to average it down.
+pub const SETTLE_MEASUREMENTS: u8 = 20;
 
 /// Integer phase units per turn for α, as f32.
 const ALPHA_UNITS: f32 = 4_294_967_296.0;
@@ -129,6 +135,15 @@ impl SpinTracker {
         else {
             return;
         };
+        // After a gap longer than the timeout the coasted state is not trusted: restart.
+        let timeout = u64::from(c.alpha_timeout_ticks);
+        if self
+            .last_seen
+            .is_some_and(|t| now.saturating_since(t) >= timeout)
+        {
+            self.measurements = 0;
+            self.rate_rad_s = 0.0;
+        }
         // The measurement was taken `age` ticks ago: bring it to now with α̇.
         let z = m.value + self.rate_rad_s * dt * m.age_ticks as f32;
         let z = to_units(z);
@@ -147,6 +162,7 @@ impl SpinTracker {
                 let step = c.alpha_gain * residual / TAU * ALPHA_UNITS;
                 self.phase = self.phase.wrapping_add(step as i32 as u32);
                 self.rate_rad_s += c.rate_gain * residual / dt;
+                self.measurements = self.measurements.saturating_add(1);
             }
         }
         if !self.rate_rad_s.is_finite() {
@@ -159,7 +175,7 @@ impl SpinTracker {
 
     /// The current estimate.
     pub fn estimate(&self, now: Tick, cfg: &ValidConfig) -> SpinEstimate {
-        let fresh = self.measurements >= 2
+        let fresh = self.measurements >= SETTLE_MEASUREMENTS
             && self.last_seen.is_some_and(|t| {
                 now.saturating_since(t) < u64::from(cfg.config().alpha_timeout_ticks)
             });
@@ -335,7 +351,9 @@ mod tests {
     }
 
     /// α goes stale after `alpha_timeout_ticks` without a measurement and coasts on α̇
-    /// meanwhile (the coasted angle is exact to the f32 rate: < 1e-3 rad after 19 ticks).
+    /// meanwhile (the coasted angle is exact to the f32 rate: < 1e-3 rad after 19 ticks);
+    /// after the gap the tracker restarts and needs `SETTLE_MEASUREMENTS` again (noise-free
+    /// ramp: the rate is then exact to 1e-3 rad/s, f32 finite differences).
     #[test]
     fn alpha_goes_stale_after_timeout() {
         let c = cfg();
@@ -371,5 +389,31 @@ mod tests {
         });
         tr.update(Tick::new(70), nan, 0.0, &c);
         assert_eq!(tr.estimate(Tick::new(70), &c).freshness, Freshness::Stale);
+        // Measurements resume: the tracker restarts and is fresh again only once settled.
+        for k in 71..(70 + u64::from(SETTLE_MEASUREMENTS)) {
+            let z = Some(Reading {
+                value: 0.01 * k as f32,
+                age_ticks: 0,
+            });
+            tr.update(Tick::new(k), z, 0.0, &c);
+            assert_eq!(
+                tr.estimate(Tick::new(k), &c).freshness,
+                Freshness::Stale,
+                "tick {k}"
+            );
+        }
+        let k = 70 + u64::from(SETTLE_MEASUREMENTS);
+        tr.update(
+            Tick::new(k),
+            Some(Reading {
+                value: 0.01 * k as f32,
+                age_ticks: 0,
+            }),
+            0.0,
+            &c,
+        );
+        let est = tr.estimate(Tick::new(k), &c);
+        assert_eq!(est.freshness, Freshness::Fresh);
+        assert!((est.rate_rad_s - 0.1).abs() < 1e-3, "{}", est.rate_rad_s);
     }
 }

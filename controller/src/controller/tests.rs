@@ -47,7 +47,7 @@ impl World {
             encoder_ok: true,
         };
         w.step_with(Some(OrbitUpdate::Elements(elements(7.0e6, 0.01))), None);
-        w.run(5);
+        w.run(30);
         w
     }
 
