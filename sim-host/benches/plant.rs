@@ -27,7 +27,10 @@ fn full_model(c: &mut Criterion) {
     let mut group = c.benchmark_group("full_model_rtol_1e-10");
     for length_m in [20e3, 180e3] {
         for orbits in [1.0, 10.0, 100.0] {
-            let id = BenchmarkId::new(format!("l_{}km", length_m / 1e3), format!("{orbits}_orbits"));
+            let id = BenchmarkId::new(
+                format!("l_{}km", length_m / 1e3),
+                format!("{orbits}_orbits"),
+            );
             group.bench_function(id, |b| {
                 b.iter(|| {
                     let mut p = Plant::new(

@@ -51,9 +51,9 @@ impl<F: Fn(f64) -> f64> LengthSchedule for F {
 /// Which way a Table 3 schedule moves a and e.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Apsides {
-    /// [ȧ]_max: retrieve to l_min at perigee (f = 0), deploy to l_max at apogee (f = π).
+    /// \[ȧ\]_max: retrieve to l_min at perigee (f = 0), deploy to l_max at apogee (f = π).
     Raise,
-    /// [ȧ]_min: deploy to l_max at perigee, retrieve to l_min at apogee.
+    /// \[ȧ\]_min: deploy to l_max at perigee, retrieve to l_min at apogee.
     Lower,
 }
 

@@ -11,7 +11,7 @@
 //!   toward the centre; with that axis Eq 4 would carry the opposite sign of cos α, so
 //!   the equations as printed use the outward radial.
 //! - Angles are not wrapped in the state (the integrator needs them continuous); wrap
-//!   them for display with [`wrap_angle`].
+//!   them for display with [`crate::state::wrap_angle`].
 
 /// Number of integrated components: the six of [`State`] plus the winch work.
 pub(crate) const DIM: usize = 7;

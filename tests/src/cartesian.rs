@@ -15,7 +15,7 @@
 //! (linearly and quadratically in time with the step errors), so the multiplier imposes
 //! Baumgarte's stabilized C̈ + 2βĊ + β²C = 0 instead (adding 2βĊ + β²C inside the
 //! bracket), which changes nothing on the exact solution, where C = Ċ = 0; β =
-//! [`BAUMGARTE_RATE_RAD_S`] damps C in tens of seconds while β·h ≲ 1 for the steps.
+//! [`crate::cartesian::BAUMGARTE_RATE_RAD_S`] damps C in tens of seconds while β·h ≲ 1 for the steps.
 //! Nothing here shares code with the polar equations of `tether_sim`: only the length
 //! profile (the input) and the conversion of the initial state.
 

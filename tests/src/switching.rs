@@ -4,7 +4,7 @@
 
 use tether_sim::{LengthProfile, LengthSample, SmoothChange};
 
-/// Table 3's [ȧ]_max law flown open-loop in time.
+/// Table 3's \[ȧ\]_max law flown open-loop in time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ApsisSwitching {
     /// Shortest length, m (held from perigee to apogee).
