@@ -173,7 +173,8 @@ impl Integrator {
     }
 }
 
-/// True if `t` equals `t_stop` up to a few units in the last place (t_prev + h rounds).
-fn reached(t: f64, t_stop: f64) -> bool {
+/// True if `t` equals `t_stop` up to a few units in the last place (t_prev + h rounds,
+/// and a runner's k·Δt differs from a winch's t + Δt by an ulp or two).
+pub(crate) fn reached(t: f64, t_stop: f64) -> bool {
     (t - t_stop).abs() <= 4.0 * f64::EPSILON * t_stop.abs().max(1.0)
 }

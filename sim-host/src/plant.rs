@@ -15,7 +15,7 @@ use crate::diagnostics::Diagnostics;
 use crate::elements::Elements;
 use crate::equations::FullModel;
 use crate::gravity::GravityTerms;
-use crate::integrator::{Integrator, StepError, Tolerances};
+use crate::integrator::{Integrator, StepError, Tolerances, reached};
 use crate::length::{LengthProfile, LengthSample};
 use crate::params::{Field, ParamError, Problem, ValidParams, finite, positive};
 use crate::state::{DIM, State};
@@ -157,8 +157,14 @@ impl<L: LengthProfile> Plant<L> {
             let piece_end = self.length.smooth_until(self.time_s);
             let at_break = piece_end <= t_s;
             let stop = if at_break { piece_end } else { t_s };
-            self.integrate_piece(stop)
-                .inspect_err(|e| self.ended = Some(*e))?;
+            if reached(self.time_s, stop) {
+                // A stop within a few ulps (e.g. the runner's k·Δt against the winch's
+                // t + Δt): no step that short is meaningful, the state moves by ~1e-16 s.
+                self.time_s = stop;
+            } else {
+                self.integrate_piece(stop)
+                    .inspect_err(|e| self.ended = Some(*e))?;
+            }
             if at_break {
                 self.length.reached_break(stop);
             }

@@ -9,6 +9,8 @@ mod bad_input;
 mod cartesian;
 /// Conservation of M and E with a fixed tether; bookkeeping of the winch work.
 mod conservation;
+/// The plant driven tick by tick through the winch.
+mod lockstep;
 /// Table 3 on the full model and the mean-element propagator.
 mod table3;
 /// The averaged force against the spin average of the exact force.
