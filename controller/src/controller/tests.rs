@@ -561,7 +561,8 @@ proptest! {
     /// orbit updates), fed through a winch that follows the commands: every command is
     /// finite, within ±v_max and never deploys at or beyond l_max nor retrieves at or
     /// below l_min (of the length the controller acted on), and the consistent winch
-    /// stays inside [l_min, l_max] (1 mm: f32 rounding).
+    /// stays inside [l_min, l_max] (1 mm: f32 rounding). Every mode change and every
+    /// telecommand is logged in its step.
     #[test]
     fn any_inputs_command_stays_inside_limits(
         steps in prop::collection::vec(
@@ -572,6 +573,7 @@ proptest! {
         let cfg = Config::default().validate().unwrap();
         let mut ctl = Controller::new(cfg, 7_000.0);
         let mut l = 7_000.0f32;
+        let mut mode = Mode::Idle;
         for (k, (alpha, encoder_ok, tension, orbit, tc, noise)) in steps.into_iter().enumerate() {
             let measured = if noise.is_finite() { l } else { noise };
             let inputs = Inputs {
@@ -586,6 +588,17 @@ proptest! {
             prop_assert!(v.is_finite() && v.abs() <= 50.0);
             l += v * 0.1;
             prop_assert!((4_000.0 - 1e-3..=10_000.0 + 1e-3).contains(&l), "l = {}", l);
+            // Every mode change is logged in the same step with its new mode, and every
+            // telecommand leaves a record (accepted or rejected).
+            let records: Vec<Record> = core::iter::from_fn(|| ctl.log_mut().pop()).collect();
+            if out.mode != mode {
+                prop_assert!(records.iter().any(|r| r.mode_code == out.mode.code() && r.reason != Reason::Law));
+            }
+            if tc.is_some() {
+                prop_assert!(records.iter().any(|r| matches!(r.reason, Reason::Telecommand(..))));
+            }
+            prop_assert_eq!(out.log_dropped, 0);
+            mode = out.mode;
         }
     }
 }
