@@ -21,6 +21,8 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+/// The documented default case (400 km orbit, λ1 = 0.5, spin 0.051 rad/s, 20–180 km).
+pub mod default_case;
 /// Angular momentum, energy, spin momentum, tension.
 pub mod diagnostics;
 /// Osculating elements of the mass center.
