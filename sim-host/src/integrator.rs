@@ -12,7 +12,7 @@
 //! `Vec` of outputs, with no step API.)
 //!
 //! Error control: Hairer's mixed norm, sk_i = atol_i + rtol_i · |y_i|, with
-//! atol_i = rtol · (typical size of component i), see [`crate::integrator::Tolerances`]. The angles φ and α
+//! atol_i = rtol · (typical size of component i), see `Tolerances::relative`. The angles φ and α
 //! get rtol_i = 0: they grow without bound (α by ~300 rad per orbit at a fast spin), and
 //! a tolerance relative to their size would loosen their control as the run goes on
 //! (at rtol 1e-10 that alone made the energy drift 2.6e-9 over 10 orbits at l = 180 km).
@@ -29,7 +29,7 @@ type Dop853 = ExplicitRungeKutta<Ordinary, DormandPrince, f64, [f64; DIM], 8, 12
 
 /// Error tolerances of the integration.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Tolerances {
+pub(crate) struct Tolerances {
     /// Relative tolerance per component.
     pub rtol: [f64; DIM],
     /// Absolute tolerance per component, in the component's unit.

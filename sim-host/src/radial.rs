@@ -189,3 +189,44 @@ impl RadialMotion {
         Ok((self.apsidal_angle_rad()? - core::f64::consts::PI) / self.half_radial_period_s()?)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// With a 1 m tether the motion is Kepler's: Φ = π to 1e-10 (F_r/g ≈ 4e-15 here, so
+    /// what remains is the quadrature and turning-point error) and T½ = π√(a³/μ) to 1e-10.
+    #[test]
+    fn kepler_limit() {
+        let p = ValidParams::earth();
+        let s = State::at_perigee(p.mu_m3_s2(), 6.778e6, 0.05, 0.0, 0.051);
+        let m = RadialMotion::from_state(p, &s, 1.0);
+        let phi = m.apsidal_angle_rad().unwrap();
+        assert!((phi - core::f64::consts::PI).abs() < 1e-10, "{phi}");
+        let a: f64 = 6.778e6 / 0.95;
+        let half = core::f64::consts::PI * (a.powi(3) / p.mu_m3_s2()).sqrt();
+        let t = m.half_radial_period_s().unwrap();
+        assert!(((t - half) / half).abs() < 1e-10, "{t} vs {half}");
+    }
+
+    /// A circular start has no apsides (or, by rounding, two within 1 mm of its radius),
+    /// and 1.5 times the circular speed (above escape) no bound motion.
+    #[test]
+    fn circular_and_unbound_are_reported() {
+        let p = ValidParams::earth();
+        let s = State::circular(p.mu_m3_s2(), 6.778e6, 0.0, 0.051);
+        let m = RadialMotion::from_state(p, &s, 1.0);
+        match m.turning_points_m() {
+            Err(RadialError::Circular) => {}
+            Ok((lo, hi)) => assert!((lo - 6.778e6).abs() < 1e-3 && (hi - 6.778e6).abs() < 1e-3),
+            Err(e) => panic!("{e}"),
+        }
+        let mut fast = s;
+        fast.phi_dot_rad_s *= 1.5;
+        let m = RadialMotion::from_state(p, &fast, 1.0);
+        assert!(matches!(
+            m.turning_points_m(),
+            Err(RadialError::Unbound { .. })
+        ));
+    }
+}
