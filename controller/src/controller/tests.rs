@@ -602,3 +602,164 @@ proptest! {
         }
     }
 }
+
+/// Averaged-model plant, measured over the second orbit after engagement: osculating a, e, ω, M under the radial force
+/// F_r(ρ, l(t)) of the f64 series (Eqs 23–26), the tether following the controller's
+/// commands, α measured from a fast synthetic spin. Returns (Δa, Δω) and the
+/// instantaneous-switching predictions of Eqs 27 and 29 for the law's bang-bang schedule.
+fn one_orbit_on_averaged_model(maneuver: Maneuver, cfg: Config) -> ((f64, f64), (f64, f64), f32) {
+    let (mut a, mut e, mut w, mut m) = (7.2e6f64, 0.05f64, 0.0f64, 0.0f64);
+    let (lmin, lmax) = (f64::from(cfg.tether_min_m), f64::from(cfg.tether_max_m));
+    let fr = |rho: f64, l: f64| {
+        // First three terms of the series, f64 (λ₁ = λ₂ = 1/2: s_n = 2^{−2n}).
+        let x2 = (l / rho).powi(2);
+        -MU / (rho * rho)
+            * (0.75 * 0.25 * x2
+                + 0.703_125 * 0.0625 * x2 * x2
+                + 0.683_593_75 * 0.015_625 * x2.powi(3))
+    };
+    let anomaly = |m: f64, e: f64| {
+        let mut big_e = m;
+        for _ in 0..30 {
+            big_e -= (big_e - e * big_e.sin() - m) / (1.0 - e * big_e.cos());
+        }
+        2.0 * ((1.0 + e).sqrt() * (big_e / 2.0).sin()).atan2((1.0 - e).sqrt() * (big_e / 2.0).cos())
+    };
+    let cfg = cfg.validate().unwrap();
+    let mut ctl = Controller::new(cfg, 7_000.0);
+    let mut l = 7_000.0f64;
+    let el = Elements {
+        semi_major_axis_m: a,
+        eccentricity: e,
+        argument_of_perigee_rad: w,
+        mean_anomaly_rad: m,
+        epoch: Tick::new(0),
+    };
+    let n0 = (MU / a.powi(3)).sqrt();
+    let ticks = (std::f64::consts::TAU / n0 / 0.1) as u64;
+    let (mut a0, mut w0) = (a, w);
+    let mut efficiency = 0.0;
+    for k in 0..(2 * ticks + 600) {
+        let inputs = Inputs {
+            alpha_rad: Some(Reading {
+                value: (0.5 * 0.1 * k as f64 % std::f64::consts::TAU) as f32,
+                age_ticks: 0,
+            }),
+            tether: Some(Reading {
+                value: TetherReading {
+                    length_m: l as f32,
+                    rate_m_s: 0.0,
+                },
+                age_ticks: 0,
+            }),
+            tension_n: None,
+            orbit: (k == 0).then_some(OrbitUpdate::Elements(el)),
+            telecommand: (k == 600).then_some(Telecommand::Engage(maneuver)),
+        };
+        let out = ctl.step(Tick::new(k), &inputs);
+        l += f64::from(out.command.signed_rate_m_s()) * 0.1;
+        if k < 600 {
+            continue; // settle the tracker, then engage
+        }
+        if k == 600 + ticks {
+            // Measure over the second orbit: every transition is then a full swing.
+            (a0, w0) = (a, w);
+        }
+        efficiency = out.expected_efficiency.unwrap();
+        let n = (MU / a.powi(3)).sqrt();
+        let f = anomaly(m, e);
+        let p = a * (1.0 - e * e);
+        let rho = p / (1.0 + e * f.cos());
+        let force = fr(rho, l);
+        let s = (1.0 - e * e).sqrt();
+        let da = 2.0 * e * f.sin() / (n * s) * force;
+        let de = s * f.sin() / (n * a) * force;
+        let dw = -s * f.cos() / (n * a * e) * force;
+        let dm = n - (1.0 - e * e) / (n * a * e) * (2.0 * e * rho / p - f.cos()) * force;
+        a += da * 0.1;
+        e += de * 0.1;
+        w += dw * 0.1;
+        m += dm * 0.1;
+    }
+    // Eqs 27, 29 with the ideal schedule, by a 20 000-point midpoint rule over f.
+    let n = n0;
+    let (mut ia, mut iw) = (0.0f64, 0.0f64);
+    let pts = 20_000;
+    let e0 = 0.05f64;
+    for j in 0..pts {
+        let f = (j as f64 + 0.5) * std::f64::consts::TAU / pts as f64;
+        let long = match maneuver {
+            Maneuver::RaiseApsides => f.sin() < 0.0,
+            Maneuver::LowerApsides => f.sin() > 0.0,
+            Maneuver::AdvancePerigee => f.cos() > 0.0,
+            Maneuver::RegressPerigee => f.cos() < 0.0,
+            _ => unreachable!(),
+        };
+        let rho = 7.2e6 * (1.0 - e0 * e0) / (1.0 + e0 * f.cos());
+        let g = fr(rho, if long { lmax } else { lmin }) / (1.0 + e0 * f.cos()).powi(2);
+        ia += f.sin() * g;
+        iw += -f.cos() * g;
+    }
+    let df = std::f64::consts::TAU / pts as f64;
+    let period = std::f64::consts::TAU / n;
+    let adot = e0 * (1.0 - e0 * e0) / (std::f64::consts::PI * n) * ia * df;
+    let wdot = (1.0 - e0 * e0).powi(2) / (2.0 * std::f64::consts::PI * n * 7.2e6 * e0) * iw * df;
+    ((a - a0, w - w0), (adot * period, wdot * period), efficiency)
+}
+
+/// A winch whose full swing (6 km at 5 m/s, 1 m/s²: 1 205 s) covers 1.3 rad of f at
+/// perigee, so finite speed costs a visible share of the effect.
+fn slow_winch() -> Config {
+    Config {
+        winch_rate_max_m_s: 5.0,
+        winch_accel_max_m_s2: 1.0,
+        ..Config::default()
+    }
+}
+
+/// Whether `share` (measured / ideal) is the expected efficiency η: the law's η uses
+/// the perigee ḟ, the widest ramp, so the measured share may exceed it slightly (the
+/// mean ramp is narrower); it must lie in [η − 0.01, η + 0.03]. Measured: a 0.932,
+/// ω 0.937 against η = 0.923, while instantaneous switching would give 1.
+fn share_is_efficiency(share: f64, eta: f32) -> bool {
+    let eta = f64::from(eta);
+    share > eta - 0.01 && share < eta + 0.03
+}
+
+/// Table 3 through the whole controller (tracker, Kepler, centred transitions, limiter)
+/// on the averaged model, over the second orbit after engagement: a rises (lowering:
+/// falls) by the instantaneous-switching prediction of Eq 27 times the expected
+/// efficiency (`share_is_efficiency`; the acceleration phases and the
+/// (1 + e cos f)⁻² weight are outside the ramp model).
+#[test]
+fn maneuver_apsides_rate_matches_eq27() {
+    for (maneuver, sign) in [
+        (Maneuver::RaiseApsides, 1.0),
+        (Maneuver::LowerApsides, -1.0),
+    ] {
+        let ((da, _), (da_ideal, _), eta) = one_orbit_on_averaged_model(maneuver, slow_winch());
+        let share = da / da_ideal;
+        assert!(da * sign > 0.0, "{maneuver:?}: Δa = {da}");
+        assert!(
+            share_is_efficiency(share, eta),
+            "{maneuver:?}: Δa {da} vs {da_ideal}, η {eta}"
+        );
+    }
+}
+
+/// Table 4 the same way against Eq 29: ω advances (regresses) by η times the ideal.
+#[test]
+fn maneuver_perigee_rate_matches_eq29() {
+    for (maneuver, sign) in [
+        (Maneuver::AdvancePerigee, 1.0),
+        (Maneuver::RegressPerigee, -1.0),
+    ] {
+        let ((_, dw), (_, dw_ideal), eta) = one_orbit_on_averaged_model(maneuver, slow_winch());
+        let share = dw / dw_ideal;
+        assert!(dw * sign > 0.0, "{maneuver:?}: Δω = {dw}");
+        assert!(
+            share_is_efficiency(share, eta),
+            "{maneuver:?}: Δω {dw} vs {dw_ideal}, η {eta}"
+        );
+    }
+}
