@@ -2,7 +2,8 @@
 //!
 //! Summary: [`WinchCommand`](crate::output::WinchCommand) is the one actuator command of the flight code. It is always
 //! finite and, when produced by the controller, already inside the length, rate and
-//! acceleration limits of the configured winch (see `winch.rs`). [`Output`](crate::output::Output) carries it
+//! acceleration limits of the configured winch (see `winch.rs`), on the understanding that
+//! the winch holds the commanded rate until the next step (one tick). [`Output`](crate::output::Output) carries it
 //! with the telemetry of the step: mode, faults, the law's target and the estimates.
 
 use crate::estimator::SpinEstimate;
