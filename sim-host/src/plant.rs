@@ -73,6 +73,10 @@ pub struct IntegrationStats {
 }
 
 /// The full-model plant with length source `L` (a [`crate::Winch`] or a prescribed profile).
+///
+/// Cloning snapshots the whole run (state, integrator, length source) so a runner can
+/// branch from it.
+#[derive(Clone)]
 pub struct Plant<L: LengthProfile> {
     params: ValidParams,
     length: L,
@@ -293,6 +297,18 @@ impl<L: LengthProfile> Plant<L> {
             attempted_steps: self.integrator.attempted,
             evaluations: self.integrator.evaluations,
         }
+    }
+}
+
+impl<L: LengthProfile + core::fmt::Debug> core::fmt::Debug for Plant<L> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Plant")
+            .field("time_s", &self.time_s)
+            .field("state", &self.state())
+            .field("length", &self.length)
+            .field("params", &self.params)
+            .field("ended", &self.ended)
+            .finish_non_exhaustive()
     }
 }
 

@@ -11,25 +11,19 @@ fn build(length_m: f64, state: State) -> Result<Plant<ConstantLength>, tether_si
 
 #[test]
 fn nonpositive_length_is_refused() {
-    let e = build(0.0, start(0.0, 0.0, SPIN_RAD_S))
-        .err()
-        .expect("refused");
+    let e = build(0.0, start(0.0, 0.0, SPIN_RAD_S)).expect_err("refused");
     assert_eq!(
         (e.field, e.problem),
         (Field::LengthMin, Problem::NotPositive)
     );
-    let e = build(-5.0, start(0.0, 0.0, SPIN_RAD_S))
-        .err()
-        .expect("refused");
+    let e = build(-5.0, start(0.0, 0.0, SPIN_RAD_S)).expect_err("refused");
     assert!(e.to_string().contains("-5"), "{e}");
 }
 
 /// 10 % of the 6,778 km perigee radius is 677.8 km: 700 km is refused, 600 km accepted.
 #[test]
 fn length_not_small_against_perigee_is_refused() {
-    let e = build(700e3, start(0.0, 0.0, SPIN_RAD_S))
-        .err()
-        .expect("refused");
+    let e = build(700e3, start(0.0, 0.0, SPIN_RAD_S)).expect_err("refused");
     assert_eq!(e.field, Field::LengthMax);
     assert!(
         matches!(e.problem, Problem::NotSmallAgainstPerigee(limit) if (limit - 0.1 * PERIGEE_M).abs() < 1.0)
@@ -57,11 +51,11 @@ fn inverted_winch_range_is_refused() {
 fn radius_below_surface_and_nan_state_are_refused() {
     let mut s = start(0.0, 0.0, SPIN_RAD_S);
     s.rho_m = 6.0e6;
-    let e = build(20e3, s).err().expect("refused");
+    let e = build(20e3, s).expect_err("refused");
     assert_eq!(e.field, Field::State("rho_m"));
     let mut s = start(0.0, 0.0, SPIN_RAD_S);
     s.alpha_dot_rad_s = f64::NAN;
-    let e = build(20e3, s).err().expect("refused");
+    let e = build(20e3, s).expect_err("refused");
     assert_eq!(
         (e.field, e.problem),
         (Field::State("alpha_dot_rad_s"), Problem::NotFinite)
@@ -73,8 +67,7 @@ fn radius_below_surface_and_nan_state_are_refused() {
         0.0,
         f64::NAN,
     )
-    .err()
-    .expect("refused");
+    .expect_err("refused");
     assert_eq!(e.field, Field::Integrator("rtol"));
 }
 
@@ -87,9 +80,8 @@ fn profile_reaching_zero_length_is_refused() {
         start_s: 0.0,
         duration_s: 100.0,
     };
-    let e = Plant::new(earth(), change, start(0.0, 0.0, SPIN_RAD_S), 0.0, RTOL)
-        .err()
-        .expect("refused");
+    let e =
+        Plant::new(earth(), change, start(0.0, 0.0, SPIN_RAD_S), 0.0, RTOL).expect_err("refused");
     assert_eq!(e.field, Field::LengthMin);
 }
 
