@@ -12,7 +12,7 @@
 //! largest ḟ of the orbit (at perigee).
 //!
 //! Parameters: `tension_max_n`, `spin_rate_max_rad_s`, `averaging_ratio_min`, timeouts.
-//! `Faults` is a `u16` with named bits rather than the `bitflags` crate: six constants
+//! `Faults` is a `u16` with named bits rather than the `bitflags` crate: seven constants
 //! and two methods, with a stable layout that the command log stores verbatim.
 
 use crate::config::ValidConfig;
