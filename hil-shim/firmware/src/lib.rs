@@ -20,5 +20,5 @@
 
 /// Process exit through semihosting with any status code.
 pub mod exit;
-/// Transmit side of the CMSDK APB UART0 of the mps2-an386 board (the console).
+/// The CMSDK APB UART0 of the mps2-an386 board (console, or the link to the host).
 pub mod uart;

@@ -1,7 +1,7 @@
-//! Transmit side of the CMSDK APB UART0 at `0x4000_4000` (Arm CMSDK technical reference,
+//! The CMSDK APB UART0 at `0x4000_4000` (Arm CMSDK technical reference,
 //! "APB UART"; QEMU `hw/char/cmsdk-apb-uart.c`).
 //!
-//! Registers: DATA `+0x0`; STATE `+0x4` (bit 0 TX buffer full, bit 1 RX buffer full); CTRL
+//! Registers: DATA `+0x0` (write: send a byte; read: the received byte); STATE `+0x4` (bit 0 TX buffer full, bit 1 RX buffer full); CTRL
 //! `+0x8` (bit 0 TX enable, bit 1 RX enable); BAUDDIV `+0x10`, which must be ≥ 16 or QEMU
 //! ignores the UART. Under QEMU with `-nographic` UART0 is the console on standard output.
 //!
@@ -17,27 +17,43 @@ const STATE: usize = BASE + 0x4;
 const CTRL: usize = BASE + 0x8;
 const BAUDDIV: usize = BASE + 0x10;
 const STATE_TX_FULL: u32 = 1 << 0;
+const STATE_RX_FULL: u32 = 1 << 1;
 const CTRL_TX_ENABLE: u32 = 1 << 0;
+const CTRL_RX_ENABLE: u32 = 1 << 1;
 /// Smallest divider QEMU accepts; the emulated line has no real baud rate.
 const BAUD_DIVIDER: u32 = 16;
 
 static TAKEN: AtomicBool = AtomicBool::new(false);
 
-/// The one handle of UART0's transmitter.
+/// The one handle of UART0.
 #[derive(Debug)]
 pub struct Uart {
     _private: (),
 }
 
 impl Uart {
-    /// Enables the transmitter and returns the handle, once; `None` afterwards.
+    /// Enables transmitter and receiver and returns the handle, once; `None` afterwards.
     pub fn take() -> Option<Self> {
         if TAKEN.swap(true, Ordering::AcqRel) {
             return None;
         }
         write_register(BAUDDIV, BAUD_DIVIDER);
-        write_register(CTRL, CTRL_TX_ENABLE);
+        write_register(CTRL, CTRL_TX_ENABLE | CTRL_RX_ENABLE);
         Some(Self { _private: () })
+    }
+
+    /// The received byte, if one is waiting (never blocks).
+    pub fn read_byte(&mut self) -> Option<u8> {
+        if read_register(STATE) & STATE_RX_FULL == 0 {
+            return None;
+        }
+        // The data register holds the byte in its low 8 bits.
+        Some((read_register(DATA) & 0xFF) as u8)
+    }
+
+    /// Sends every byte of `bytes`.
+    pub fn write_all(&mut self, bytes: &[u8]) {
+        bytes.iter().for_each(|&byte| self.write_byte(byte));
     }
 
     /// Sends one byte, waiting while the transmit buffer is full.

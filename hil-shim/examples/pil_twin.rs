@@ -1,0 +1,217 @@
+//! Processor-in-the-loop check of the controller on the emulated Cortex-M4F, without the
+//! plant: starts QEMU (`mps2-an386`) on the `pil` firmware with UART0 on a local TCP
+//! socket, sends a scripted sensor frame each tick (with corrupted frames injected), and
+//! checks that every answer equals, bit for bit, what the same controller stepped on the
+//! host (the twin) decides: command, mode, tick and log records. Corrupted frames must get
+//! no answer and leave the controller untouched.
+//!
+//! `cargo run --release -p tether-hil --example pil_twin -- ELF [TICKS]` (ELF: the `pil`
+//! binary of `hil-shim/firmware`, TICKS default 600 = one minute of flight at 10 Hz).
+//! Prints one summary line; exits non-zero on the first mismatch.
+
+use std::error::Error;
+use std::io::{Read, Write};
+use std::net::{TcpListener, TcpStream};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+use tether_controller::input::{
+    Elements, Inputs, OrbitUpdate, Reading, Telecommand, TetherReading,
+};
+use tether_controller::log::Record;
+use tether_controller::{Config, Controller, Maneuver, Tick};
+use tether_hil::link::records::records;
+use tether_hil::link::{
+    CommandMessage, Direction, ENCODED_LEN_MAX, Message, Received, Receiver, SensorMessage,
+    Transmitter,
+};
+
+/// Initial tether length of the firmware's controller, m.
+const INITIAL_LENGTH_M: f32 = 5_000.0;
+/// Every this many ticks, one corrupted copy of the frame goes first.
+const CORRUPT_EVERY: u64 = 25;
+/// Longest wait for QEMU to connect or answer.
+const TIMEOUT: Duration = Duration::from_secs(10);
+
+/// Scripted inputs of tick `k`: α turning at 0.3 rad a tick, tether at 5 km, elements at
+/// tick 0, a spin-up telecommand at tick 2, an over-tension burst at ticks 300..305 (safe
+/// mode) and a clear-safe telecommand at tick 400.
+fn inputs(k: u64) -> Inputs {
+    let reading = |value| Reading {
+        value,
+        age_ticks: 0,
+    };
+    let telecommand = match k {
+        2 => Some(Telecommand::Engage(Maneuver::SpinUp {
+            target_rate_rad_s: 0.5,
+        })),
+        400 => Some(Telecommand::ClearSafe),
+        _ => None,
+    };
+    Inputs {
+        alpha_rad: Some(reading((k as f32 * 0.3) % std::f32::consts::TAU)),
+        tether: Some(Reading {
+            value: TetherReading {
+                length_m: 5_000.0,
+                rate_m_s: 0.0,
+            },
+            age_ticks: 0,
+        }),
+        tension_n: Some(reading(if (300..305).contains(&k) {
+            5_000.0
+        } else {
+            100.0
+        })),
+        orbit: (k == 0).then_some(OrbitUpdate::Elements(Elements {
+            semi_major_axis_m: 7_000_000.0,
+            eccentricity: 0.01,
+            argument_of_perigee_rad: 0.5,
+            mean_anomaly_rad: 0.0,
+            epoch: Tick::new(0),
+        })),
+        telecommand,
+    }
+}
+
+/// QEMU with UART0 connected to `port` on the loopback; killed when dropped.
+struct Qemu(Child);
+
+impl Qemu {
+    fn start(elf: &str, port: u16) -> Result<Self, Box<dyn Error>> {
+        let chardev = format!("socket,id=u0,host=127.0.0.1,port={port},server=off,nodelay=on");
+        let child = Command::new("qemu-system-arm")
+            .args([
+                "-machine",
+                "mps2-an386",
+                "-cpu",
+                "cortex-m4",
+                "-display",
+                "none",
+            ])
+            .args([
+                "-monitor",
+                "none",
+                "-chardev",
+                &chardev,
+                "-serial",
+                "chardev:u0",
+            ])
+            .args([
+                "-semihosting-config",
+                "enable=on,target=native",
+                "-kernel",
+                elf,
+            ])
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .spawn()?;
+        Ok(Self(child))
+    }
+}
+
+impl Drop for Qemu {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn accept(listener: &TcpListener) -> Result<TcpStream, Box<dyn Error>> {
+    listener.set_nonblocking(true)?;
+    let deadline = Instant::now() + TIMEOUT;
+    loop {
+        match listener.accept() {
+            Ok((stream, _)) => {
+                stream.set_nonblocking(false)?;
+                stream.set_nodelay(true)?;
+                stream.set_read_timeout(Some(TIMEOUT))?;
+                return Ok(stream);
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock && Instant::now() < deadline => {
+                std::thread::sleep(Duration::from_millis(10));
+            }
+            Err(e) => return Err(format!("QEMU did not connect: {e}").into()),
+        }
+    }
+}
+
+/// Reads until one command message arrives.
+fn answer(stream: &mut TcpStream, rx: &mut Receiver) -> Result<CommandMessage, Box<dyn Error>> {
+    let mut byte = [0_u8; 1];
+    loop {
+        stream.read_exact(&mut byte)?;
+        match rx.push(byte[0]) {
+            Some(Ok(Received {
+                message: Message::Command(command),
+                ..
+            })) => return Ok(command),
+            Some(Err(error)) => return Err(format!("bad frame from the target: {error}").into()),
+            _ => {}
+        }
+    }
+}
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let mut args = std::env::args().skip(1);
+    let elf = args.next().ok_or("usage: pil_twin ELF [TICKS]")?;
+    let ticks: u64 = args.next().map(|t| t.parse()).transpose()?.unwrap_or(600);
+
+    let listener = TcpListener::bind("127.0.0.1:0")?;
+    let _qemu = Qemu::start(&elf, listener.local_addr()?.port())?;
+    let mut stream = accept(&listener)?;
+
+    let mut twin = Controller::new(
+        Config::default().validate().map_err(|e| format!("{e:?}"))?,
+        INITIAL_LENGTH_M,
+    );
+    let (mut tx, mut rx) = (Transmitter::new(), Receiver::new(Direction::ToHost));
+    let mut out = [0_u8; ENCODED_LEN_MAX];
+    let (mut corrupted, mut records_checked, mut moving) = (0_u64, 0_usize, 0_u64);
+    let started = Instant::now();
+    for k in 0..ticks {
+        let sensor = Message::Sensor(SensorMessage {
+            tick: Tick::new(k),
+            inputs: inputs(k),
+        });
+        if k % CORRUPT_EVERY == CORRUPT_EVERY - 1 {
+            let len = tx.encode(&sensor, &mut out)?;
+            out[len / 2] ^= 0x10;
+            stream.write_all(&out[..len])?;
+            corrupted += 1;
+        }
+        let len = tx.encode(&sensor, &mut out)?;
+        stream.write_all(&out[..len])?;
+        let got = answer(&mut stream, &mut rx)?;
+        let expected = twin.step(Tick::new(k), &inputs(k));
+        let twin_records: Vec<Record> = std::iter::from_fn(|| twin.log_mut().pop())
+            .take(5)
+            .collect();
+        let sent: Vec<Record> = records(&got.log)
+            .collect::<Result<_, _>>()
+            .map_err(|e| format!("{e:?}"))?;
+        if got.tick != Tick::new(k)
+            || got.winch.signed_rate_m_s().to_bits() != expected.command.signed_rate_m_s().to_bits()
+            || got.winch != expected.command
+            || got.mode != expected.mode
+            || sent != twin_records
+        {
+            return Err(format!(
+                "tick {k}: target {:?} {:?} {sent:?}, host {:?} {:?} {twin_records:?}",
+                got.winch, got.mode, expected.command, expected.mode
+            )
+            .into());
+        }
+        records_checked += sent.len();
+        moving += u64::from(got.winch.signed_rate_m_s() != 0.0);
+        let rejected = got.health.rx.crc + got.health.rx.framing;
+        if u64::from(rejected) != corrupted {
+            return Err(format!("tick {k}: {rejected} rejections, {corrupted} injected").into());
+        }
+    }
+    let seconds = started.elapsed().as_secs_f64();
+    println!(
+        "pil_twin: {ticks} ticks ({moving} with the winch moving), {records_checked} log \
+         records, {corrupted} corrupted frames rejected, 0 mismatches; {:.0} ticks/s",
+        ticks as f64 / seconds
+    );
+    Ok(())
+}
