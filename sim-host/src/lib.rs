@@ -1,4 +1,7 @@
-//! Host simulator of the spinning tether: full and averaged dynamics, winch model.
+//! Host simulator of the spinning tether: full and averaged dynamics, winch model, and the
+//! software-in-the-loop (SIL) runner that flies the real flight controller
+//! (`tether-controller`) against them, with scenarios, reports, plots, Monte Carlo
+//! campaigns and the winch-command-log tool behind the `tether-sim` command line.
 //!
 //! The physics follows Baoyin, Yu and Li, "Orbit Maneuver of Spinning Tether via Tidal
 //! Force" (equation numbers in the docs are the paper's). Units are SI; quantities
@@ -20,6 +23,8 @@
 //! assert!(((m1 - m0) / m0).abs() < 1e-11);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+
+// The plant: full dynamics (Eqs 4–8, 16–19) and the averaged model (Eqs 9–15, 22–29).
 
 /// The documented default case (400 km orbit, λ1 = 0.5, spin 0.051 rad/s, 20–180 km).
 pub mod default_case;
@@ -49,6 +54,30 @@ pub mod state;
 pub mod tidal;
 /// Rate- and acceleration-limited winch.
 pub mod winch;
+
+// Software in the loop: scenarios, sensors, the lockstep runner, the averaged prediction
+// beside it, reports and the command line.
+
+/// What each command does.
+pub mod app;
+/// The `tether-sim` command line.
+pub mod cli;
+/// Reading winch command logs: inspect, export, plot, diff.
+pub mod logbook;
+/// Monte Carlo campaigns over dispersions, sharded for batch systems.
+pub mod montecarlo;
+/// SVG plots.
+pub mod plot;
+/// The averaged model's prediction of a scenario's mean elements and spin momentum.
+pub mod prediction;
+/// `timeseries.csv` rows, `summary.json`, secular rates.
+pub mod report;
+/// Scenarios: what a run flies, as validated TOML; the built-in maneuvers of the paper.
+pub mod scenario;
+/// Sensor model: noisy, late, dropping α; quantized encoder; uplinked orbit elements.
+pub mod sensor;
+/// The lockstep SIL runner: plant → sensors → controller → winch, tick by tick.
+pub mod sil;
 
 pub use diagnostics::Diagnostics;
 pub use elements::Elements;

@@ -1,5 +1,6 @@
-//! Integration tests of the plant (paper Eqs 4–8, 16–19) and of the averaged model
-//! (Eqs 9–15, 22–29): one module per topic.
+//! Integration tests of the plant (paper Eqs 4–8, 16–19), of the averaged model
+//! (Eqs 9–15, 22–29) and of the flight controller's laws flown closed-loop on the full
+//! dynamics (Tables 2–4, Section V.B): one module per topic.
 
 /// The averaged model against integrations of the averaged and full equations.
 mod averaged;
@@ -11,6 +12,10 @@ mod cartesian;
 mod conservation;
 /// The plant driven tick by tick through the winch.
 mod lockstep;
+/// Each law moves its target the right way at the averaged-model rate, in closed loop.
+mod maneuvers;
+/// Faults end in their documented reaction and are logged; runs repeat bit for bit.
+mod safety;
 /// Table 3 on the full model and the mean-element propagator.
 mod table3;
 /// The averaged force against the spin average of the exact force.

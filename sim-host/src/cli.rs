@@ -1,0 +1,124 @@
+//! The `tether-sim` command line: the shape users script against.
+//!
+//! `main.rs` parses these types and calls [`crate::app`]; everything a command does lives
+//! in the library so the cross-crate tests run the same code.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// Software-in-the-loop simulator, log inspector and Monte Carlo driver of the tidal-tether
+/// flight controller.
+#[derive(Debug, Parser)]
+#[command(name = "tether-sim", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Fly a scenario closed-loop: plant, sensors, the real controller, winch; write the
+    /// report into DIR.
+    Run(RunArgs),
+    /// List the built-in scenarios, one line each.
+    Scenarios,
+    /// Print a built-in scenario as TOML, to copy and edit.
+    Scenario {
+        /// Name of the built-in scenario.
+        name: String,
+    },
+    /// Read a winch command log written by a run or downlinked from orbit.
+    #[command(subcommand)]
+    Log(LogCommand),
+    /// Monte Carlo campaign over a scenario's dispersions.
+    Montecarlo(MonteCarloArgs),
+}
+
+/// Which models a run integrates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelChoice {
+    /// The full dynamics (Eqs 4–6) in the loop with the controller.
+    Full,
+    /// The averaged model (Eqs 27–29) under the same tether schedule, open loop.
+    Averaged,
+    /// Both: the closed-loop full run and the averaged prediction beside it.
+    Both,
+}
+
+/// Arguments of `run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// A built-in scenario name or a scenario TOML file.
+    pub scenario: String,
+    /// Output folder (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Override the scenario's duration, s.
+    #[arg(long)]
+    pub duration_s: Option<f64>,
+    /// Override the scenario's seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Which models to run.
+    #[arg(long, value_enum, default_value_t = ModelChoice::Both)]
+    pub model: ModelChoice,
+}
+
+/// `log` subcommands.
+#[derive(Debug, Subcommand)]
+pub enum LogCommand {
+    /// Header, configuration, counts, extremes, switching-phase errors, gaps, completeness.
+    Inspect {
+        /// The command log file.
+        file: PathBuf,
+    },
+    /// Every record as CSV on stdout.
+    Export {
+        /// The command log file.
+        file: PathBuf,
+        /// Write CSV (the only format so far; the flag keeps scripts explicit).
+        #[arg(long, required = true)]
+        csv: bool,
+    },
+    /// SVG plots of the commands, modes and switching phases.
+    Plot {
+        /// The command log file.
+        file: PathBuf,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// The first record where two logs differ.
+    Diff {
+        /// First log.
+        a: PathBuf,
+        /// Second log.
+        b: PathBuf,
+    },
+}
+
+/// Arguments of `montecarlo`.
+#[derive(Debug, Args)]
+pub struct MonteCarloArgs {
+    /// `merge` to join shard results, or a built-in scenario name or a scenario file.
+    pub scenario: String,
+    /// Shard result files to join (with `merge`).
+    pub shards: Vec<PathBuf>,
+    /// Number of runs in the whole campaign.
+    #[arg(long, default_value_t = 16)]
+    pub runs: u32,
+    /// Campaign seed: run i draws from a stream derived from (seed, i).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Run only shard K of N (1-based), e.g. `--shard 3/8` for a batch array job.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Override the scenario's duration, s.
+    #[arg(long)]
+    pub duration_s: Option<f64>,
+    /// Output folder for the campaign summary (and shard result).
+    #[arg(long)]
+    pub out: PathBuf,
+}

@@ -1,0 +1,411 @@
+//! Reading winch command logs: inspect, export, plot and diff.
+//!
+//! The bytes are decoded by the flight code's own decoder (`tether_controller::log`), so
+//! the ground tool reads exactly the layout the controller writes. A log is read up to
+//! its last valid record: a truncated or corrupted file is reported with the byte offset
+//! where the damage starts, never a crash.
+
+use std::collections::BTreeMap;
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::fmt::Write as _;
+use tether_controller::WinchCommand;
+use tether_controller::log::{
+    CommandKind, DecodeError, HEADER_LEN, Header, RECORD_LEN, Reason, Record, RecordReader, Verdict,
+};
+
+/// How much of a log could be read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Completeness {
+    /// Every byte belongs to a valid record.
+    Complete,
+    /// The file ends inside a record starting at this byte.
+    Truncated {
+        /// Offset of the partial record.
+        at_byte: usize,
+    },
+    /// A record starting at this byte fails its checksum or holds an impossible field.
+    Malformed {
+        /// Offset of the bad record.
+        at_byte: usize,
+        /// What was wrong.
+        error: DecodeError,
+    },
+}
+
+/// A log read into memory.
+#[derive(Debug, Clone)]
+pub struct Log {
+    /// The header.
+    pub header: Header,
+    /// The valid records, in file order.
+    pub records: Vec<Record>,
+    /// Whether the whole file was valid.
+    pub completeness: Completeness,
+}
+
+/// Why a log could not be read at all.
+#[derive(Debug, thiserror::Error)]
+pub enum LogError {
+    /// The file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// The header is missing or damaged: nothing can be trusted.
+    #[error("{path}: bad header ({error:?}) in bytes 0..{HEADER_LEN}")]
+    Header {
+        /// The file.
+        path: String,
+        /// What was wrong.
+        error: DecodeError,
+    },
+}
+
+impl Log {
+    /// Decodes a log from its bytes.
+    ///
+    /// # Errors
+    /// The header's decode error (a damaged record is not an error: see
+    /// [`Log::completeness`]).
+    pub fn parse(bytes: &[u8]) -> Result<Self, DecodeError> {
+        let (header, mut reader) = RecordReader::new(bytes)?;
+        let records: Vec<Record> = reader.by_ref().collect();
+        let completeness = match reader.damage_offset() {
+            None => Completeness::Complete,
+            Some((at_byte, DecodeError::Truncated)) => Completeness::Truncated { at_byte },
+            Some((at_byte, error)) => Completeness::Malformed { at_byte, error },
+        };
+        Ok(Self {
+            header,
+            records,
+            completeness,
+        })
+    }
+
+    /// Reads and decodes a log file.
+    ///
+    /// # Errors
+    /// [`LogError`] when the file cannot be read or its header is damaged.
+    pub fn read(path: &std::path::Path) -> Result<Self, LogError> {
+        let name = path.display().to_string();
+        let bytes = std::fs::read(path).map_err(|source| LogError::Io {
+            path: name.clone(),
+            source,
+        })?;
+        Self::parse(&bytes).map_err(|error| LogError::Header { path: name, error })
+    }
+
+    /// Tick period, s.
+    pub fn tick_s(&self) -> f64 {
+        f64::from(self.header.tick_period_us) * 1e-6
+    }
+}
+
+/// Stable short name of a mode code (`Mode::code`).
+pub fn mode_name(code: u8) -> &'static str {
+    match code {
+        0 => "idle",
+        1 => "hold",
+        2 => "spin-up",
+        3 => "spin-down",
+        4 => "raise-apsides",
+        5 => "lower-apsides",
+        6 => "advance-perigee",
+        7 => "regress-perigee",
+        8 => "hold-apsides",
+        9 => "frozen-orbit",
+        10 => "safe",
+        _ => "unknown",
+    }
+}
+
+/// Short name of a reason, with the telecommand or fault and the verdict.
+pub fn reason_name(reason: &Reason) -> String {
+    let verdict = |v: &Verdict| match v {
+        Verdict::Accepted => "accepted".to_owned(),
+        Verdict::Rejected(why) => format!("rejected: {why:?}"),
+    };
+    match reason {
+        Reason::Law => "law".to_owned(),
+        Reason::Telecommand(kind, v) => {
+            let what = match kind {
+                CommandKind::Idle => "idle".to_owned(),
+                CommandKind::Hold => "hold".to_owned(),
+                CommandKind::Engage(code) => format!("engage {}", mode_name(*code)),
+                CommandKind::Abort => "abort".to_owned(),
+                CommandKind::ClearSafe => "clear-safe".to_owned(),
+            };
+            format!("telecommand {what} ({})", verdict(v))
+        }
+        Reason::Stop(why) => format!("stop: {why:?}"),
+        Reason::OverLimit(limit) => format!("over limit: {limit:?}"),
+        Reason::TargetReached => "target reached".to_owned(),
+        Reason::OrbitUpdate(v) => format!("orbit update ({})", verdict(v)),
+    }
+}
+
+fn command_name(c: WinchCommand) -> &'static str {
+    match c {
+        WinchCommand::Hold => "hold",
+        WinchCommand::Deploy { .. } => "deploy",
+        WinchCommand::Retrieve { .. } => "retrieve",
+    }
+}
+
+/// The ideal switching phases of a mode and which phase they refer to, if it has them:
+/// f = 0, π for Table 3; f = π/2, 3π/2 for Table 4; α = 0, α1 ≈ π/2, π, α2 ≈ 3π/2 for
+/// Table 2 (Eq 20's boundaries are within l/ρ of the quarter points).
+fn ideal_phases(mode_code: u8) -> Option<(&'static str, &'static [f64])> {
+    match mode_code {
+        2 | 3 => Some(("alpha", &[0.0, FRAC_PI_2, PI, 3.0 * FRAC_PI_2])),
+        4 | 5 => Some(("f", &[0.0, PI])),
+        6 | 7 => Some(("f", &[FRAC_PI_2, 3.0 * FRAC_PI_2])),
+        _ => None,
+    }
+}
+
+/// Signed distance from `phase` to the nearest of `ideal`, wrapped to (−π, π].
+fn phase_error(phase: f64, ideal: &[f64]) -> f64 {
+    ideal
+        .iter()
+        .map(|&p| (phase - p + PI).rem_euclid(TAU) - PI)
+        .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+        .unwrap_or(f64::NAN)
+}
+
+/// One length transition of a bang-bang law: where it started and ended, and the error of
+/// its midpoint against the nearest ideal switching phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Switch {
+    /// Tick the move started.
+    pub start_tick: u64,
+    /// Mode code.
+    pub mode_code: u8,
+    /// `alpha` or `f`.
+    pub phase: &'static str,
+    /// Midpoint phase of the transition, rad.
+    pub mid_rad: f64,
+    /// Midpoint minus the nearest ideal phase, rad.
+    pub error_rad: f64,
+}
+
+/// The transitions of the bang-bang laws (a move record followed by the law's hold).
+pub fn switches(records: &[Record]) -> Vec<Switch> {
+    let mut out = Vec::new();
+    for pair in records.windows(2) {
+        let (start, end) = (&pair[0], &pair[1]);
+        let moving = !matches!(start.command, WinchCommand::Hold);
+        let same_law = start.reason == Reason::Law
+            && end.reason == Reason::Law
+            && start.mode_code == end.mode_code;
+        let Some((phase, ideal)) = ideal_phases(start.mode_code) else {
+            continue;
+        };
+        if !(moving && same_law && matches!(end.command, WinchCommand::Hold)) {
+            continue;
+        }
+        let (a, b) = if phase == "f" {
+            (
+                f64::from(start.true_anomaly_rad),
+                f64::from(end.true_anomaly_rad),
+            )
+        } else {
+            (f64::from(start.alpha_rad), f64::from(end.alpha_rad))
+        };
+        let mid = (a + 0.5 * ((b - a + PI).rem_euclid(TAU) - PI)).rem_euclid(TAU);
+        out.push(Switch {
+            start_tick: start.tick.count(),
+            mode_code: start.mode_code,
+            phase,
+            mid_rad: mid,
+            error_rad: phase_error(mid, ideal),
+        });
+    }
+    out
+}
+
+/// Sequence gaps: (sequence expected, sequence found) wherever records were lost.
+pub fn gaps(records: &[Record]) -> Vec<(u32, u32)> {
+    records
+        .windows(2)
+        .filter(|p| p[1].sequence != p[0].sequence.wrapping_add(1))
+        .map(|p| (p[0].sequence.wrapping_add(1), p[1].sequence))
+        .collect()
+}
+
+/// The `log inspect` report as text.
+pub fn inspect(log: &Log) -> String {
+    let h = &log.header;
+    let mut s = String::new();
+    let build = String::from_utf8_lossy(&h.build_id)
+        .trim_end_matches('\0')
+        .to_owned();
+    let _ = writeln!(
+        s,
+        "format      version {} (record {RECORD_LEN} bytes), build {build}",
+        tether_controller::log::FORMAT_VERSION
+    );
+    let _ = writeln!(
+        s,
+        "config      λ1 {}  l {}–{} m  winch {} m/s {} m/s²  tick {} µs  μ {:e}  R {} m",
+        h.lambda1,
+        h.tether_min_m,
+        h.tether_max_m,
+        h.winch_rate_max_m_s,
+        h.winch_accel_max_m_s2,
+        h.tick_period_us,
+        h.mu_m3_s2,
+        h.body_radius_m
+    );
+    let _ = writeln!(
+        s,
+        "limits      perigee floor {} m  spin {} rad/s  tension {} N",
+        h.perigee_floor_altitude_m, h.spin_rate_max_rad_s, h.tension_max_n
+    );
+    let completeness = match log.completeness {
+        Completeness::Complete => "complete".to_owned(),
+        Completeness::Truncated { at_byte } => format!("truncated at byte {at_byte}"),
+        Completeness::Malformed { at_byte, error } => {
+            format!("malformed at byte {at_byte} ({error:?})")
+        }
+    };
+    let _ = writeln!(
+        s,
+        "file        {} records, {completeness}",
+        log.records.len()
+    );
+    let (Some(first), Some(last)) = (log.records.first(), log.records.last()) else {
+        return s;
+    };
+    let span = (last.tick.count() - first.tick.count()) as f64 * log.tick_s();
+    let _ = writeln!(
+        s,
+        "duration    ticks {}–{} ({span:.1} s)",
+        first.tick.count(),
+        last.tick.count()
+    );
+    let lost: u64 = gaps(&log.records)
+        .iter()
+        .map(|(a, b)| u64::from(b.wrapping_sub(*a)))
+        .sum();
+    let _ = writeln!(
+        s,
+        "gaps        {} gaps, {lost} records lost; {} dropped before the first",
+        gaps(&log.records).len(),
+        h.dropped_before
+    );
+    let mut by = |title: &str, key: &dyn Fn(&Record) -> String| {
+        let mut counts: BTreeMap<String, u64> = BTreeMap::new();
+        for r in &log.records {
+            *counts.entry(key(r)).or_default() += 1;
+        }
+        let _ = writeln!(s, "{title}");
+        for (k, n) in counts {
+            let _ = writeln!(s, "  {n:>8}  {k}");
+        }
+    };
+    by("by command", &|r| command_name(r.command).to_owned());
+    by("by mode", &|r| mode_name(r.mode_code).to_owned());
+    by("by reason", &|r| reason_name(&r.reason));
+    let rates = log
+        .records
+        .iter()
+        .map(|r| f64::from(r.command.signed_rate_m_s()));
+    let lengths = log.records.iter().map(|r| f64::from(r.length_m));
+    let (rmin, rmax) = extremes(rates);
+    let (lmin, lmax) = extremes(lengths);
+    let _ = writeln!(s, "rate        {rmin} … {rmax} m/s (commanded, signed)");
+    let _ = writeln!(s, "length      {lmin} … {lmax} m (acted on)");
+    let dropouts = log
+        .records
+        .iter()
+        .filter(|r| {
+            matches!(
+                r.reason,
+                Reason::Stop(tether_controller::mode::StopReason::StaleAlpha)
+            )
+        })
+        .count();
+    let _ = writeln!(s, "dropouts    {dropouts} stale-α stops");
+    let sw = switches(&log.records);
+    if !sw.is_empty() {
+        let errs: Vec<f64> = sw.iter().map(|x| x.error_rad.abs()).collect();
+        let mean = errs.iter().sum::<f64>() / errs.len() as f64;
+        let worst = errs.iter().copied().fold(0.0, f64::max);
+        let _ = writeln!(
+            s,
+            "switching   {} transitions; midpoint error against the ideal phase: mean {:.4} rad, worst {:.4} rad",
+            sw.len(),
+            mean,
+            worst
+        );
+    }
+    s
+}
+
+fn extremes(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    })
+}
+
+/// Every record as CSV (header row with units).
+pub fn export_csv(log: &Log) -> String {
+    let mut s = String::from(
+        "tick,t_s,sequence,mode,command,rate_m_s,reason,faults,alpha_rad,f_rad,length_m\n",
+    );
+    let tick_s = log.tick_s();
+    for r in &log.records {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},\"{}\",{},{},{},{}",
+            r.tick.count(),
+            r.tick.count() as f64 * tick_s,
+            r.sequence,
+            mode_name(r.mode_code),
+            command_name(r.command),
+            r.command.signed_rate_m_s(),
+            reason_name(&r.reason).replace('"', "'"),
+            r.faults.0,
+            r.alpha_rad,
+            r.true_anomaly_rad,
+            r.length_m
+        );
+    }
+    s
+}
+
+/// The first difference between two logs, described; `None` when they are identical.
+pub fn diff(a: &Log, b: &Log) -> Option<String> {
+    if a.header != b.header {
+        return Some(format!(
+            "headers differ:\n  a: {:?}\n  b: {:?}",
+            a.header, b.header
+        ));
+    }
+    for (i, (x, y)) in a.records.iter().zip(&b.records).enumerate() {
+        if x.encode() != y.encode() {
+            return Some(format!(
+                "first divergence at record {i} (tick {} / {}):\n  a: {x:?}\n  b: {y:?}",
+                x.tick.count(),
+                y.tick.count()
+            ));
+        }
+    }
+    match a.records.len().cmp(&b.records.len()) {
+        std::cmp::Ordering::Equal if a.completeness == b.completeness => None,
+        std::cmp::Ordering::Equal => Some(format!(
+            "same records; a is {:?}, b is {:?}",
+            a.completeness, b.completeness
+        )),
+        _ => Some(format!(
+            "identical for {} records; a has {}, b has {}",
+            a.records.len().min(b.records.len()),
+            a.records.len(),
+            b.records.len()
+        )),
+    }
+}

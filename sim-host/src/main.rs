@@ -1,0 +1,16 @@
+//! `tether-sim`: see `tether-sim --help`. All the work is in the library.
+
+use clap::Parser;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = tether_sim::cli::Cli::parse();
+    match tether_sim::app::execute(&cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(tether_sim::app::AppError::Differ) => ExitCode::from(1),
+        Err(error) => {
+            eprintln!("error: {error}");
+            ExitCode::from(2)
+        }
+    }
+}

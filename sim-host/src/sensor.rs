@@ -1,0 +1,164 @@
+//! Sensor model: what the controller would measure, given the truth.
+//!
+//! Each tick [`Sensors::measure`] turns the plant's truth into the controller's
+//! [`Inputs`]:
+//! - α: truth + bias + Gaussian noise, delivered `alpha_latency_ticks` late (its age says
+//!   so), lost with probability `alpha_dropout_probability` per tick and during injected
+//!   dropouts;
+//! - winch encoder: length quantized to `encoder_quantum_m`, rate from the tachometer;
+//! - tension: the truth (Eq 17, in newtons), or the injected spike;
+//! - orbit: osculating elements of the mass center uplinked every
+//!   `orbit_update_period_s` (once at the start when 0), with the position error mapped to
+//!   a semi-major-axis error σ and a mean-anomaly error σ/a, until an injected orbit loss.
+//!
+//! Every draw comes from one ChaCha8 stream seeded by the scenario's seed, in a fixed
+//! order per tick, so a run is bit-for-bit repeatable on any machine.
+
+use crate::scenario::Sensors as SensorSettings;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal, StandardUniform};
+use std::collections::VecDeque;
+use tether_controller::input::{
+    Elements as UplinkElements, Inputs, OrbitUpdate, Reading, TetherReading,
+};
+use tether_controller::time::Tick;
+
+/// The truth a sensor sees at one tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Truth {
+    /// Tether azimuth α, rad.
+    pub alpha_rad: f64,
+    /// Tether length, m.
+    pub length_m: f64,
+    /// Tether rate, m/s.
+    pub length_rate_m_s: f64,
+    /// Tension, N.
+    pub tension_n: f64,
+    /// Osculating semi-major axis, m.
+    pub a_m: f64,
+    /// Osculating eccentricity.
+    pub e: f64,
+    /// Osculating argument of perigee, rad.
+    pub omega_rad: f64,
+    /// Osculating mean anomaly, rad.
+    pub mean_anomaly_rad: f64,
+}
+
+/// Faults the sensor model is told about this tick.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SensorFaults {
+    /// No α measurement arrives.
+    pub alpha_dropout: bool,
+    /// The tension reading is replaced by this value, N.
+    pub tension_spike_n: Option<f64>,
+    /// No orbit update arrives any more.
+    pub orbit_lost: bool,
+}
+
+/// The seeded sensor model of one run.
+pub struct Sensors {
+    settings: SensorSettings,
+    rng: ChaCha8Rng,
+    alpha_noise: Normal<f64>,
+    orbit_noise: Normal<f64>,
+    /// α truths waiting out the latency, oldest first.
+    alpha_delay: VecDeque<f64>,
+    /// Ticks between orbit uplinks (0: only the first).
+    uplink_every_ticks: u64,
+}
+
+impl Sensors {
+    /// A sensor model with these settings, seeded.
+    ///
+    /// # Errors
+    /// A noise standard deviation that is negative or not finite.
+    pub fn new(
+        settings: SensorSettings,
+        seed: u64,
+        tick_s: f64,
+    ) -> Result<Self, rand_distr::NormalError> {
+        let period = settings.orbit_update_period_s;
+        Ok(Self {
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            alpha_noise: Normal::new(0.0, settings.alpha_noise_rad)?,
+            orbit_noise: Normal::new(0.0, settings.orbit_position_error_m)?,
+            alpha_delay: VecDeque::with_capacity(settings.alpha_latency_ticks as usize + 1),
+            uplink_every_ticks: if period > 0.0 {
+                (period / tick_s).round().max(1.0) as u64
+            } else {
+                0
+            },
+            settings,
+        })
+    }
+
+    /// The controller's inputs at tick `now` (telecommands are added by the runner).
+    pub fn measure(&mut self, now: Tick, truth: &Truth, faults: SensorFaults) -> Inputs {
+        let s = self.settings;
+        // Fixed draw order every tick, whether or not a value is used: the stream, and so
+        // the run, does not depend on which faults are active.
+        let noise = self.alpha_noise.sample(&mut self.rng);
+        let dropout_draw: f64 = StandardUniform.sample(&mut self.rng);
+        let a_error = self.orbit_noise.sample(&mut self.rng);
+        let m_error = self.orbit_noise.sample(&mut self.rng);
+
+        self.alpha_delay.push_back(truth.alpha_rad);
+        let latency = s.alpha_latency_ticks as usize;
+        let delayed = if self.alpha_delay.len() > latency {
+            self.alpha_delay.pop_front()
+        } else {
+            None
+        };
+        let lost = faults.alpha_dropout || dropout_draw < s.alpha_dropout_probability;
+        let alpha_rad = match delayed {
+            Some(alpha) if !lost => Some(Reading {
+                value: (alpha + s.alpha_bias_rad + noise) as f32,
+                age_ticks: s.alpha_latency_ticks,
+            }),
+            _ => None,
+        };
+
+        let length_m = quantize(truth.length_m, s.encoder_quantum_m);
+        let tether = Some(Reading {
+            value: TetherReading {
+                length_m: length_m as f32,
+                rate_m_s: truth.length_rate_m_s as f32,
+            },
+            age_ticks: 0,
+        });
+        let tension = faults.tension_spike_n.unwrap_or(truth.tension_n);
+        let tension_n = Some(Reading {
+            value: tension as f32,
+            age_ticks: 0,
+        });
+
+        let due = now.count() == 0
+            || (self.uplink_every_ticks > 0 && now.count().is_multiple_of(self.uplink_every_ticks));
+        let orbit = (due && !faults.orbit_lost).then(|| {
+            OrbitUpdate::Elements(UplinkElements {
+                semi_major_axis_m: truth.a_m + a_error,
+                eccentricity: truth.e,
+                argument_of_perigee_rad: truth.omega_rad,
+                mean_anomaly_rad: truth.mean_anomaly_rad + m_error / truth.a_m,
+                epoch: now,
+            })
+        });
+        Inputs {
+            alpha_rad,
+            tether,
+            tension_n,
+            orbit,
+            telecommand: None,
+        }
+    }
+}
+
+/// Rounds to the nearest multiple of `quantum` (identity for 0).
+fn quantize(x: f64, quantum: f64) -> f64 {
+    if quantum > 0.0 {
+        (x / quantum).round() * quantum
+    } else {
+        x
+    }
+}

@@ -1,0 +1,232 @@
+//! Each law of the paper moves its target the right way on the full dynamics, in closed
+//! loop with the flight controller, at the rate the averaged model predicts.
+//!
+//! Every run here is the built-in scenario of the law, shortened. Tolerances compare the
+//! secular rate measured on orbit means of the full model (least-squares slope over whole
+//! orbits, every tick averaged) with the averaged model's rate (Eqs 27–29 for the orbit
+//! laws; for Table 2 the first-order torque average dh_s/dt = 3μλ1λ2(L² − l²)/(πρ³),
+//! `prediction::spin_momentum_rate`). The averaged model switches instantly; the winch
+//! does not, and a fast length change at an arbitrary spin phase also exchanges angular
+//! momentum between spin and orbit (DESIGN.md), so the full model falls short of the
+//! prediction by a few per cent: the bounds below leave room for that and no more.
+
+use tether_sim::app::{predict, summarize};
+use tether_sim::report::{Rates, Summary};
+use tether_sim::scenario::{self, Maneuver, Scenario};
+use tether_sim::sil::{Flight, RunOptions, fly};
+
+/// Runs a built-in scenario for `duration_s`, optionally switching its law.
+fn run(name: &str, duration_s: f64, law: Option<Maneuver>) -> (Flight, Summary) {
+    let mut s = scenario::builtin(name).expect("built-in scenario");
+    s.duration_s = duration_s;
+    if let Some(m) = law {
+        for tc in &mut s.telecommands {
+            if tc.mode.is_some() {
+                tc.mode = Some(m);
+            }
+        }
+    }
+    fly_scenario(&s)
+}
+
+fn fly_scenario(s: &Scenario) -> (Flight, Summary) {
+    let flight = fly(
+        s,
+        &RunOptions {
+            sample_period_s: 1.0,
+            progress: None,
+        },
+    )
+    .expect("run starts");
+    let prediction = predict(s, Some(&flight)).expect("prediction");
+    let summary = summarize(s, Some(&flight), Some(&prediction), 0.0).expect("summary");
+    (flight, summary)
+}
+
+fn rates(summary: &Summary) -> (Rates, Rates) {
+    (
+        summary.rates_full.expect("full rates"),
+        summary.rates_averaged.expect("averaged rates"),
+    )
+}
+
+fn ratio(full: Option<f64>, averaged: Option<f64>) -> f64 {
+    full.expect("measured") / averaged.expect("predicted")
+}
+
+/// Four orbits of the raise-apsides scenario (a = 7 000 km, e = 0.024).
+const FOUR_ORBITS_S: f64 = 4.0 * 5_828.5;
+
+/// Table 3, [ȧ]max: mean a and e grow together; ȧ within 10 % of Eq 27 (measured +0.6 %;
+/// the controller expects 0.98 of ideal from its 1 000 s ramps, and the spin-phase
+/// exchange of the fast length changes moves the rest by a per cent or two);
+/// ȧ/ė = 2ea/(1 − e²) within 10 %, so p stays put (Section V.A).
+#[test]
+fn raise_apsides_raises_a_and_e_at_the_averaged_rate() {
+    let (_, summary) = run("raise-apsides", FOUR_ORBITS_S, None);
+    let (full, avg) = rates(&summary);
+    assert!(
+        full.a_m_per_h.unwrap() > 0.0 && full.e_per_day.unwrap() > 0.0,
+        "{full:?}"
+    );
+    let r = ratio(full.a_m_per_h, avg.a_m_per_h);
+    assert!((r - 1.0).abs() < 0.10, "ȧ full/averaged = {r}");
+    let i = summary.initial.unwrap();
+    let coupling = 2.0 * i.e * i.a_m / (1.0 - i.e * i.e);
+    let measured = full.a_m_per_h.unwrap() / 3_600.0 / (full.e_per_day.unwrap() / 86_400.0);
+    assert!(
+        (measured / coupling - 1.0).abs() < 0.10,
+        "ȧ/ė = {measured}, 2ea/(1−e²) = {coupling}"
+    );
+}
+
+/// Table 3, [ȧ]min: the reverse schedule lowers a and e at the averaged rate (10 %).
+#[test]
+fn lower_apsides_lowers_a_and_e() {
+    let (_, summary) = run("raise-apsides", FOUR_ORBITS_S, Some(Maneuver::LowerApsides));
+    let (full, avg) = rates(&summary);
+    assert!(
+        full.a_m_per_h.unwrap() < 0.0 && full.e_per_day.unwrap() < 0.0,
+        "{full:?}"
+    );
+    let r = ratio(full.a_m_per_h, avg.a_m_per_h);
+    assert!((r - 1.0).abs() < 0.10, "ȧ full/averaged = {r}");
+}
+
+/// Table 4, [ω̇]max: ω advances within 5 % of Eq 29 (measured −1.0 %) while mean a moves
+/// by less than 5 % of what Table 3 achieves with the same tether (measured 1.7 %).
+#[test]
+fn advance_perigee_advances_omega_and_keeps_a() {
+    let (_, summary) = run("advance-perigee", FOUR_ORBITS_S, None);
+    let (full, avg) = rates(&summary);
+    let r = ratio(full.omega_deg_per_s, avg.omega_deg_per_s);
+    assert!(
+        full.omega_deg_per_s.unwrap() > 0.0 && (r - 1.0).abs() < 0.05,
+        "ω̇ full/averaged = {r}"
+    );
+    assert!(
+        full.a_m_per_h.unwrap().abs() < 0.05 * 50.9,
+        "ȧ = {:?} m/h",
+        full.a_m_per_h
+    );
+}
+
+/// Table 4, [ω̇]min: the reverse schedule regresses ω at the averaged rate (5 %).
+#[test]
+fn regress_perigee_regresses_omega() {
+    let (_, summary) = run(
+        "advance-perigee",
+        FOUR_ORBITS_S,
+        Some(Maneuver::RegressPerigee),
+    );
+    let (full, avg) = rates(&summary);
+    let r = ratio(full.omega_deg_per_s, avg.omega_deg_per_s);
+    assert!(
+        full.omega_deg_per_s.unwrap() < 0.0 && (r - 1.0).abs() < 0.05,
+        "ω̇ full/averaged = {r}"
+    );
+}
+
+/// Table 2, ΔL > 0 (this settles the sign of the table's '1+'/'1−' reading on the full
+/// model): h_s grows, at the first-order torque average times the efficiency the law
+/// expects from its finite transitions, within 5 % (measured: 0.959 of ideal against an
+/// expected 0.943, a 1.7 % difference).
+#[test]
+fn spin_up_increases_spin_momentum_at_the_averaged_rate() {
+    let (_, summary) = run("spin-up", 3_000.0, None);
+    let (full, avg) = rates(&summary);
+    let r = ratio(
+        full.spin_momentum_per_orbit_m2_s,
+        avg.spin_momentum_per_orbit_m2_s,
+    );
+    let expected = f64::from(
+        summary
+            .expected_efficiency
+            .expect("the law states its efficiency"),
+    );
+    assert!(full.spin_momentum_per_orbit_m2_s.unwrap() > 0.0, "{full:?}");
+    assert!(
+        (r / expected - 1.0).abs() < 0.05,
+        "Δh_s full/averaged = {r}, expected {expected}"
+    );
+}
+
+/// Table 2, ΔL < 0: the reverse schedule lowers h_s, at the predicted rate times the
+/// expected efficiency within 5 % (measured 0.953 against 0.951).
+#[test]
+fn spin_down_decreases_spin_momentum_at_the_averaged_rate() {
+    let (_, summary) = run("spin-down", 3_000.0, None);
+    let (full, avg) = rates(&summary);
+    let r = ratio(
+        full.spin_momentum_per_orbit_m2_s,
+        avg.spin_momentum_per_orbit_m2_s,
+    );
+    let expected = f64::from(
+        summary
+            .expected_efficiency
+            .expect("the law states its efficiency"),
+    );
+    assert!(full.spin_momentum_per_orbit_m2_s.unwrap() < 0.0, "{full:?}");
+    assert!(
+        (r / expected - 1.0).abs() < 0.05,
+        "Δh_s full/averaged = {r}, expected {expected}"
+    );
+}
+
+/// Section V.B with constant F_r: mean a holds within 0.1 m/h (Table 3 moves it by 50 m/h
+/// with this tether; measured 0.01) and e within 1e-5 per day, while ω regresses at the
+/// Eq 29 rate within 2 % (measured 0.1 %): constant F_r is not constant l.
+#[test]
+fn hold_apsides_holds_a_and_e_and_regresses_omega() {
+    let (_, summary) = run("hold-apsides", FOUR_ORBITS_S, None);
+    let (full, avg) = rates(&summary);
+    assert!(
+        full.a_m_per_h.unwrap().abs() < 0.1,
+        "ȧ = {:?} m/h",
+        full.a_m_per_h
+    );
+    assert!(
+        full.e_per_day.unwrap().abs() < 1e-5,
+        "ė = {:?}/day",
+        full.e_per_day
+    );
+    let r = ratio(full.omega_deg_per_s, avg.omega_deg_per_s);
+    assert!(
+        full.omega_deg_per_s.unwrap() < 0.0 && (r - 1.0).abs() < 0.02,
+        "ω̇ full/averaged = {r}"
+    );
+}
+
+/// Section V.B frozen orbit: a, e and ω all hold: ȧ within 0.1 m/h, ė within 1e-5 per
+/// day and ω̇ within 2 % of the drift that constant F_r gives (measured 0.13 %).
+#[test]
+fn frozen_orbit_holds_a_e_and_omega() {
+    let (_, summary) = run("frozen-orbit", FOUR_ORBITS_S, None);
+    let (full, _) = rates(&summary);
+    assert!(
+        full.a_m_per_h.unwrap().abs() < 0.1,
+        "ȧ = {:?} m/h",
+        full.a_m_per_h
+    );
+    assert!(
+        full.e_per_day.unwrap().abs() < 1e-5,
+        "ė = {:?}/day",
+        full.e_per_day
+    );
+    assert!(
+        full.omega_deg_per_s.unwrap().abs() < 0.02 * 2.284e-6,
+        "ω̇ = {:?} deg/s",
+        full.omega_deg_per_s
+    );
+}
+
+/// Conservation in closed loop: total angular momentum to 1e-11 relative over four orbits
+/// with the tether moving 160 km twice an orbit, and E − E0 equal to the winch's work to
+/// 1e-8 of |E0| (Eqs 7, 18–19).
+#[test]
+fn closed_loop_run_conserves_momentum_and_balances_energy() {
+    let (_, summary) = run("raise-apsides", FOUR_ORBITS_S, None);
+    let c = summary.conservation.unwrap();
+    assert!(c.angular_momentum_rel < 1e-11, "{c:?}");
+    assert!(c.energy_minus_work_rel < 1e-8, "{c:?}");
+}

@@ -1,0 +1,187 @@
+//! Safety on the full dynamics: every injected fault ends in the documented reaction and
+//! appears in the command log with its reason; the same run twice is bit-identical; a
+//! damaged log is read up to its last valid record.
+
+use tether_controller::log::{HEADER_LEN, RECORD_LEN, Reason};
+use tether_controller::mode::{Limit, StopReason};
+use tether_sim::logbook::{Completeness, Log};
+use tether_sim::scenario::{self, FaultKind, Scenario, TimedFault};
+use tether_sim::sil::{Flight, RunOptions, fly};
+
+fn raise(duration_s: f64) -> Scenario {
+    let mut s = scenario::builtin("raise-apsides").expect("built-in");
+    s.duration_s = duration_s;
+    s
+}
+
+fn flown(s: &Scenario) -> Flight {
+    fly(
+        s,
+        &RunOptions {
+            sample_period_s: 1.0,
+            progress: None,
+        },
+    )
+    .expect("run starts")
+}
+
+fn fault(kind: FaultKind, at_s: f64, duration_s: f64, magnitude: f64) -> TimedFault {
+    TimedFault {
+        at_s,
+        kind,
+        duration_s,
+        magnitude,
+    }
+}
+
+/// Time of the first record with this reason, s.
+fn first(flight: &Flight, reason: Reason) -> Option<f64> {
+    flight
+        .records
+        .iter()
+        .find(|r| r.reason == reason)
+        .map(|r| r.tick.count() as f64 * flight.tick_s)
+}
+
+/// After a stop the mode is hold and the commanded reel speed falls monotonically to zero
+/// (the winch cannot stop faster than its acceleration limit), then stays there.
+fn assert_holds_after(f: &Flight, s: &Scenario, from_s: f64, until_s: f64) {
+    let stop_within = s.winch.rate_max_m_s / s.winch.accel_max_m_s2 + 1.0;
+    let mut last = f64::INFINITY;
+    for row in f
+        .rows
+        .iter()
+        .filter(|r| r.t_s > from_s + 0.5 && r.t_s < until_s)
+    {
+        assert_eq!(row.mode, "hold", "at {} s", row.t_s);
+        let speed = row.command_rate_m_s.abs();
+        assert!(
+            speed <= last,
+            "reel speed rose to {speed} m/s at {} s",
+            row.t_s
+        );
+        if row.t_s > from_s + stop_within {
+            assert_eq!(row.command, "hold", "still moving at {} s", row.t_s);
+        }
+        last = speed;
+    }
+}
+
+/// α lost for 300 s in the middle of a transition: the controller notices within its 2 s
+/// timeout, logs `Stop(StaleAlpha)` and holds the length for the rest of the dropout.
+#[test]
+fn raise_stale_alpha_holds_the_tether() {
+    let mut s = raise(3_600.0);
+    s.faults
+        .push(fault(FaultKind::AlphaDropout, 2_800.0, 300.0, 0.0));
+    let f = flown(&s);
+    let at = f
+        .records
+        .iter()
+        .filter(|r| r.reason == Reason::Stop(StopReason::StaleAlpha))
+        .map(|r| r.tick.count() as f64 * f.tick_s)
+        .find(|t| *t > 2_000.0)
+        .expect("stale α logged");
+    assert!(
+        (2_800.0..=2_803.0).contains(&at),
+        "stale α logged at {at} s"
+    );
+    assert_holds_after(&f, &s, at, 3_100.0);
+}
+
+/// No orbit update for longer than the 600 s timeout: `Stop(StaleOrbit)` is logged when
+/// the timeout runs out and the tether is held.
+#[test]
+fn raise_stale_orbit_holds_the_tether() {
+    let mut s = raise(1_800.0);
+    s.controller.orbit_timeout_s = 600.0;
+    s.faults.push(fault(FaultKind::OrbitLoss, 1.0, 0.0, 0.0));
+    let f = flown(&s);
+    let at = first(&f, Reason::Stop(StopReason::StaleOrbit)).expect("stale orbit logged");
+    assert!(
+        (599.0..=602.0).contains(&at),
+        "stale orbit logged at {at} s"
+    );
+    assert_holds_after(&f, &s, at, s.duration_s);
+}
+
+/// A tension reading above the limit sends the controller to safe mode on that tick, logged
+/// as `OverLimit(Tension)`.
+#[test]
+fn raise_tension_spike_ends_in_safe_mode() {
+    let mut s = raise(1_200.0);
+    s.faults
+        .push(fault(FaultKind::TensionSpike, 600.0, 5.0, 2.0e9));
+    let f = flown(&s);
+    let at = first(&f, Reason::OverLimit(Limit::Tension)).expect("over-limit logged");
+    assert!(
+        (600.0..=600.2).contains(&at),
+        "tension limit logged at {at} s"
+    );
+    assert_eq!(f.rows.last().map(|r| r.mode.as_str()), Some("safe"));
+}
+
+/// Two runs of one scenario and seed give the same log bytes and the same time series,
+/// bit for bit (sensor noise and dropouts on).
+#[test]
+fn same_scenario_and_seed_give_identical_outputs() {
+    let s = raise(900.0);
+    let (a, b) = (flown(&s), flown(&s));
+    assert_eq!(a.log, b.log);
+    assert_eq!(a.rows.len(), b.rows.len());
+    for (x, y) in a.rows.iter().zip(&b.rows) {
+        let bits = |r: &tether_sim::report::Row| {
+            [
+                r.t_s,
+                r.rho_m,
+                r.alpha_rad,
+                r.length_m,
+                r.a_m,
+                r.energy_j_kg,
+            ]
+            .map(f64::to_bits)
+        };
+        assert_eq!(bits(x), bits(y));
+    }
+    let mut other = s.clone();
+    other.seed += 1;
+    assert_ne!(
+        flown(&other).log,
+        a.log,
+        "the seed reaches the sensor noise"
+    );
+}
+
+/// A log cut inside its fourth record reads three records and reports truncation at the
+/// byte where the fourth starts; a flipped bit in the second record reads one record and
+/// reports the damage at the second record's first byte.
+#[test]
+fn damaged_logs_are_read_to_the_last_valid_record() {
+    let f = flown(&raise(900.0));
+    assert!(f.records.len() >= 5, "{} records", f.records.len());
+    let whole = Log::parse(&f.log).expect("header");
+    assert_eq!(whole.completeness, Completeness::Complete);
+    assert_eq!(whole.records.len(), f.records.len());
+
+    let cut = &f.log[..HEADER_LEN + 3 * RECORD_LEN + 17];
+    let log = Log::parse(cut).expect("header");
+    assert_eq!(log.records.len(), 3);
+    assert_eq!(
+        log.completeness,
+        Completeness::Truncated {
+            at_byte: HEADER_LEN + 3 * RECORD_LEN
+        }
+    );
+
+    let mut flipped = f.log.clone();
+    flipped[HEADER_LEN + RECORD_LEN + 25] ^= 0x10;
+    let log = Log::parse(&flipped).expect("header");
+    assert_eq!(log.records.len(), 1);
+    assert!(
+        matches!(log.completeness, Completeness::Malformed { at_byte, .. } if at_byte == HEADER_LEN + RECORD_LEN)
+    );
+
+    let mut bad_header = f.log.clone();
+    bad_header[5] ^= 1;
+    assert!(Log::parse(&bad_header).is_err());
+}
