@@ -5,25 +5,20 @@
 //! host (the twin) decides: command, mode, tick and log records. Corrupted frames must get
 //! no answer and leave the controller untouched.
 //!
-//! `cargo run --release -p tether-hil --example pil_twin -- ELF [TICKS]` (ELF: the `pil`
+//! `cargo run --release -p tether-hil --features std --example pil_twin -- ELF [TICKS]` (ELF: the `pil`
 //! binary of `hil-shim/firmware`, TICKS default 600 = one minute of flight at 10 Hz).
 //! Prints one summary line; exits non-zero on the first mismatch.
 
 use std::error::Error;
-use std::io::{Read, Write};
-use std::net::{TcpListener, TcpStream};
-use std::process::{Child, Command, Stdio};
+use std::path::Path;
 use std::time::{Duration, Instant};
 use tether_controller::input::{
     Elements, Inputs, OrbitUpdate, Reading, Telecommand, TetherReading,
 };
 use tether_controller::log::Record;
 use tether_controller::{Config, Controller, Maneuver, Tick};
+use tether_hil::host::{HostLink, Qemu};
 use tether_hil::link::records::records;
-use tether_hil::link::{
-    CommandMessage, Direction, ENCODED_LEN_MAX, Message, Received, Receiver, SensorMessage,
-    Transmitter,
-};
 
 /// Initial tether length of the firmware's controller, m.
 const INITIAL_LENGTH_M: f32 = 5_000.0;
@@ -72,124 +67,35 @@ fn inputs(k: u64) -> Inputs {
     }
 }
 
-/// QEMU with UART0 connected to `port` on the loopback; killed when dropped.
-struct Qemu(Child);
-
-impl Qemu {
-    fn start(elf: &str, port: u16) -> Result<Self, Box<dyn Error>> {
-        let chardev = format!("socket,id=u0,host=127.0.0.1,port={port},server=off,nodelay=on");
-        let child = Command::new("qemu-system-arm")
-            .args([
-                "-machine",
-                "mps2-an386",
-                "-cpu",
-                "cortex-m4",
-                "-display",
-                "none",
-            ])
-            .args([
-                "-monitor",
-                "none",
-                "-chardev",
-                &chardev,
-                "-serial",
-                "chardev:u0",
-            ])
-            .args([
-                "-semihosting-config",
-                "enable=on,target=native",
-                "-kernel",
-                elf,
-            ])
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .spawn()?;
-        Ok(Self(child))
-    }
-}
-
-impl Drop for Qemu {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-fn accept(listener: &TcpListener) -> Result<TcpStream, Box<dyn Error>> {
-    listener.set_nonblocking(true)?;
-    let deadline = Instant::now() + TIMEOUT;
-    loop {
-        match listener.accept() {
-            Ok((stream, _)) => {
-                stream.set_nonblocking(false)?;
-                stream.set_nodelay(true)?;
-                stream.set_read_timeout(Some(TIMEOUT))?;
-                return Ok(stream);
-            }
-            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock && Instant::now() < deadline => {
-                std::thread::sleep(Duration::from_millis(10));
-            }
-            Err(e) => return Err(format!("QEMU did not connect: {e}").into()),
-        }
-    }
-}
-
-/// Reads until one command message arrives.
-fn answer(stream: &mut TcpStream, rx: &mut Receiver) -> Result<CommandMessage, Box<dyn Error>> {
-    let mut byte = [0_u8; 1];
-    loop {
-        stream.read_exact(&mut byte)?;
-        match rx.push(byte[0]) {
-            Some(Ok(Received {
-                message: Message::Command(command),
-                ..
-            })) => return Ok(command),
-            Some(Err(error)) => return Err(format!("bad frame from the target: {error}").into()),
-            _ => {}
-        }
-    }
-}
-
 fn main() -> Result<(), Box<dyn Error>> {
     let mut args = std::env::args().skip(1);
     let elf = args.next().ok_or("usage: pil_twin ELF [TICKS]")?;
     let ticks: u64 = args.next().map(|t| t.parse()).transpose()?.unwrap_or(600);
 
-    let listener = TcpListener::bind("127.0.0.1:0")?;
-    let _qemu = Qemu::start(&elf, listener.local_addr()?.port())?;
-    let mut stream = accept(&listener)?;
-
-    let mut twin = Controller::new(
-        Config::default().validate().map_err(|e| format!("{e:?}"))?,
-        INITIAL_LENGTH_M,
-    );
-    let (mut tx, mut rx) = (Transmitter::new(), Receiver::new(Direction::ToHost));
-    let mut out = [0_u8; ENCODED_LEN_MAX];
+    let (_qemu, stream) = Qemu::start(Path::new(&elf), TIMEOUT)?;
+    let mut link = HostLink::new(stream);
+    let config = Config::default().validate().map_err(|e| format!("{e:?}"))?;
+    let mut twin = Controller::new(config, INITIAL_LENGTH_M);
     let (mut corrupted, mut records_checked, mut moving) = (0_u64, 0_usize, 0_u64);
     let started = Instant::now();
     for k in 0..ticks {
-        let sensor = Message::Sensor(SensorMessage {
-            tick: Tick::new(k),
-            inputs: inputs(k),
-        });
+        let tick = Tick::new(k);
         if k % CORRUPT_EVERY == CORRUPT_EVERY - 1 {
-            let len = tx.encode(&sensor, &mut out)?;
-            out[len / 2] ^= 0x10;
-            stream.write_all(&out[..len])?;
+            let mut damaged = link.encode_next(tick, &inputs(k))?;
+            let middle = damaged.len() / 2;
+            damaged[middle] ^= 0x10;
+            link.send_raw(&damaged)?;
             corrupted += 1;
         }
-        let len = tx.encode(&sensor, &mut out)?;
-        stream.write_all(&out[..len])?;
-        let got = answer(&mut stream, &mut rx)?;
-        let expected = twin.step(Tick::new(k), &inputs(k));
+        let got = link.exchange(tick, &inputs(k))?;
+        let expected = twin.step(tick, &inputs(k));
         let twin_records: Vec<Record> = std::iter::from_fn(|| twin.log_mut().pop())
             .take(5)
             .collect();
         let sent: Vec<Record> = records(&got.log)
             .collect::<Result<_, _>>()
             .map_err(|e| format!("{e:?}"))?;
-        if got.tick != Tick::new(k)
-            || got.winch.signed_rate_m_s().to_bits() != expected.command.signed_rate_m_s().to_bits()
+        if got.winch.signed_rate_m_s().to_bits() != expected.command.signed_rate_m_s().to_bits()
             || got.winch != expected.command
             || got.mode != expected.mode
             || sent != twin_records

@@ -3,6 +3,8 @@
 //!
 //! - [`adapter`]: the winch driver (motor duty, direction and brake from the controller's
 //!   winch command, with rate and acceleration limits) and the encoder scale.
+//! - `host` (feature `std`): the host's end of the link (lockstep exchanges, corruption
+//!   injection) and QEMU started on the `pil` firmware with UART0 on a loopback socket.
 //! - [`link`]: the framed, checksummed, sequenced serial protocol (sensor messages in,
 //!   command messages out), a byte-at-a-time receiver with health counters, and a
 //!   staleness monitor that holds the tether when the link falls silent.
@@ -34,7 +36,7 @@
 //! assert_eq!(received[0].as_ref().unwrap().message, Message::Sensor(sensor));
 //! assert_eq!(rx.counters().accepted, 1);
 //! ```
-#![cfg_attr(not(test), no_std)]
+#![cfg_attr(not(any(test, feature = "std")), no_std)]
 #![forbid(unsafe_code)]
 #![cfg_attr(
     not(test),
@@ -48,5 +50,8 @@
 
 /// Winch driver and encoder over embedded-hal 1.0.
 pub mod adapter;
+/// The host's end of the link and the QEMU launcher (feature `std`).
+#[cfg(feature = "std")]
+pub mod host;
 /// The serial link protocol: frames, messages, receiver, transmitter, staleness.
 pub mod link;

@@ -6,7 +6,7 @@
 //!
 //! Configuration: `tether_controller::Config::default()` and an initial tether length of
 //! 5 000 m; the host must use the same for its twin. Run by the host, not by
-//! `run-checks`: `cargo run --release -p tether-hil --example pil_twin -- <this ELF>`
+//! `run-checks`: `cargo run --release -p tether-hil --features std --example pil_twin -- <this ELF>`
 //! starts QEMU with UART0 on a local TCP socket and checks every answer against a
 //! controller stepped on the host. QEMU is stopped by the host at the end.
 #![no_std]

@@ -1,0 +1,232 @@
+//! The host's end of the link (feature `std`): lockstep exchanges with a target over any
+//! byte stream, and QEMU started on the `pil` firmware with UART0 on a loopback socket.
+//!
+//! Summary: [`HostLink::exchange`] sends one sensor message and waits for the command
+//! message that answers it; [`HostLink::send_raw`] puts arbitrary bytes on the line (the
+//! PIL run's corruption injection). [`Qemu::start`] runs `qemu-system-arm -machine
+//! mps2-an386` on a firmware ELF and returns the connected stream (`TCP_NODELAY` on both
+//! ends: without it a round trip takes 45 ms, see EMBEDDED.md); QEMU is killed when the
+//! [`Qemu`] is dropped.
+//!
+//! Assumptions and limitations: one answer per sensor message, in order; an answer that
+//! fails its checks is an error (the target is trusted to speak the protocol, the line
+//! is not).
+//!
+//! [`HostLink::exchange`]: crate::host::HostLink::exchange
+//! [`HostLink::send_raw`]: crate::host::HostLink::send_raw
+//! [`Qemu::start`]: crate::host::Qemu::start
+//! [`Qemu`]: crate::host::Qemu
+
+use crate::link::{
+    CommandMessage, Direction, ENCODED_LEN_MAX, EncodeError, Message, ReceiveError, Received,
+    Receiver, RxCounters, SensorMessage, Transmitter,
+};
+use std::io::{self, Read, Write};
+use std::net::{TcpListener, TcpStream};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+use tether_controller::Tick;
+use tether_controller::input::Inputs;
+
+/// Why an exchange with the target failed.
+#[derive(Debug)]
+pub enum HostError {
+    /// The byte stream failed or timed out.
+    Io(io::Error),
+    /// The sensor message could not be encoded.
+    Encode(EncodeError),
+    /// A frame from the target was rejected.
+    BadAnswer(ReceiveError),
+    /// The answer is for another tick.
+    WrongTick {
+        /// The tick that was sent.
+        sent: Tick,
+        /// The tick the answer carries.
+        answered: Tick,
+    },
+    /// QEMU could not be started or did not connect in time.
+    Qemu(String),
+}
+
+impl std::fmt::Display for HostError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Io(error) => write!(f, "link I/O: {error}"),
+            Self::Encode(error) => write!(f, "encoding the sensor message: {error}"),
+            Self::BadAnswer(error) => write!(f, "answer from the target rejected: {error}"),
+            Self::WrongTick { sent, answered } => write!(
+                f,
+                "answer for tick {} to the sensor message of tick {}",
+                answered.count(),
+                sent.count()
+            ),
+            Self::Qemu(reason) => write!(f, "QEMU: {reason}"),
+        }
+    }
+}
+
+impl std::error::Error for HostError {}
+
+impl From<io::Error> for HostError {
+    fn from(error: io::Error) -> Self {
+        Self::Io(error)
+    }
+}
+
+/// Lockstep sender of sensor messages and receiver of the answers.
+#[derive(Debug)]
+pub struct HostLink<S> {
+    stream: S,
+    tx: Transmitter,
+    rx: Receiver,
+}
+
+impl<S: Read + Write> HostLink<S> {
+    /// A link over `stream` (connected to the target's UART).
+    pub fn new(stream: S) -> Self {
+        Self {
+            stream,
+            tx: Transmitter::new(),
+            rx: Receiver::new(Direction::ToHost),
+        }
+    }
+
+    /// Sends the inputs of `tick` and returns the target's answer.
+    pub fn exchange(&mut self, tick: Tick, inputs: &Inputs) -> Result<CommandMessage, HostError> {
+        let mut out = [0_u8; ENCODED_LEN_MAX];
+        let sensor = Message::Sensor(SensorMessage {
+            tick,
+            inputs: *inputs,
+        });
+        let len = self
+            .tx
+            .encode(&sensor, &mut out)
+            .map_err(HostError::Encode)?;
+        self.stream.write_all(out.get(..len).unwrap_or(&[]))?;
+        self.stream.flush()?;
+        let answer = self.answer()?;
+        if answer.tick != tick {
+            return Err(HostError::WrongTick {
+                sent: tick,
+                answered: answer.tick,
+            });
+        }
+        Ok(answer)
+    }
+
+    /// Encodes the inputs of `tick` as the next frame without sending it, for a caller
+    /// that damages it and sends it with [`send_raw`](Self::send_raw).
+    pub fn encode_next(&mut self, tick: Tick, inputs: &Inputs) -> Result<Vec<u8>, HostError> {
+        let mut out = [0_u8; ENCODED_LEN_MAX];
+        let sensor = Message::Sensor(SensorMessage {
+            tick,
+            inputs: *inputs,
+        });
+        let len = self
+            .tx
+            .encode(&sensor, &mut out)
+            .map_err(HostError::Encode)?;
+        Ok(out.get(..len).unwrap_or(&[]).to_vec())
+    }
+
+    /// Puts `bytes` on the line as they are and awaits no answer: they must hold no frame
+    /// the target accepts, or its answer is taken for the next exchange's
+    /// ([`HostError::WrongTick`]).
+    pub fn send_raw(&mut self, bytes: &[u8]) -> Result<(), HostError> {
+        self.stream.write_all(bytes)?;
+        Ok(self.stream.flush()?)
+    }
+
+    /// The host's receive counters (answers from the target).
+    pub fn counters(&self) -> &RxCounters {
+        self.rx.counters()
+    }
+
+    /// Reads byte by byte up to the end of one answer, so that no byte of a later frame is
+    /// consumed (the stream is unbuffered; a round trip is dominated by the target).
+    fn answer(&mut self) -> Result<CommandMessage, HostError> {
+        let mut byte = [0_u8; 1];
+        loop {
+            self.stream.read_exact(&mut byte)?;
+            match self.rx.push(byte[0]) {
+                Some(Ok(Received {
+                    message: Message::Command(command),
+                    ..
+                })) => return Ok(command),
+                Some(Ok(_)) | None => {}
+                Some(Err(error)) => return Err(HostError::BadAnswer(error)),
+            }
+        }
+    }
+}
+
+/// QEMU running a firmware with UART0 on a loopback socket; killed when dropped.
+#[derive(Debug)]
+pub struct Qemu {
+    child: Child,
+}
+
+impl Qemu {
+    /// Starts `qemu-system-arm` (mps2-an386, Cortex-M4, semihosting on) on `elf` and waits
+    /// up to `timeout` for its UART0 to connect; returns QEMU and the stream.
+    pub fn start(elf: &std::path::Path, timeout: Duration) -> Result<(Self, TcpStream), HostError> {
+        let listener = TcpListener::bind("127.0.0.1:0")?;
+        let port = listener.local_addr()?.port();
+        let chardev = format!("socket,id=u0,host=127.0.0.1,port={port},server=off,nodelay=on");
+        let child = Command::new("qemu-system-arm")
+            .args([
+                "-machine",
+                "mps2-an386",
+                "-cpu",
+                "cortex-m4",
+                "-display",
+                "none",
+            ])
+            .args([
+                "-monitor",
+                "none",
+                "-chardev",
+                &chardev,
+                "-serial",
+                "chardev:u0",
+            ])
+            .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
+            .arg(elf)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .spawn()
+            .map_err(|e| HostError::Qemu(format!("cannot start qemu-system-arm: {e}")))?;
+        let qemu = Self { child };
+        let stream = accept(&listener, timeout)?;
+        stream.set_nodelay(true)?;
+        stream.set_read_timeout(Some(timeout))?;
+        Ok((qemu, stream))
+    }
+}
+
+impl Drop for Qemu {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn accept(listener: &TcpListener, timeout: Duration) -> Result<TcpStream, HostError> {
+    listener.set_nonblocking(true)?;
+    let deadline = Instant::now() + timeout;
+    loop {
+        match listener.accept() {
+            Ok((stream, _)) => {
+                stream.set_nonblocking(false)?;
+                return Ok(stream);
+            }
+            Err(e) if e.kind() == io::ErrorKind::WouldBlock && Instant::now() < deadline => {
+                std::thread::sleep(Duration::from_millis(10));
+            }
+            Err(e) => return Err(HostError::Qemu(format!("UART0 did not connect: {e}"))),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,152 @@
+//! The host's end against the target's end over an in-memory line (no QEMU): answers are
+//! the controller's, damaged frames get none, and a stray answer is caught.
+
+use super::*;
+use crate::link::TargetLink;
+use std::collections::VecDeque;
+use tether_controller::input::{Reading, Telecommand, TetherReading};
+use tether_controller::{Config, Controller, Maneuver};
+
+/// A line whose far end is a [`TargetLink`] serving a controller: written bytes are served
+/// at once, answers are queued for reading.
+struct Loopback {
+    target: TargetLink,
+    controller: Controller,
+    answers: VecDeque<u8>,
+}
+
+impl Loopback {
+    fn new() -> Self {
+        Self {
+            target: TargetLink::new(20),
+            controller: controller(),
+            answers: VecDeque::new(),
+        }
+    }
+}
+
+impl Write for Loopback {
+    fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
+        let mut out = [0_u8; ENCODED_LEN_MAX];
+        for &byte in bytes {
+            if let Some(encoded) = self.target.serve(byte, 0, &mut self.controller, &mut out) {
+                let len = encoded.map_err(|e| io::Error::other(e.to_string()))?;
+                self.answers.extend(&out[..len]);
+            }
+        }
+        Ok(bytes.len())
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+impl Read for Loopback {
+    fn read(&mut self, buffer: &mut [u8]) -> io::Result<usize> {
+        let n = buffer.len().min(self.answers.len());
+        for (slot, byte) in buffer.iter_mut().zip(self.answers.drain(..n)) {
+            *slot = byte;
+        }
+        Ok(n)
+    }
+}
+
+fn controller() -> Controller {
+    Controller::new(Config::default().validate().unwrap(), 5_000.0)
+}
+
+fn inputs(k: u64) -> Inputs {
+    Inputs {
+        alpha_rad: Some(Reading {
+            value: (k as f32 * 0.3) % std::f32::consts::TAU,
+            age_ticks: 0,
+        }),
+        tether: Some(Reading {
+            value: TetherReading {
+                length_m: 5_000.0,
+                rate_m_s: 0.0,
+            },
+            age_ticks: 0,
+        }),
+        tension_n: Some(Reading {
+            value: if k >= 10 { 5_000.0 } else { 100.0 },
+            age_ticks: 0,
+        }),
+        orbit: None,
+        telecommand: (k == 2).then_some(Telecommand::Engage(Maneuver::SpinUp {
+            target_rate_rad_s: 0.5,
+        })),
+    }
+}
+
+/// 20 exchanges: each answer carries the tick sent and the command and mode of a twin
+/// controller stepped directly (over-tension from tick 10 makes the commands move).
+#[test]
+fn exchanges_return_the_controllers_answers() {
+    let mut link = HostLink::new(Loopback::new());
+    let mut twin = controller();
+    for k in 0..20 {
+        let answer = link.exchange(Tick::new(k), &inputs(k)).unwrap();
+        let expected = twin.step(Tick::new(k), &inputs(k));
+        assert_eq!(answer.tick, Tick::new(k));
+        assert_eq!(
+            (answer.winch, answer.mode),
+            (expected.command, expected.mode)
+        );
+    }
+    assert_eq!(link.counters().accepted, 20);
+}
+
+/// A damaged frame sent raw gets no answer and is counted by the target; the next
+/// exchange is answered normally.
+#[test]
+fn damaged_raw_frame_gets_no_answer() {
+    let mut link = HostLink::new(Loopback::new());
+    link.exchange(Tick::new(0), &inputs(0)).unwrap();
+    let mut damaged = link.encode_next(Tick::new(1), &inputs(1)).unwrap();
+    damaged[10] ^= 0x01;
+    link.send_raw(&damaged).unwrap();
+    let answer = link.exchange(Tick::new(1), &inputs(1)).unwrap();
+    let rx = answer.health.rx;
+    assert_eq!(rx.crc + rx.framing, 1, "{rx:?}");
+    assert_eq!(rx.lost, 1, "the damaged frame's sequence number");
+    assert_eq!(answer.tick, Tick::new(1));
+}
+
+/// A raw frame the target accepts is answered, and that stray answer is caught by the
+/// next exchange as an answer for the wrong tick.
+#[test]
+fn stray_answer_is_wrong_tick() {
+    let mut link = HostLink::new(Loopback::new());
+    let valid = link.encode_next(Tick::new(5), &inputs(5)).unwrap();
+    link.send_raw(&valid).unwrap();
+    match link.exchange(Tick::new(6), &inputs(6)) {
+        Err(HostError::WrongTick { sent, answered }) => {
+            assert_eq!((sent, answered), (Tick::new(6), Tick::new(5)));
+        }
+        other => panic!("expected WrongTick, got {other:?}"),
+    }
+}
+
+/// A target that never answers ends the exchange with an end-of-stream error.
+#[test]
+fn silent_target_is_an_io_error() {
+    struct Silent;
+    impl Read for Silent {
+        fn read(&mut self, _: &mut [u8]) -> io::Result<usize> {
+            Ok(0)
+        }
+    }
+    impl Write for Silent {
+        fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
+            Ok(bytes.len())
+        }
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+    let mut link = HostLink::new(Silent);
+    let error = link.exchange(Tick::new(0), &inputs(0)).unwrap_err();
+    assert!(matches!(error, HostError::Io(ref e) if e.kind() == io::ErrorKind::UnexpectedEof));
+}
