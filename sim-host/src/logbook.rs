@@ -409,3 +409,102 @@ pub fn diff(a: &Log, b: &Log) -> Option<String> {
         )),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tether_controller::Config;
+    use tether_controller::Tick;
+    use tether_controller::safety::Faults;
+
+    fn record(tick: u64, sequence: u32, command: WinchCommand, f: f32) -> Record {
+        Record {
+            tick: Tick::new(tick),
+            sequence,
+            mode_code: 4,
+            command,
+            reason: Reason::Law,
+            faults: Faults::default(),
+            alpha_rad: 1.0,
+            true_anomaly_rad: f,
+            length_m: 20_000.0,
+        }
+    }
+
+    fn bytes(records: &[Record]) -> Vec<u8> {
+        let mut b = Header::new(&Config::default(), 0).encode().to_vec();
+        for r in records {
+            b.extend_from_slice(&r.encode());
+        }
+        b
+    }
+
+    fn sample() -> Vec<Record> {
+        let retrieve = WinchCommand::Retrieve { rate_m_s: 3.0 };
+        vec![
+            record(10, 0, retrieve, 6.0),
+            record(20, 1, WinchCommand::Hold, 0.4),
+            record(30, 3, WinchCommand::Deploy { rate_m_s: 3.0 }, 2.9),
+            record(40, 4, WinchCommand::Hold, 3.5),
+        ]
+    }
+
+    /// The midpoint of a Table 3 transition is compared with the nearest of f = 0, π across
+    /// the 2π wrap: (6.0 + 0.4 + 2π)/2 − 2π = −0.0584 rad; (2.9 + 3.5)/2 − π = 0.0584 rad.
+    #[test]
+    fn switching_errors_wrap_around() {
+        let sw = switches(&sample());
+        assert_eq!(sw.len(), 2);
+        let expected = 0.5 * (6.4 - TAU);
+        assert!((sw[0].error_rad - expected).abs() < 1e-6, "{sw:?}");
+        assert!((sw[1].error_rad - (3.2 - PI)).abs() < 1e-6, "{sw:?}");
+    }
+
+    #[test]
+    fn sequence_gaps_are_found() {
+        assert_eq!(gaps(&sample()), vec![(2, 3)]);
+    }
+
+    /// The inspection report names completeness, gaps and the switching summary.
+    #[test]
+    fn inspect_reports_gaps_and_truncation() {
+        let mut b = bytes(&sample());
+        b.truncate(b.len() - 5);
+        let log = Log::parse(&b).unwrap();
+        let text = inspect(&log);
+        assert!(
+            text.contains(&format!(
+                "3 records, truncated at byte {}",
+                HEADER_LEN + 3 * RECORD_LEN
+            )),
+            "{text}"
+        );
+        assert!(text.contains("1 gaps, 1 records lost"), "{text}");
+        assert!(text.contains("1 transitions"), "{text}");
+    }
+
+    /// diff names the first differing record; identical logs (NaN anomalies included) are
+    /// identical.
+    #[test]
+    fn diff_finds_the_first_divergence() {
+        let mut a = sample();
+        a[0].true_anomaly_rad = f32::NAN;
+        let la = Log::parse(&bytes(&a)).unwrap();
+        assert_eq!(diff(&la, &la.clone()), None);
+        let mut b = a.clone();
+        b[2].length_m = 20_001.0;
+        let text = diff(&la, &Log::parse(&bytes(&b)).unwrap()).unwrap();
+        assert!(
+            text.starts_with("first divergence at record 2 (tick 30"),
+            "{text}"
+        );
+    }
+
+    /// CSV export has a header with units and one line per record.
+    #[test]
+    fn export_has_one_line_per_record() {
+        let csv = export_csv(&Log::parse(&bytes(&sample())).unwrap());
+        assert!(csv.starts_with("tick,t_s,sequence,mode,command,rate_m_s"));
+        assert_eq!(csv.lines().count(), 5);
+    }
+}

@@ -321,3 +321,110 @@ pub fn summarize(scenario: &str, runs: u32, seed: u64, outcomes: &[&Outcome]) ->
         spreads,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::Rates;
+
+    #[test]
+    fn shard_parsing_accepts_k_of_n_only() {
+        assert_eq!(Shard::parse("3/8").unwrap(), Shard { index: 3, count: 8 });
+        for bad in ["0/4", "5/4", "3", "a/b", "1/0"] {
+            assert!(Shard::parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    /// Shards partition the runs: every index exactly once whatever the split.
+    #[test]
+    fn shards_partition_the_runs() {
+        for count in 1..6 {
+            let mut all: Vec<u32> = (1..=count)
+                .flat_map(|k| Shard { index: k, count }.runs(17))
+                .collect();
+            all.sort_unstable();
+            assert_eq!(all, (0..17).collect::<Vec<_>>(), "{count} shards");
+        }
+    }
+
+    /// Run seeds differ between runs and do not depend on the shard.
+    #[test]
+    fn run_seeds_are_distinct() {
+        let seeds: std::collections::BTreeSet<u64> = (0..1000).map(|i| run_seed(7, i)).collect();
+        assert_eq!(seeds.len(), 1000);
+    }
+
+    #[test]
+    fn spread_percentiles_interpolate() {
+        let s = Spread::of((0..=100).map(f64::from).collect()).unwrap();
+        assert!(
+            (s.p05 - 5.0).abs() < 1e-12
+                && (s.p50 - 50.0).abs() < 1e-12
+                && (s.p95 - 95.0).abs() < 1e-12
+        );
+        assert!(Spread::of(vec![f64::NAN]).is_none());
+    }
+
+    fn outcome(run: u32, a: f64) -> Outcome {
+        let rates = Rates {
+            a_m_per_h: Some(a),
+            e_per_day: None,
+            omega_deg_per_s: None,
+            spin_momentum_per_orbit_m2_s: None,
+        };
+        Outcome {
+            run,
+            seed: run_seed(1, run),
+            summary: Summary {
+                scenario: "s".into(),
+                seed: 1,
+                duration_s: 1.0,
+                ticks: 10,
+                ended: "completed".into(),
+                initial: None,
+                final_: None,
+                rates_full: Some(rates),
+                rates_averaged: None,
+                commands: Default::default(),
+                reasons: Default::default(),
+                expected_efficiency: None,
+                faults_injected: 0,
+                conservation: None,
+                wall_time_s: 0.0,
+            },
+        }
+    }
+
+    fn shard(index: u32, count: u32, runs: u32, fingerprint: &str) -> ShardResult {
+        let s = Shard { index, count };
+        ShardResult {
+            scenario: "s".into(),
+            scenario_fingerprint: fingerprint.into(),
+            runs,
+            seed: 1,
+            shard: s,
+            outcomes: s.runs(runs).map(|r| outcome(r, f64::from(r))).collect(),
+        }
+    }
+
+    /// Two shards of one campaign merge into the same percentiles as the whole campaign;
+    /// a missing shard or one of another campaign is refused.
+    #[test]
+    fn merge_checks_coverage_and_campaign() {
+        let whole = merge(&[shard(1, 1, 9, "x")]).unwrap();
+        let split = merge(&[shard(2, 2, 9, "x"), shard(1, 2, 9, "x")]).unwrap();
+        assert_eq!(whole, split);
+        assert!(matches!(
+            merge(&[shard(1, 2, 9, "x")]),
+            Err(CampaignError::Coverage(_))
+        ));
+        assert!(matches!(
+            merge(&[shard(1, 2, 9, "x"), shard(2, 2, 9, "y")]),
+            Err(CampaignError::Mismatch(_))
+        ));
+        assert!(matches!(
+            merge(&[shard(1, 2, 9, "x"), shard(1, 2, 9, "x")]),
+            Err(CampaignError::Coverage(_))
+        ));
+    }
+}

@@ -162,3 +162,73 @@ fn quantize(x: f64, quantum: f64) -> f64 {
         x
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn truth(alpha: f64) -> Truth {
+        Truth {
+            alpha_rad: alpha,
+            length_m: 20_000.004,
+            length_rate_m_s: 1.5,
+            tension_n: 100.0,
+            a_m: 7.0e6,
+            e: 0.02,
+            omega_rad: 0.1,
+            mean_anomaly_rad: 0.2,
+        }
+    }
+
+    /// α arrives `alpha_latency_ticks` late with that age; the encoder is quantized; the
+    /// first tick carries the uplink.
+    #[test]
+    fn latency_quantum_and_first_uplink() {
+        let settings = SensorSettings {
+            alpha_latency_ticks: 2,
+            encoder_quantum_m: 0.01,
+            ..SensorSettings::default()
+        };
+        let mut s = Sensors::new(settings, 1, 0.1).unwrap();
+        let first = s.measure(Tick::new(0), &truth(0.0), SensorFaults::default());
+        assert!(first.alpha_rad.is_none() && first.orbit.is_some());
+        assert!(
+            s.measure(Tick::new(1), &truth(0.1), SensorFaults::default())
+                .alpha_rad
+                .is_none()
+        );
+        let third = s.measure(Tick::new(2), &truth(0.2), SensorFaults::default());
+        let alpha = third.alpha_rad.unwrap();
+        assert_eq!((alpha.value, alpha.age_ticks), (0.0, 2));
+        assert!((third.tether.unwrap().value.length_m - 20_000.0).abs() < 1e-3);
+        assert!(third.orbit.is_none());
+    }
+
+    /// The same seed gives the same noise; a dropout fault removes α; a spike replaces the
+    /// tension.
+    #[test]
+    fn seeded_noise_and_faults() {
+        let settings = SensorSettings {
+            alpha_noise_rad: 0.01,
+            ..SensorSettings::default()
+        };
+        let draw = |seed| {
+            Sensors::new(settings, seed, 0.1).unwrap().measure(
+                Tick::new(0),
+                &truth(1.0),
+                SensorFaults::default(),
+            )
+        };
+        assert_eq!(draw(3), draw(3));
+        assert_ne!(draw(3).alpha_rad, draw(4).alpha_rad);
+        let faults = SensorFaults {
+            alpha_dropout: true,
+            tension_spike_n: Some(5e5),
+            orbit_lost: true,
+        };
+        let mut s = Sensors::new(settings, 3, 0.1).unwrap();
+        let m = s.measure(Tick::new(0), &truth(1.0), faults);
+        assert!(m.alpha_rad.is_none() && m.orbit.is_none());
+        assert!((m.tension_n.unwrap().value - 5e5).abs() < 1.0);
+    }
+}
