@@ -6,14 +6,14 @@
 //! no answer and leave the controller untouched.
 //!
 //! `cargo run --release -p tether-hil --features std --example pil_twin -- ELF [TICKS]` (ELF: the `pil`
-//! binary of `hil-shim/firmware`, TICKS default 600 = one minute of flight at 10 Hz).
+//! binary of `hil-shim/firmware`, TICKS default 2000 = 200 s of flight at 10 Hz).
 //! Prints one summary line; exits non-zero on the first mismatch.
 
 use std::error::Error;
 use std::path::Path;
 use std::time::{Duration, Instant};
 use tether_controller::input::{
-    Elements, Inputs, OrbitUpdate, Reading, Telecommand, TetherReading,
+    Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading,
 };
 use tether_controller::log::Record;
 use tether_controller::{Config, Controller, Maneuver, Tick};
@@ -27,42 +27,78 @@ const CORRUPT_EVERY: u64 = 25;
 /// Longest wait for QEMU to connect or answer.
 const TIMEOUT: Duration = Duration::from_secs(10);
 
-/// Scripted inputs of tick `k`: α turning at 0.3 rad a tick, tether at 5 km, elements at
-/// tick 0, a spin-up telecommand at tick 2, an over-tension burst at ticks 300..305 (safe
-/// mode) and a clear-safe telecommand at tick 400.
+/// A deterministic pseudo-random number in [0, 1) for tick `k` and stream `salt`
+/// (SplitMix64), so the script is the same on every run.
+fn noise(k: u64, salt: u64) -> f32 {
+    let mut z = k.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ salt.wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    ((z ^ (z >> 31)) >> 40) as f32 / (1_u64 << 24) as f32
+}
+
+/// Scripted inputs of tick `k`, meant to take the controller through many paths on both
+/// processors: α turning at about 0.3 rad a tick with noise and one dropout in 13 ticks;
+/// the tether near 5 km with a noisy rate; tension mostly nominal, NaN once in 97 ticks
+/// and over the limit at ticks 300..305 (safe mode); elements at tick 0 and a
+/// position/velocity fix every 250 ticks (the `f64` paths); a telecommand now and then
+/// (spin up, clear safe, raise apsides, abort, spin down, hold).
 fn inputs(k: u64) -> Inputs {
-    let reading = |value| Reading {
-        value,
-        age_ticks: 0,
-    };
+    // Readings 0, 1 or 2 ticks old.
+    let age_ticks = (k % 3) as u32;
     let telecommand = match k {
         2 => Some(Telecommand::Engage(Maneuver::SpinUp {
             target_rate_rad_s: 0.5,
         })),
         400 => Some(Telecommand::ClearSafe),
+        450 => Some(Telecommand::Engage(Maneuver::RaiseApsides)),
+        900 => Some(Telecommand::Abort),
+        950 => Some(Telecommand::Engage(Maneuver::SpinDown {
+            target_rate_rad_s: 0.1,
+        })),
+        1_500 => Some(Telecommand::Hold),
         _ => None,
     };
-    Inputs {
-        alpha_rad: Some(reading((k as f32 * 0.3) % std::f32::consts::TAU)),
-        tether: Some(Reading {
-            value: TetherReading {
-                length_m: 5_000.0,
-                rate_m_s: 0.0,
-            },
-            age_ticks: 0,
-        }),
-        tension_n: Some(reading(if (300..305).contains(&k) {
-            5_000.0
-        } else {
-            100.0
-        })),
-        orbit: (k == 0).then_some(OrbitUpdate::Elements(Elements {
+    let alpha = (k as f32 * 0.3 + 0.01 * noise(k, 1)) % std::f32::consts::TAU;
+    let tension = match k {
+        300..305 => 5_000.0,
+        _ if k % 97 == 50 => f32::NAN,
+        _ => 100.0 + 10.0 * noise(k, 2),
+    };
+    let orbit = if k == 0 {
+        Some(OrbitUpdate::Elements(Elements {
             semi_major_axis_m: 7_000_000.0,
             eccentricity: 0.01,
             argument_of_perigee_rad: 0.5,
             mean_anomaly_rad: 0.0,
             epoch: Tick::new(0),
-        })),
+        }))
+    } else if k.is_multiple_of(250) {
+        let angle = k as f64 * 1.1e-4;
+        Some(OrbitUpdate::Fix(StateFix {
+            position_m: [6_930_000.0 * angle.cos(), 6_930_000.0 * angle.sin()],
+            velocity_m_s: [-7_660.0 * angle.sin(), 7_660.0 * angle.cos()],
+            epoch: Tick::new(k),
+        }))
+    } else {
+        None
+    };
+    Inputs {
+        alpha_rad: (k % 13 != 7).then_some(Reading {
+            value: alpha,
+            age_ticks,
+        }),
+        tether: Some(Reading {
+            value: TetherReading {
+                length_m: 5_000.0 + 2.0 * noise(k, 3),
+                rate_m_s: 0.05 * (noise(k, 4) - 0.5),
+            },
+            age_ticks,
+        }),
+        tension_n: Some(Reading {
+            value: tension,
+            age_ticks,
+        }),
+        orbit,
         telecommand,
     }
 }
@@ -70,7 +106,7 @@ fn inputs(k: u64) -> Inputs {
 fn main() -> Result<(), Box<dyn Error>> {
     let mut args = std::env::args().skip(1);
     let elf = args.next().ok_or("usage: pil_twin ELF [TICKS]")?;
-    let ticks: u64 = args.next().map(|t| t.parse()).transpose()?.unwrap_or(600);
+    let ticks: u64 = args.next().map(|t| t.parse()).transpose()?.unwrap_or(2_000);
 
     let (_qemu, stream) = Qemu::start(Path::new(&elf), TIMEOUT)?;
     let mut link = HostLink::new(stream);
