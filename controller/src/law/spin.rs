@@ -36,7 +36,12 @@
 //! for the reversed schedule where, by the same torque, it must mean decrease.
 //!
 //! Finite winch: each change is centred on its boundary by evaluating the schedule at
-//! the look-ahead angle α + α̇·t_tr/2 (`switching.rs`). The law is flyable only if the
+//! the look-ahead angle α + ᾱ̇·t_tr/2 (`switching.rs`), where ᾱ̇ is the mean spin rate
+//! over the first half of the transition. The spin rate follows the length
+//! (α̇ = α̇₀(l₀/l)², h_s conserved by the tension), so for a length ramp l₀ → l₁ linear in
+//! time the angle swept in the first half is α̇₀l₀²∫₀^{T/2} dt/l(t)² = α̇₀(T/2)·l₀/l_mid,
+//! l_mid = (l₀ + l₁)/2: ᾱ̇ = α̇·l/l_mid. Using α̇ itself would start a deployment from
+//! l_min too early by the factor l_mid/l_min (1.75 for 4–10 km) and a retrieval late. The law is flyable only if the
 //! full-swing transition t_tr is a small part of a quarter spin at the fastest spin
 //! (shortest tether, α̇·(l/l_min)²): t_tr ≤ `transition_fraction_max`·(π/2)/|α̇_fast|,
 //! and the expected efficiency (ramp width 2·|α̇_fast|·t_tr in the argument of sin 2α,
@@ -115,6 +120,14 @@ pub fn plan(inputs: &LawInputs<'_>) -> SpinPlan {
     }
 }
 
+/// The mean spin rate over the first half of a full-swing transition from the current
+/// length, rad/s: α̇·l/l_mid (module doc), the rate the look-ahead uses to centre it.
+pub fn half_transition_rate_rad_s(inputs: &LawInputs<'_>) -> f32 {
+    let c = inputs.cfg.config();
+    let mid = 0.5 * (c.tether_min_m + c.tether_max_m);
+    inputs.spin.rate_rad_s * inputs.length_m / mid
+}
+
 /// Spin rate referred to the full length, |α̇|·(l/l_max)², rad/s (the spin maneuvers'
 /// target quantity).
 pub fn rate_at_full_length_rad_s(inputs: &LawInputs<'_>) -> f32 {
@@ -139,7 +152,11 @@ pub fn fly(sense: Sense, inputs: &LawInputs<'_>) -> LawResult {
         return Err(StopReason::WinchTooSlow);
     }
     let (a1, a2) = boundaries_rad(c.lambda1, inputs.length_m, inputs.orbit.radius_m);
-    let ahead = lookahead_phase_rad(inputs.spin.alpha_rad, rate, p.transition_s);
+    let ahead = lookahead_phase_rad(
+        inputs.spin.alpha_rad,
+        half_transition_rate_rad_s(inputs),
+        p.transition_s,
+    );
     let spin_direction = crate::math::sign(rate);
     let long = torque_sign(ahead, a1, a2) * spin_direction * sense.sign() > 0.0;
     Ok(LawOutput {
@@ -244,7 +261,8 @@ mod tests {
     }
 
     /// The change is started half a transition before the boundary: just before α₁ (by
-    /// less than α̇·t_tr/2) prograde spin-up already asks for the long tether.
+    /// less than ᾱ̇·t_tr/2, the angle swept in the first half of the deployment)
+    /// prograde spin-up already asks for the long tether, and not earlier.
     #[test]
     fn spin_up_near_boundary_starts_early() {
         let cfg = fast_winch();
@@ -261,8 +279,10 @@ mod tests {
             length_m: 4_000.0,
             orbit: orbit(),
         };
-        let half = 0.05 * plan(&inputs).transition_s / 2.0;
+        // Deploying from 4 km: the spin slows during the change, mean rate 0.05·4/7.
+        let half = 0.05 * (4.0 / 7.0) * plan(&inputs).transition_s / 2.0;
         assert!(half > 0.01);
+        assert!((half_transition_rate_rad_s(&inputs) - 0.05 * 4.0 / 7.0).abs() < 1e-7);
         assert_eq!(at(&cfg, FRAC_PI_2 - 0.5 * half, 0.05), Ok(10_000.0));
         assert_eq!(at(&cfg, FRAC_PI_2 - 2.0 * half, 0.05), Ok(4_000.0));
     }
