@@ -213,6 +213,49 @@ fn rates_of(flight: &Flight) -> Rates {
     }
 }
 
+/// The averaged model's rates: slopes of its history over the same span as the full run's
+/// orbit means (`window`), or its initial rates when the run is shorter than two orbits;
+/// for Table 2, the first-order torque average.
+fn averaged_rates(
+    s: &Scenario,
+    params: &ValidParams,
+    p: &Prediction,
+    window: Option<(f64, f64)>,
+) -> Rates {
+    let inside: Vec<&(f64, MeanElements)> = match window {
+        Some((t0, t1)) if t1 > t0 => p
+            .history
+            .iter()
+            .filter(|(t, _)| (t0..=t1).contains(t))
+            .collect(),
+        _ => Vec::new(),
+    };
+    let slope_of = |f: fn(&MeanElements) -> f64| {
+        let pts: Vec<(f64, f64)> = inside.iter().map(|(t, el)| (*t, f(el))).collect();
+        report::slope(&pts)
+    };
+    let (a0, e0, w0) = p.initial_rates;
+    let sense = match s.telecommands.iter().find_map(|tc| tc.mode) {
+        Some(Maneuver::SpinUp) => 1.0,
+        Some(Maneuver::SpinDown) => -1.0,
+        _ => 0.0,
+    };
+    let spin = p.history.first().map(|(_, el)| {
+        let (a, e) = (el.semi_major_axis_m, el.eccentricity);
+        let period = std::f64::consts::TAU * (a.powi(3) / s.body.mu_m3_s2).sqrt();
+        let lengths = (s.tether.length_min_m, s.tether.length_max_m);
+        let l = s.tether.length_m;
+        let h_s = params.reduced_mass() * l * l * s.tether.spin_rate_rad_s;
+        sense * prediction::spin_momentum_rate(params, a, e, lengths, h_s) * period
+    });
+    Rates {
+        a_m_per_h: Some(slope_of(|el| el.semi_major_axis_m).unwrap_or(a0) * 3_600.0),
+        e_per_day: Some(slope_of(|el| el.eccentricity).unwrap_or(e0) * 86_400.0),
+        omega_deg_per_s: Some(slope_of(|el| el.arg_perigee_rad).unwrap_or(w0).to_degrees()),
+        spin_momentum_per_orbit_m2_s: spin,
+    }
+}
+
 /// The summary of a run (either model may be absent).
 pub fn summarize(
     s: &Scenario,
@@ -237,35 +280,8 @@ pub fn summarize(
             *reasons.entry(logbook::reason_name(&r.reason)).or_insert(0) += 1;
         }
     }
-    let rates_averaged = prediction.map(|p| {
-        let (a, e, w) = p.initial_rates;
-        let law = s.telecommands.iter().find_map(|tc| tc.mode);
-        let t = &s.tether;
-        let sense = match law {
-            Some(Maneuver::SpinUp) => 1.0,
-            Some(Maneuver::SpinDown) => -1.0,
-            _ => 0.0,
-        };
-        let start = p.history.first().map(|(_, el)| *el);
-        let spin = start.map_or(0.0, |el| {
-            prediction::spin_momentum_rate(
-                &params,
-                el.semi_major_axis_m,
-                el.eccentricity,
-                t.length_min_m,
-                t.length_max_m,
-            )
-        });
-        let orbit_s = start.map_or(0.0, |el| {
-            std::f64::consts::TAU * (el.semi_major_axis_m.powi(3) / s.body.mu_m3_s2).sqrt()
-        });
-        Rates {
-            a_m_per_h: Some(a * 3_600.0),
-            e_per_day: Some(e * 86_400.0),
-            omega_deg_per_s: Some(w.to_degrees()),
-            spin_momentum_per_orbit_m2_s: Some(sense * spin * orbit_s),
-        }
-    });
+    let window = flight.and_then(|f| Some((f.means.first()?.t_s, f.means.last()?.t_s)));
+    let rates_averaged = prediction.map(|p| averaged_rates(s, &params, p, window));
     Ok(Summary {
         scenario: s.name.clone(),
         seed: s.seed,

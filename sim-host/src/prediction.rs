@@ -1,42 +1,102 @@
 //! The averaged model's prediction beside a closed-loop run (`--model averaged|both`).
 //!
-//! Each orbit law flies, in the averaged model's idealisation, a tether-length schedule
-//! l(f) with instantaneous switches: Table 3 switches at f = 0, π; Table 4 at f = π/2,
-//! 3π/2; Section V.B holds F_r constant (l solved from F_r at ρ(f)) or sets
-//! F_r = A(1 + e cos f)². The mean-element rates of Eqs 27–29 under that schedule, and
-//! the mean elements propagated with them, are the prediction the full model is compared
-//! with. The spin laws change no mean element to first order (their effect averages out
+//! Each orbit law flies, as the averaged model sees it, a tether-length schedule l(f):
+//! Table 3 switches at f = 0, π; Table 4 at f = π/2, 3π/2, each switch spread over the
+//! true anomaly the scenario's winch needs for the full swing and centred on the switch
+//! (as the controller centres it); Section V.B holds F_r constant (l solved from F_r at
+//! ρ(f)) or sets F_r = A(1 + e cos f)². The mean-element rates of Eqs 27–29 under that
+//! schedule, and the mean elements propagated with them, are the prediction the full
+//! model is compared with. The ramps matter most for ω̇ under Table 3: its switches sit
+//! where the Eq 29 weight cos f is largest, so a 1 000 s ramp removes about a tenth of
+//! the drift an instantaneous switch would give, while ȧ (weight sin f, zero there)
+//! loses about 2 %. The spin laws change no mean element to first order (their effect averages out
 //! over the fast spin); with them, and in idle or hold, the schedule is the constant
 //! initial length.
 
 use crate::ValidParams;
 use crate::mean_elements::{
-    Apsides, ApsidesSchedule, LengthSchedule, MeanElementPropagator, MeanElements,
-    MeanElementsError, mean_rates,
+    LengthSchedule, MeanElementPropagator, MeanElements, MeanElementsError, mean_rates,
 };
 use crate::scenario::{Maneuver, Scenario};
 use crate::tidal::perturbation_force;
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-/// Switch anomalies of Table 4.
-const PERIGEE_SWITCHES: [f64; 2] = [FRAC_PI_2, 3.0 * FRAC_PI_2];
+/// A bang-bang law's l(f): short on one arc between two switch anomalies, long on the
+/// other, with each switch spread over the true-anomaly width the winch needs
+/// (ḟ at the switch times the transition time), linearly, centred on the switch as the
+/// controller centres it.
+#[derive(Debug, Clone, Copy)]
+pub struct BangBang {
+    /// Switch anomalies s0 < s1 in [0, 2π), rad.
+    pub switches_rad: [f64; 2],
+    /// Whether the tether is long on (s0, s1) (short there otherwise).
+    pub long_between: bool,
+    /// Shortest length, m.
+    pub short_m: f64,
+    /// Longest length, m.
+    pub long_m: f64,
+    /// Width of each transition in true anomaly, rad (0: instantaneous).
+    pub ramp_rad: [f64; 2],
+    /// Ramp ends, wrapped and sorted: where l(f) has kinks.
+    edges_rad: [f64; 4],
+}
 
-/// The ideal l(f) of the law a scenario flies.
+impl BangBang {
+    /// The schedule with its ramp ends computed.
+    pub fn new(
+        switches_rad: [f64; 2],
+        long_between: bool,
+        range_m: (f64, f64),
+        ramp_rad: [f64; 2],
+    ) -> Self {
+        let [s0, s1] = switches_rad;
+        let [w0, w1] = ramp_rad.map(|w| w.clamp(0.0, PI));
+        let mut edges_rad =
+            [s0 - w0 / 2.0, s0 + w0 / 2.0, s1 - w1 / 2.0, s1 + w1 / 2.0].map(|x| x.rem_euclid(TAU));
+        edges_rad.sort_by(f64::total_cmp);
+        Self {
+            switches_rad,
+            long_between,
+            short_m: range_m.0,
+            long_m: range_m.1,
+            ramp_rad: [w0, w1],
+            edges_rad,
+        }
+    }
+
+    fn length_at(&self, f: f64) -> f64 {
+        let [s0, s1] = self.switches_rad;
+        let (inside, outside) = if self.long_between {
+            (self.long_m, self.short_m)
+        } else {
+            (self.short_m, self.long_m)
+        };
+        // Signed distance past each switch, wrapped to (−π, π].
+        let past = |s: f64| (f - s + PI).rem_euclid(TAU) - PI;
+        for (s, w, before, after) in [
+            (s0, self.ramp_rad[0], outside, inside),
+            (s1, self.ramp_rad[1], inside, outside),
+        ] {
+            let d = past(s);
+            if w > 0.0 && d.abs() < w / 2.0 {
+                return before + (after - before) * (d / w + 0.5);
+            }
+        }
+        if (s0..s1).contains(&f.rem_euclid(TAU)) {
+            inside
+        } else {
+            outside
+        }
+    }
+}
+
+/// The l(f) of the law a scenario flies, as the averaged model sees it.
 #[derive(Debug, Clone, Copy)]
 pub enum Schedule {
     /// A fixed length, m.
     Constant(f64),
-    /// Table 3.
-    Apsides(ApsidesSchedule),
-    /// Table 4: long on (−π/2, π/2) to advance ω (short to regress).
-    Perigee {
-        /// Shortest length, m.
-        short_m: f64,
-        /// Longest length, m.
-        long_m: f64,
-        /// Advance (true) or regress.
-        advance: bool,
-    },
+    /// Tables 3 and 4: bang-bang between l_min and l_max.
+    BangBang(BangBang),
     /// Section V.B: F_r = target·(1 + e cos f)^power, l from F_r at ρ = p/(1 + e cos f),
     /// clipped to [l_min, l_max].
     Force {
@@ -46,7 +106,7 @@ pub enum Schedule {
         target_m_s2: f64,
         /// 0: constant F_r; 2: frozen orbit.
         power: i32,
-        /// Semi-latus rectum, m, and eccentricity of the orbit the schedule is built for.
+        /// Semi-latus rectum of the orbit the schedule is built for, m.
         p_m: f64,
         /// Eccentricity.
         e: f64,
@@ -59,19 +119,7 @@ impl LengthSchedule for Schedule {
     fn length_m(&self, f: f64) -> f64 {
         match *self {
             Self::Constant(l) => l,
-            Self::Apsides(s) => s.length_m(f),
-            Self::Perigee {
-                short_m,
-                long_m,
-                advance,
-            } => {
-                let near_perigee = !(FRAC_PI_2..3.0 * FRAC_PI_2).contains(&f);
-                if near_perigee == advance {
-                    long_m
-                } else {
-                    short_m
-                }
-            }
+            Self::BangBang(b) => b.length_at(f),
             Self::Force {
                 params,
                 target_m_s2,
@@ -90,8 +138,7 @@ impl LengthSchedule for Schedule {
 
     fn switches_rad(&self) -> &[f64] {
         match self {
-            Self::Apsides(s) => s.switches_rad(),
-            Self::Perigee { .. } => &PERIGEE_SWITCHES,
+            Self::BangBang(b) => &b.edges_rad,
             Self::Constant(_) | Self::Force { .. } => &[],
         }
     }
@@ -117,22 +164,34 @@ fn length_for_force(params: &ValidParams, rho: f64, force: f64, range: (f64, f64
     0.5 * (lo + hi)
 }
 
+/// Time for a rate- and acceleration-limited move of `delta_m` (trapezoid or triangle
+/// profile), s: what the controller plans with.
+fn transition_time_s(delta_m: f64, rate_m_s: f64, accel_m_s2: f64) -> f64 {
+    if delta_m >= rate_m_s * rate_m_s / accel_m_s2 {
+        delta_m / rate_m_s + rate_m_s / accel_m_s2
+    } else {
+        2.0 * (delta_m / accel_m_s2).sqrt()
+    }
+}
+
 /// The schedule of the first orbit law the scenario engages (constant length otherwise).
+/// Bang-bang transitions take the scenario winch's full-swing time, spread over
+/// ḟ(s)·t_tr of true anomaly at each switch s.
 pub fn schedule_of(s: &Scenario, params: ValidParams) -> Schedule {
     let t = &s.tether;
-    let (short, long) = (t.length_min_m, t.length_max_m);
+    let range = (t.length_min_m, t.length_max_m);
     let e = s.orbit.eccentricity;
     let p = s.perigee_radius_m() * (1.0 + e);
-    let law = s
-        .telecommands
-        .iter()
-        .find_map(|tc| tc.mode.map(|m| (m, tc.target.unwrap_or(0.0))));
-    let apsides = |direction| {
-        Schedule::Apsides(ApsidesSchedule {
-            length_min_m: short,
-            length_max_m: long,
-            direction,
-        })
+    let n = (s.body.mu_m3_s2 * (1.0 - e * e).powi(3) / p.powi(3)).sqrt();
+    let t_tr = transition_time_s(
+        range.1 - range.0,
+        s.winch.rate_max_m_s,
+        s.winch.accel_max_m_s2,
+    );
+    let f_dot = |f: f64| n * (1.0 + e * f.cos()).powi(2) / (1.0 - e * e).powf(1.5);
+    let bang = |switches: [f64; 2], long_between| {
+        let ramp = switches.map(|f| f_dot(f) * t_tr);
+        Schedule::BangBang(BangBang::new(switches, long_between, range, ramp))
     };
     let force = |target_m_s2, power| Schedule::Force {
         params,
@@ -140,21 +199,20 @@ pub fn schedule_of(s: &Scenario, params: ValidParams) -> Schedule {
         power,
         p_m: p,
         e,
-        range_m: (short, long),
+        range_m: range,
     };
+    let law = s
+        .telecommands
+        .iter()
+        .find_map(|tc| tc.mode.map(|m| (m, tc.target.unwrap_or(0.0))));
+    let perigee_arc = [FRAC_PI_2, 3.0 * FRAC_PI_2];
     match law {
-        Some((Maneuver::RaiseApsides, _)) => apsides(Apsides::Raise),
-        Some((Maneuver::LowerApsides, _)) => apsides(Apsides::Lower),
-        Some((Maneuver::AdvancePerigee, _)) => Schedule::Perigee {
-            short_m: short,
-            long_m: long,
-            advance: true,
-        },
-        Some((Maneuver::RegressPerigee, _)) => Schedule::Perigee {
-            short_m: short,
-            long_m: long,
-            advance: false,
-        },
+        // Table 3 raise: short on (0, π), where sin f > 0 (Eq 27); lower: long there.
+        Some((Maneuver::RaiseApsides, _)) => bang([0.0, PI], false),
+        Some((Maneuver::LowerApsides, _)) => bang([0.0, PI], true),
+        // Table 4 advance: short on (π/2, 3π/2), where cos f < 0 (Eq 29); regress: long.
+        Some((Maneuver::AdvancePerigee, _)) => bang(perigee_arc, false),
+        Some((Maneuver::RegressPerigee, _)) => bang(perigee_arc, true),
         Some((Maneuver::HoldApsides, target)) => force(target, 0),
         Some((Maneuver::FrozenOrbit, target)) => force(target, 2),
         Some((Maneuver::Idle | Maneuver::Hold | Maneuver::SpinUp | Maneuver::SpinDown, _))
@@ -194,6 +252,13 @@ pub fn predict(
     let stopped = propagator
         .propagate(start, duration_s, |t, el| history.push((t, *el)))
         .err();
+    // ω comes back from (e cos ω, e sin ω) in (−π, π]: make it continuous from the start,
+    // so its slope and its plot are the drift and not a 2π jump.
+    for k in 1..history.len() {
+        let previous = history[k - 1].1.arg_perigee_rad;
+        let step = (history[k].1.arg_perigee_rad - previous + PI).rem_euclid(TAU) - PI;
+        history[k].1.arg_perigee_rad = previous + step;
+    }
     Prediction {
         history,
         initial_rates,
@@ -202,49 +267,66 @@ pub fn predict(
 }
 
 /// Table 2's averaged rate of the spin angular momentum, m²/s per s, for instantaneous
-/// switching between `l_min` and `l_max` (positive: spin-up).
+/// switching between `l_min` and `l_max` (positive: spin-up), at spin momentum `h_s_m2_s`.
 ///
 /// Derivation (first order in l/ρ, fast spin): dh_s/dt = −(3μ/2ρ³)λ1λ2 l² sin 2α (Eq 6).
-/// Per unit spin angle dt = dα/α̇ with α̇ ≈ h_s/(λ1λ2 l²), so one quarter at length l
-/// transfers (3μ/2ρ³)(λ1λ2)² l⁴/h_s ∫|sin 2α| dα = (3μ/2ρ³)(λ1λ2)² l⁴/h_s and lasts
-/// (π/2)λ1λ2 l²/h_s. Two quarters long with the torque, two short against it, per spin:
-/// Δh_s = (3μ/ρ³)(λ1λ2)²(L⁴ − l⁴)/h_s over a spin of π λ1λ2 (L² + l²)/h_s, hence
+/// At length l the tether turns at α̇_l = h_s/(λ1λ2 l²) − φ̇ relative to the local
+/// vertical, so a quarter spin transfers (3μ/2ρ³)λ1λ2 l²/α̇_l · ∫|sin 2α| dα =
+/// (3μ/2ρ³)λ1λ2 l²/α̇_l and lasts (π/2)/α̇_l. Two quarters long with the torque and two
+/// short against it make, per spin,
 ///
-///   dh_s/dt = (3μ λ1λ2 / π ρ³)(L² − l²),
+///   dh_s/dt = (3μλ1λ2/πρ³) (L²/α̇_L − l²/α̇_l) / (1/α̇_L + 1/α̇_l),
 ///
-/// independent of h_s itself; averaged over the orbit ⟨ρ⁻³⟩ = a⁻³(1 − e²)^{−3/2}.
+/// which for φ̇ ≪ α̇ is (3μλ1λ2/πρ³)(L² − l²), independent of h_s. Here φ̇ is taken as the
+/// mean motion and ρ⁻³ as its orbit average a⁻³(1 − e²)^{−3/2}. The φ̇ term matters: at
+/// 0.011 rad/s and 10 km the long quarters last 11 % longer than h_s alone says.
 pub fn spin_momentum_rate(
     params: &ValidParams,
     a_m: f64,
     e: f64,
-    l_min_m: f64,
-    l_max_m: f64,
+    lengths_m: (f64, f64),
+    h_s_m2_s: f64,
 ) -> f64 {
+    let red = params.reduced_mass();
+    let mu = params.mu_m3_s2();
+    let n = (mu / a_m.powi(3)).sqrt();
     let inv_rho3 = 1.0 / (a_m.powi(3) * (1.0 - e * e).powf(1.5));
-    3.0 * params.mu_m3_s2() * params.reduced_mass() / PI
-        * inv_rho3
-        * (l_max_m.powi(2) - l_min_m.powi(2))
+    let turn_rate = |l: f64| (h_s_m2_s.abs() / (red * l * l) - n).max(f64::MIN_POSITIVE);
+    let (short, long) = lengths_m;
+    let (ws, wl) = (turn_rate(short), turn_rate(long));
+    3.0 * mu * red / PI * inv_rho3 * (long * long / wl - short * short / ws) / (1.0 / wl + 1.0 / ws)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// Table 4's schedule is long around perigee to advance ω, short around it to regress.
+    fn schedule(long_between: bool, ramp: f64) -> BangBang {
+        BangBang::new(
+            [FRAC_PI_2, 3.0 * FRAC_PI_2],
+            long_between,
+            (1.0, 2.0),
+            [ramp, ramp],
+        )
+    }
+
+    /// Table 4's advancing schedule is long around perigee, short around apogee; the
+    /// regressing one the reverse.
     #[test]
     fn perigee_schedule_is_long_around_perigee_when_advancing() {
-        let s = Schedule::Perigee {
-            short_m: 1.0,
-            long_m: 2.0,
-            advance: true,
-        };
-        assert!((s.length_m(0.1) - 2.0).abs() < 1e-12);
-        assert!((s.length_m(PI) - 1.0).abs() < 1e-12);
-        let r = Schedule::Perigee {
-            short_m: 1.0,
-            long_m: 2.0,
-            advance: false,
-        };
-        assert!((r.length_m(0.1) - 1.0).abs() < 1e-12);
+        let s = schedule(false, 0.0);
+        assert!((s.length_at(0.1) - 2.0).abs() < 1e-12);
+        assert!((s.length_at(PI) - 1.0).abs() < 1e-12);
+        assert!((schedule(true, 0.0).length_at(0.1) - 1.0).abs() < 1e-12);
+    }
+
+    /// A ramp is centred on its switch: halfway there, continuous at its ends.
+    #[test]
+    fn ramps_are_centred_on_the_switch() {
+        let s = schedule(false, 0.4);
+        assert!((s.length_at(FRAC_PI_2) - 1.5).abs() < 1e-12);
+        assert!((s.length_at(FRAC_PI_2 - 0.2 + 1e-9) - 2.0).abs() < 1e-6);
+        assert!((s.length_at(FRAC_PI_2 + 0.2 - 1e-9) - 1.0).abs() < 1e-6);
+        assert!((s.length_at(3.0 * FRAC_PI_2) - 1.5).abs() < 1e-12);
     }
 }
