@@ -33,7 +33,7 @@ pub mod receiver;
 /// The controller's log records in command messages.
 pub mod records;
 /// The target's end of the link around the controller.
-pub mod target;
+pub mod target_link;
 /// Frame encoding and the sending sequence counter.
 pub mod transmitter;
 /// Serde mirrors of the controller's types that cross the link.
@@ -46,5 +46,5 @@ pub use health::{Health, LinkState, RxCounters};
 pub use message::{CommandMessage, Direction, Kind, Message, SensorMessage};
 pub use monitor::LinkMonitor;
 pub use receiver::{ReceiveError, Received, Receiver};
-pub use target::TargetLink;
+pub use target_link::TargetLink;
 pub use transmitter::{ENCODED_LEN_MAX, EncodeError, Transmitter, encode_frame};
