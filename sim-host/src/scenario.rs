@@ -1,13 +1,13 @@
 //! Scenarios: what a run flies, as a TOML file a user can copy and edit.
 //!
-//! A [`Scenario`] holds everything a run needs: the central body, the initial orbit of
+//! A [`Scenario`](crate::scenario::Scenario) holds everything a run needs: the central body, the initial orbit of
 //! the mass center, the tether and its winch, the controller's tick and limits, the
 //! sensor errors, the telecommands and faults on a timeline, and the Monte Carlo
-//! dispersions. [`Scenario::from_toml`] parses and validates in one go: a value of the
+//! dispersions. [`Scenario::from_toml`](crate::scenario::Scenario::from_toml) parses and validates in one go: a value of the
 //! wrong type, an unknown key or a value outside its allowed range is refused with an
 //! error that names the field, its line in the file and the allowed range
-//! ([`ScenarioError`]). Built-in scenarios live in `sim-host/scenarios/*.toml` and are
-//! compiled in ([`builtin`]).
+//! ([`ScenarioError`](crate::scenario::ScenarioError)). Built-in scenarios live in `sim-host/scenarios/*.toml` and are
+//! compiled in ([`builtin`](crate::scenario::builtin)).
 
 use serde::{Deserialize, Serialize};
 use std::fmt;

@@ -1,7 +1,7 @@
 //! The lockstep software-in-the-loop runner.
 //!
 //! At every controller tick k (time t_k = k·Δ):
-//! truth (plant state at t_k) → [`Sensors::measure`] → scenario telecommands →
+//! truth (plant state at t_k) → [`Sensors::measure`](crate::sensor::Sensors::measure) → scenario telecommands →
 //! `Controller::step` → log records drained → injected winch faults →
 //! `Winch::command` plans the reel motion over [t_k, t_k+1] → `Plant::advance_to(t_k+1)`.
 //!
