@@ -79,6 +79,14 @@ pub struct Config {
     /// Eccentricity below which the perigee laws (Table 4) and lowering the apsides are
     /// refused: ω and the switching points are ill-defined. Range [0, 0.5). Default 1e-3.
     pub eccentricity_min: f32,
+    /// Largest tolerated |measured − planned| reel rate beyond one tick of acceleration
+    /// (`winch_accel_max_m_s2` × tick period), m/s: motor lag and tachometer noise.
+    /// Range > 0. Default 0.5.
+    pub winch_tracking_tolerance_m_s: f32,
+    /// Consecutive encoder readings the reel rate may stay outside that band before the
+    /// winch is declared stalled or slipping (safe mode). Range 1 ..= 10 000. Default 5
+    /// (0.5 s at 10 Hz).
+    pub winch_tracking_ticks: u32,
 }
 
 impl Default for Config {
@@ -106,6 +114,8 @@ impl Default for Config {
             transition_fraction_max: 0.25,
             efficiency_min: 0.5,
             eccentricity_min: 1e-3,
+            winch_tracking_tolerance_m_s: 0.5,
+            winch_tracking_ticks: 5,
         }
     }
 }
@@ -214,6 +224,10 @@ impl Config {
         check("efficiency_min", eff, eff > 0.0 && eff <= 1.0)?;
         let ecc = c.eccentricity_min;
         check("eccentricity_min", ecc, (0.0..0.5).contains(&ecc))?;
+        let tol = c.winch_tracking_tolerance_m_s;
+        check("winch_tracking_tolerance_m_s", tol, tol > 0.0)?;
+        let strikes = c.winch_tracking_ticks;
+        check("winch_tracking_ticks", 0.0, (1..=10_000).contains(&strikes))?;
         let tick_s = tick as f32 * 1e-6;
         Ok(ValidConfig {
             config: self,

@@ -2,8 +2,8 @@
 //!
 //! Summary: [`Controller::step`](crate::controller::Controller::step) takes the tick and this tick's [`Inputs`](crate::input::Inputs) and returns
 //! the [`Output`](crate::output::Output) (winch command and telemetry). It never reads a clock or touches
-//! hardware. One step: estimator → orbit update → fault checks → telecommand → fault
-//! events → active law → winch limiter → log records.
+//! hardware. One step: estimator and winch monitor → orbit update → fault checks →
+//! telecommand → fault events → active law → winch limiter → log records.
 //!
 //! Mode changes go through one function, `set_mode`, which logs each transition with
 //! its reason; rejected telecommands and orbit updates are logged too. See `mode.rs` for
@@ -24,6 +24,7 @@ use crate::output::{Output, WinchCommand};
 use crate::safety::{self, Faults, SafetyInputs};
 use crate::tidal::TidalModel;
 use crate::time::Tick;
+use crate::tracking::WinchMonitor;
 use crate::winch::WinchLimiter;
 
 /// The flight controller state.
@@ -36,6 +37,7 @@ pub struct Controller {
     tether: TetherTracker,
     orbit: Option<(Orbit, Tick)>,
     winch: WinchLimiter,
+    monitor: WinchMonitor,
     log: CommandLog,
     faults: Faults,
     last_command: WinchCommand,
@@ -88,6 +90,8 @@ fn over_limit(faults: Faults) -> Option<Limit> {
         Some(Limit::Tension)
     } else if faults.contains(Faults::SPIN_RATE) {
         Some(Limit::SpinRate)
+    } else if faults.contains(Faults::WINCH_TRACKING) {
+        Some(Limit::WinchTracking)
     } else {
         None
     }
@@ -98,6 +102,10 @@ fn reason_for(bits: Faults) -> Option<Reason> {
     let table = [
         (Faults::TENSION, Reason::OverLimit(Limit::Tension)),
         (Faults::SPIN_RATE, Reason::OverLimit(Limit::SpinRate)),
+        (
+            Faults::WINCH_TRACKING,
+            Reason::OverLimit(Limit::WinchTracking),
+        ),
         (Faults::NON_FINITE, Reason::Stop(StopReason::NonFinite)),
         (Faults::STALE_ALPHA, Reason::Stop(StopReason::StaleAlpha)),
         (Faults::STALE_LENGTH, Reason::Stop(StopReason::StaleLength)),
@@ -136,6 +144,7 @@ impl Controller {
             tether: TetherTracker::new(initial_length_m),
             orbit: None,
             winch: WinchLimiter::new(initial_length_m, &cfg),
+            monitor: WinchMonitor::new(),
             log: CommandLog::new(),
             faults: Faults::default(),
             last_command: WinchCommand::Hold,
@@ -161,6 +170,7 @@ impl Controller {
     /// One tick: decide the winch command from this tick's inputs.
     pub fn step(&mut self, now: Tick, inputs: &Inputs) -> Output {
         self.tether.update(now, inputs);
+        self.monitor.check(now, inputs.tether, &self.cfg);
         let tether = self.tether.estimate(now, &self.cfg);
         let length_rate = match tether.freshness {
             Freshness::Fresh => tether.rate_m_s,
@@ -180,6 +190,7 @@ impl Controller {
         let (target, efficiency) = self.active_target(&snap);
         let measured = (snap.tether.freshness == Freshness::Fresh).then_some(snap.tether.length_m);
         let command = self.winch.command(measured, target, &self.cfg);
+        self.monitor.planned(now, self.winch.rate_m_s());
         if !same_direction(command, self.last_command) {
             self.record(&snap, command, Reason::Law);
         }
@@ -220,6 +231,7 @@ impl Controller {
             spin: snap.spin,
             tether: snap.tether,
             orbit: snap.orbit,
+            winch_off_plan: self.monitor.off_plan(&self.cfg),
         };
         safety::check(&s, &self.cfg)
     }

@@ -79,6 +79,8 @@ pub mod safety;
 pub mod tidal;
 /// The integer tick clock.
 pub mod time;
+/// Winch stall and slip detection: measured against planned reel rate.
+pub mod tracking;
 /// Winch command limiter: length, rate and acceleration limits.
 pub mod winch;
 

@@ -131,6 +131,9 @@ pub enum Limit {
     Tension,
     /// |α̇| above `spin_rate_max_rad_s`.
     SpinRate,
+    /// The winch does not follow its commands (stalled or slipping drum): the measured
+    /// reel rate stayed off the planned one for more than `winch_tracking_ticks`.
+    WinchTracking,
 }
 
 /// What can change the mode.

@@ -2,7 +2,7 @@
 //!
 //! Summary: each tick [`check`](crate::safety::check) sets one bit per condition in [`Faults`](crate::safety::Faults); the
 //! controller turns them into mode events in a fixed priority: over-limit (tension,
-//! spin rate → safe), non-finite input (→ hold, flagged), stale α, stale length, stale
+//! spin rate, winch off plan → safe), non-finite input (→ hold, flagged), stale α, stale length, stale
 //! orbit (→ hold), spin too slow for the averaged model (orbit laws → hold), then the
 //! active law's own refusal.
 //!
@@ -11,8 +11,14 @@
 //! length range, α̇_slow = α̇·(l/l_max)² (h_s nearly conserved while l changes), and the
 //! largest ḟ of the orbit (at perigee).
 //!
+//! A winch off plan (stalled or slipping, detected by `tracking.rs`) is an over-limit
+//! condition, not a law stop: the hardware does not do what it is told, so no law may be
+//! engaged until the ground clears safe mode (a stop would go to hold, from which any
+//! telecommand re-engages a law), and `ClearSafe` is refused while the winch is still
+//! off plan.
+//!
 //! Parameters: `tension_max_n`, `spin_rate_max_rad_s`, `averaging_ratio_min`, timeouts.
-//! `Faults` is a `u16` with named bits rather than the `bitflags` crate: seven constants
+//! `Faults` is a `u16` with named bits rather than the `bitflags` crate: eight constants
 //! and two methods, with a stable layout that the command log stores verbatim.
 
 use crate::config::ValidConfig;
@@ -40,6 +46,8 @@ impl Faults {
     pub const SPIN_RATE: u16 = 1 << 5;
     /// |α̇| not ≫ |ḟ|: orbit laws refused.
     pub const SPIN_TOO_SLOW: u16 = 1 << 6;
+    /// The winch does not follow the planned reel rate (`tracking.rs`).
+    pub const WINCH_TRACKING: u16 = 1 << 7;
 
     /// Whether every bit of `bits` is set.
     pub const fn contains(self, bits: u16) -> bool {
@@ -89,6 +97,8 @@ pub struct SafetyInputs<'a> {
     pub tether: TetherEstimate,
     /// Orbit now, if a fresh one exists.
     pub orbit: Option<OrbitState>,
+    /// Whether the winch monitor finds the winch off plan (`tracking.rs`).
+    pub winch_off_plan: bool,
 }
 
 /// The fault conditions of this tick.
@@ -106,6 +116,9 @@ pub fn check(s: &SafetyInputs<'_>, cfg: &ValidConfig) -> Faults {
     }
     if any_non_finite(s.inputs) {
         bits |= Faults::NON_FINITE;
+    }
+    if s.winch_off_plan {
+        bits |= Faults::WINCH_TRACKING;
     }
     if let Some(t) = s.inputs.tension_n
         && t.age_ticks < c.tension_timeout_ticks
@@ -173,8 +186,14 @@ mod tests {
             spin,
             tether,
             orbit: Some(orbit()),
+            winch_off_plan: false,
         };
         assert_eq!(check(&ok, &cfg), Faults(0));
+        let off_plan = SafetyInputs {
+            winch_off_plan: true,
+            ..ok
+        };
+        assert_eq!(check(&off_plan, &cfg), Faults(Faults::WINCH_TRACKING));
 
         let hot = Inputs {
             tension_n: Some(Reading {

@@ -9,12 +9,15 @@ use proptest::prelude::*;
 const MU: f64 = 3.986_004_418e14;
 
 /// A world around the controller: a 7000 km orbit (e = 0.01) uplinked at tick 0, a spin
-/// of `spin_rate` rad/s measured every tick, a perfect winch following the commands,
+/// of `spin_rate` rad/s measured every tick, a perfect winch following the commands
+/// (its encoder reads at tick k + 1 the rate commanded at tick k) unless `stalled`,
 /// and a tension sensor.
 struct World {
     ctl: Controller,
     tick: u64,
     length_m: f32,
+    rate_m_s: f32,
+    stalled: bool,
     alpha_rad: f64,
     spin_rate: f64,
     tension_n: f32,
@@ -39,6 +42,8 @@ impl World {
             ctl: Controller::new(cfg.validate().unwrap(), 7_000.0),
             tick: 0,
             length_m: 7_000.0,
+            rate_m_s: 0.0,
+            stalled: false,
             alpha_rad: 0.0,
             spin_rate: 0.5,
             tension_n: 100.0,
@@ -61,7 +66,7 @@ impl World {
             tether: self.encoder_ok.then_some(Reading {
                 value: TetherReading {
                     length_m: self.length_m,
-                    rate_m_s: 0.0,
+                    rate_m_s: self.rate_m_s,
                 },
                 age_ticks: 0,
             }),
@@ -77,7 +82,12 @@ impl World {
     fn step_with(&mut self, orbit: Option<OrbitUpdate>, tc: Option<Telecommand>) -> Output {
         let inputs = self.inputs(orbit, tc);
         let out = self.ctl.step(Tick::new(self.tick), &inputs);
-        self.length_m += out.command.signed_rate_m_s() * 0.1;
+        self.rate_m_s = if self.stalled {
+            0.0
+        } else {
+            out.command.signed_rate_m_s()
+        };
+        self.length_m += self.rate_m_s * 0.1;
         self.alpha_rad = (self.alpha_rad + self.spin_rate * 0.1).rem_euclid(std::f64::consts::TAU);
         self.tick += 1;
         out
@@ -339,6 +349,58 @@ fn maneuver_tension_over_limit_goes_safe_and_deploys() {
     assert_eq!(over, 1, "a persisting condition is logged once");
 }
 
+/// The drum stalls while raising retrieves at 50 m/s: the encoder reads 0 m/s from the
+/// next tick, 50 m/s off the plan (band 0.5 + a·Δt = 2.5 m/s); after
+/// `winch_tracking_ticks` (5) off-plan readings the sixth raises the fault and the mode
+/// goes to safe, logged as `OverLimit(WinchTracking)` on that tick. `ClearSafe` is refused
+/// while the drum stays stalled; once it follows again the fault clears on the first
+/// on-plan reading and `ClearSafe` is accepted.
+#[test]
+fn maneuver_winch_stall_goes_safe() {
+    let mut w = default_world();
+    w.command(Telecommand::Engage(Maneuver::RaiseApsides));
+    let out = w.run(30);
+    assert_eq!(out.command, WinchCommand::Retrieve { rate_m_s: 50.0 });
+    w.records();
+    w.stalled = true;
+    let stall_tick = w.tick;
+    let out = w.run(6);
+    assert_eq!(
+        out.mode,
+        Mode::Maneuver(Maneuver::RaiseApsides),
+        "5 readings tolerated"
+    );
+    assert!(!out.faults.contains(Faults::WINCH_TRACKING));
+    let out = w.run(1);
+    assert_eq!(out.mode, Mode::Safe);
+    assert!(out.faults.contains(Faults::WINCH_TRACKING));
+    let recs = w.records();
+    let at = recs
+        .iter()
+        .find(|r| r.reason == Reason::OverLimit(Limit::WinchTracking))
+        .map(|r| r.tick.count());
+    assert_eq!(
+        at,
+        Some(stall_tick + 6),
+        "first off-plan reading at tick {}",
+        stall_tick + 1
+    );
+    // Safe mode deploys toward l_max; the stalled drum stays off that plan too, except
+    // for the few ticks when the planned rate passes through zero (|planned| ≤ 2.5 m/s
+    // cannot be told from a stalled drum) and the five readings after them.
+    let out = w.run(40);
+    assert!(matches!(out.command, WinchCommand::Deploy { .. }));
+    assert_eq!(w.command(Telecommand::ClearSafe).mode, Mode::Safe);
+    w.stalled = false;
+    w.run(2);
+    assert_eq!(w.command(Telecommand::ClearSafe).mode, Mode::Idle);
+    assert!(w.records().iter().any(|r| r.reason
+        == Reason::Telecommand(
+            CommandKind::ClearSafe,
+            Verdict::Rejected(Rejection::LimitActive(Limit::WinchTracking))
+        )));
+}
+
 #[test]
 fn idle_spin_rate_over_limit_goes_safe_holding_when_configured() {
     let mut w = World::new(Config {
@@ -574,17 +636,18 @@ proptest! {
         let mut ctl = Controller::new(cfg, 7_000.0);
         let mut l = 7_000.0f32;
         let mut mode = Mode::Idle;
+        let mut v = 0.0f32;
         for (k, (alpha, encoder_ok, tension, orbit, tc, noise)) in steps.into_iter().enumerate() {
             let measured = if noise.is_finite() { l } else { noise };
             let inputs = Inputs {
                 alpha_rad: alpha,
-                tether: encoder_ok.then_some(Reading { value: TetherReading { length_m: measured, rate_m_s: 0.0 }, age_ticks: 0 }),
+                tether: encoder_ok.then_some(Reading { value: TetherReading { length_m: measured, rate_m_s: v }, age_ticks: 0 }),
                 tension_n: tension,
                 orbit,
                 telecommand: tc,
             };
             let out = ctl.step(Tick::new(k as u64), &inputs);
-            let v = out.command.signed_rate_m_s();
+            v = out.command.signed_rate_m_s();
             prop_assert!(v.is_finite() && v.abs() <= 50.0);
             l += v * 0.1;
             prop_assert!((4_000.0 - 1e-3..=10_000.0 + 1e-3).contains(&l), "l = {}", l);
@@ -647,6 +710,7 @@ fn second_orbit_on_averaged_model(maneuver: Maneuver, cfg: Config) -> OrbitChang
     let ticks = (std::f64::consts::TAU / (MU / a.powi(3)).sqrt() / 0.1) as u64;
     let (mut a0, mut e0, mut w0) = (a, e, w);
     let mut efficiency = None;
+    let mut rate = 0.0f32;
     for k in 0..(2 * ticks + 600) {
         let inputs = Inputs {
             alpha_rad: Some(Reading {
@@ -656,7 +720,7 @@ fn second_orbit_on_averaged_model(maneuver: Maneuver, cfg: Config) -> OrbitChang
             tether: Some(Reading {
                 value: TetherReading {
                     length_m: l as f32,
-                    rate_m_s: 0.0,
+                    rate_m_s: rate,
                 },
                 age_ticks: 0,
             }),
@@ -665,7 +729,8 @@ fn second_orbit_on_averaged_model(maneuver: Maneuver, cfg: Config) -> OrbitChang
             telecommand: (k == 600).then_some(Telecommand::Engage(maneuver)),
         };
         let out = ctl.step(Tick::new(k), &inputs);
-        l += f64::from(out.command.signed_rate_m_s()) * 0.1;
+        rate = out.command.signed_rate_m_s();
+        l += f64::from(rate) * 0.1;
         // The tracker settles for 600 ticks, then the law is engaged; the first orbit
         // after that is skipped, the second measured.
         if k == 600 + ticks {

@@ -35,6 +35,7 @@ pub(super) fn limit_code(l: Limit) -> u8 {
     match l {
         Limit::Tension => 0,
         Limit::SpinRate => 1,
+        Limit::WinchTracking => 2,
     }
 }
 
@@ -42,6 +43,7 @@ pub(super) fn limit_from(code: u8) -> Option<Limit> {
     match code {
         0 => Some(Limit::Tension),
         1 => Some(Limit::SpinRate),
+        2 => Some(Limit::WinchTracking),
         _ => None,
     }
 }

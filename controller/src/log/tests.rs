@@ -59,6 +59,7 @@ fn all_reasons_round_trip() {
         Reason::Telecommand(CommandKind::Hold, Verdict::Rejected(Rejection::NotInSafe)),
         Reason::Stop(StopReason::NonFinite),
         Reason::OverLimit(Limit::Tension),
+        Reason::OverLimit(Limit::WinchTracking),
         Reason::TargetReached,
         Reason::OrbitUpdate(Verdict::Rejected(Rejection::BadOrbit)),
     ];

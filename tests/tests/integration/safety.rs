@@ -121,6 +121,59 @@ fn raise_tension_spike_ends_in_safe_mode() {
     assert_eq!(f.rows.last().map(|r| r.mode.as_str()), Some("safe"));
 }
 
+/// The winch stalls at 2 900 s, in the cruise of the deployment at apogee (planned
+/// 400 m/s). The runner's stall commands 0 m/s to the winch model, which brakes at its
+/// 2 m/s² limit, so the encoder rate falls 0.2 m/s per tick below the plan. With the
+/// default band (0.5 m/s + a·Δt = 0.7 m/s) the fourth reading after the stall is the first
+/// off plan (0.8 m/s), and the ninth, after `winch_tracking_ticks` = 5 more, raises the
+/// fault: `OverLimit(WinchTracking)` is logged at exactly 2 900.9 s (the tick is an
+/// integer: no tolerance), and the run ends in safe mode. Before the stall no tracking
+/// fault is logged (the healthy winch stays within 0.16 m/s of the plan).
+#[test]
+fn raise_winch_stall_ends_in_safe_mode() {
+    let mut s = raise(3_000.0);
+    s.faults
+        .push(fault(FaultKind::WinchStall, 2_900.0, 100.0, 0.0));
+    let f = flown(&s);
+    let before = f
+        .rows
+        .iter()
+        .find(|r| (r.t_s - 2_899.0).abs() < 1e-6)
+        .expect("row at 2 899 s");
+    assert_eq!(before.mode, "raise-apsides");
+    assert!(
+        (before.command_rate_m_s - 400.0).abs() < 1e-3,
+        "not cruising: {} m/s",
+        before.command_rate_m_s
+    );
+    let records: Vec<_> = f
+        .records
+        .iter()
+        .filter(|r| r.reason == Reason::OverLimit(Limit::WinchTracking))
+        .map(|r| r.tick.count())
+        .collect();
+    assert_eq!(
+        records.first(),
+        Some(&29_009),
+        "logged at ticks {records:?}"
+    );
+    assert_eq!(
+        f.records
+            .iter()
+            .find(
+                |r| r.tick.count() == 29_009 && r.reason == Reason::OverLimit(Limit::WinchTracking)
+            )
+            .map(|r| r.mode_code),
+        Some(10)
+    );
+    assert!(
+        f.rows
+            .iter()
+            .filter(|r| r.t_s > 2_901.0)
+            .all(|r| r.mode == "safe")
+    );
+}
+
 /// Two runs of one scenario and seed give the same log bytes and the same time series,
 /// bit for bit (sensor noise and dropouts on).
 #[test]
