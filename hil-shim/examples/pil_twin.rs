@@ -37,30 +37,33 @@ fn noise(k: u64, salt: u64) -> f32 {
 }
 
 /// Scripted inputs of tick `k`, meant to take the controller through many paths on both
-/// processors: α turning at about 0.3 rad a tick with noise and one dropout in 13 ticks;
-/// the tether near 5 km with a noisy rate; tension mostly nominal, NaN once in 97 ticks
-/// and over the limit at ticks 300..305 (safe mode); elements at tick 0 and a
-/// position/velocity fix every 250 ticks (the `f64` paths); a telecommand now and then
-/// (spin up, clear safe, raise apsides, abort, spin down, hold).
-fn inputs(k: u64) -> Inputs {
+/// processors: α turning at about 0.5 rad/s with noise and one dropout in 13 ticks; the
+/// tether length and rate of a winch that follows the last command exactly (`length_m`,
+/// `rate_m_s`), with encoder noise; readings 0–2 ticks old; tension mostly nominal, NaN
+/// once in 97 ticks and over the limit at ticks 1100..1105 (safe mode); elements at tick 0
+/// and a position/velocity fix every 250 ticks (the `f64` paths); telecommands through the
+/// laws (spin up, raise apsides, advance perigee, constant force, idle, abort, clear safe).
+fn inputs(k: u64, length_m: f32, rate_m_s: f32) -> Inputs {
     // Readings 0, 1 or 2 ticks old.
     let age_ticks = (k % 3) as u32;
     let telecommand = match k {
-        2 => Some(Telecommand::Engage(Maneuver::SpinUp {
-            target_rate_rad_s: 0.5,
+        100 => Some(Telecommand::Engage(Maneuver::SpinUp {
+            target_rate_rad_s: 0.6,
         })),
-        400 => Some(Telecommand::ClearSafe),
-        450 => Some(Telecommand::Engage(Maneuver::RaiseApsides)),
-        900 => Some(Telecommand::Abort),
-        950 => Some(Telecommand::Engage(Maneuver::SpinDown {
-            target_rate_rad_s: 0.1,
+        300 => Some(Telecommand::Abort),
+        400 => Some(Telecommand::Engage(Maneuver::RaiseApsides)),
+        600 => Some(Telecommand::Engage(Maneuver::AdvancePerigee)),
+        800 => Some(Telecommand::Engage(Maneuver::KeepForce {
+            force_m_s2: -1e-6,
         })),
-        1_500 => Some(Telecommand::Hold),
+        1_000 => Some(Telecommand::Idle),
+        1_300 => Some(Telecommand::ClearSafe),
+        1_700 => Some(Telecommand::Engage(Maneuver::LowerApsides)),
         _ => None,
     };
-    let alpha = (k as f32 * 0.3 + 0.01 * noise(k, 1)) % std::f32::consts::TAU;
+    let alpha = (k as f32 * 0.05 + 0.002 * noise(k, 1)) % std::f32::consts::TAU;
     let tension = match k {
-        300..305 => 5_000.0,
+        1_100..1_105 => 5_000.0,
         _ if k % 97 == 50 => f32::NAN,
         _ => 100.0 + 10.0 * noise(k, 2),
     };
@@ -89,8 +92,8 @@ fn inputs(k: u64) -> Inputs {
         }),
         tether: Some(Reading {
             value: TetherReading {
-                length_m: 5_000.0 + 2.0 * noise(k, 3),
-                rate_m_s: 0.05 * (noise(k, 4) - 0.5),
+                length_m: length_m + 0.01 * (noise(k, 3) - 0.5),
+                rate_m_s: rate_m_s + 0.001 * (noise(k, 4) - 0.5),
             },
             age_ticks,
         }),
@@ -103,6 +106,12 @@ fn inputs(k: u64) -> Inputs {
     }
 }
 
+/// The controller's tick period, s, from the configuration both sides use.
+fn config_tick_s() -> Result<f32, Box<dyn Error>> {
+    let config = Config::default().validate().map_err(|e| format!("{e:?}"))?;
+    Ok(config.tick_s())
+}
+
 fn main() -> Result<(), Box<dyn Error>> {
     let mut args = std::env::args().skip(1);
     let elf = args.next().ok_or("usage: pil_twin ELF [TICKS]")?;
@@ -113,18 +122,23 @@ fn main() -> Result<(), Box<dyn Error>> {
     let config = Config::default().validate().map_err(|e| format!("{e:?}"))?;
     let mut twin = Controller::new(config, INITIAL_LENGTH_M);
     let (mut corrupted, mut records_checked, mut moving) = (0_u64, 0_usize, 0_u64);
+    let mut ticks_in_mode = std::collections::BTreeMap::<u8, u64>::new();
+    // The winch follows the last command exactly: the encoder reads the integrated length.
+    let tick_s = config_tick_s()?;
+    let (mut length_m, mut rate_m_s) = (INITIAL_LENGTH_M, 0.0_f32);
     let started = Instant::now();
     for k in 0..ticks {
         let tick = Tick::new(k);
         if k % CORRUPT_EVERY == CORRUPT_EVERY - 1 {
-            let mut damaged = link.encode_next(tick, &inputs(k))?;
+            let mut damaged = link.encode_next(tick, &inputs(k, length_m, rate_m_s))?;
             let middle = damaged.len() / 2;
             damaged[middle] ^= 0x10;
             link.send_raw(&damaged)?;
             corrupted += 1;
         }
-        let got = link.exchange(tick, &inputs(k))?;
-        let expected = twin.step(tick, &inputs(k));
+        let inputs = inputs(k, length_m, rate_m_s);
+        let got = link.exchange(tick, &inputs)?;
+        let expected = twin.step(tick, &inputs);
         let twin_records: Vec<Record> = std::iter::from_fn(|| twin.log_mut().pop())
             .take(5)
             .collect();
@@ -143,6 +157,9 @@ fn main() -> Result<(), Box<dyn Error>> {
             .into());
         }
         records_checked += sent.len();
+        *ticks_in_mode.entry(got.mode.code()).or_default() += 1;
+        rate_m_s = got.winch.signed_rate_m_s();
+        length_m += rate_m_s * tick_s;
         moving += u64::from(got.winch.signed_rate_m_s() != 0.0);
         let rejected = got.health.rx.crc + got.health.rx.framing;
         if u64::from(rejected) != corrupted {
@@ -151,8 +168,9 @@ fn main() -> Result<(), Box<dyn Error>> {
     }
     let seconds = started.elapsed().as_secs_f64();
     println!(
-        "pil_twin: {ticks} ticks ({moving} with the winch moving), {records_checked} log \
-         records, {corrupted} corrupted frames rejected, 0 mismatches; {:.0} ticks/s",
+        "pil_twin: {ticks} ticks ({moving} with the winch moving; ticks by mode code \
+         {ticks_in_mode:?}), {records_checked} log records, {corrupted} corrupted frames \
+         rejected, 0 mismatches; {:.0} ticks/s",
         ticks as f64 / seconds
     );
     Ok(())
