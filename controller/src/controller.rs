@@ -259,12 +259,16 @@ impl Controller {
             Freshness::Fresh => snap.tether.length_m,
             Freshness::Stale => self.winch.length_m(),
         };
+        let orbit_age_s = self.orbit.map_or(0.0, |(o, _)| {
+            snap.now.saturating_since(o.epoch()) as f32 * self.cfg.tick_s()
+        });
         snap.orbit.map(|orbit| LawInputs {
             cfg: &self.cfg,
             tidal: &self.tidal,
             spin: snap.spin,
             length_m,
             orbit,
+            orbit_age_s,
         })
     }
 

@@ -56,6 +56,8 @@ pub struct LawInputs<'a> {
     pub length_m: f32,
     /// Orbit state now.
     pub orbit: OrbitState,
+    /// Time since the epoch of the orbit update the state is propagated from, s (≥ 0).
+    pub orbit_age_s: f32,
 }
 
 /// What a law asks for this tick.
@@ -128,6 +130,7 @@ pub(crate) mod tests_support {
             spin,
             length_m: 7_000.0,
             orbit,
+            orbit_age_s: 0.0,
         }
     }
 }

@@ -209,6 +209,7 @@ mod tests {
             },
             length_m: 4_000.0,
             orbit: orbit(),
+            orbit_age_s: 0.0,
         };
         fly(Sense::Increase, &inputs).map(|o| o.target_length_m)
     }
@@ -278,6 +279,7 @@ mod tests {
             spin,
             length_m: 4_000.0,
             orbit: orbit(),
+            orbit_age_s: 0.0,
         };
         // Deploying from 4 km: the spin slows during the change, mean rate 0.05·4/7.
         let half = 0.05 * (4.0 / 7.0) * plan(&inputs).transition_s / 2.0;
@@ -361,6 +363,7 @@ mod tests {
                     true_anomaly_rate_rad_s: s[4] as f32,
                     ..orbit()
                 },
+                orbit_age_s: 0.0,
             };
             let out = fly(sense, &inputs).unwrap();
             efficiency = out.efficiency;

@@ -174,6 +174,53 @@ fn raise_winch_stall_ends_in_safe_mode() {
     );
 }
 
+/// Raising with orbit uplinks only every 3 h and the perigee floor 4.86 km below the
+/// initial perigee (449 km): the mean perigee falls about 1 km/h, so it would cross the
+/// floor about 5 h in, between the uplinks at 3 h and 6 h. A check of the last uplinked
+/// perigee one orbit ahead would not see it: at the 3 h uplink the osculating perigee less
+/// one orbit's fall (measured from the orbit means) is still above the floor. The
+/// look-ahead predicts the perigee from the uplink's age and the bound ṙ_max (Eqs 27–28):
+/// `Stop(PerigeeFloor)` is logged after the 3 h uplink (measured 12 088 s), the tether is
+/// held from then on, and no orbit-mean perigee a(1 − e) − R of the 6 h run goes below
+/// the floor (lowest measured 450.7 km).
+#[test]
+fn raise_perigee_floor_predicted_between_uplinks() {
+    let floor = 449_000.0;
+    let mut s = raise(6.0 * 3_600.0);
+    s.sensors.orbit_update_period_s = 3.0 * 3_600.0;
+    s.controller.perigee_floor_altitude_m = floor;
+    let f = flown(&s);
+    let radius = s.body.radius_m;
+    let perigees: Vec<f64> = f
+        .means
+        .iter()
+        .map(|m| m.a_m * (1.0 - m.e) - radius)
+        .collect();
+    assert!(perigees.len() >= 3, "{} orbit means", perigees.len());
+    let lowest = perigees.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(lowest > floor, "mean perigee {lowest} m below the floor");
+
+    let fall_per_orbit = perigees[0] - perigees[1];
+    let uplink = f
+        .rows
+        .iter()
+        .find(|r| (r.t_s - 10_800.0).abs() < 1e-6)
+        .expect("row at the 3 h uplink");
+    let uplinked = uplink.a_m * (1.0 - uplink.e) - radius;
+    assert!(
+        uplinked - fall_per_orbit > floor,
+        "a last-uplink check alone would stop here too, so the run proves nothing: {uplinked} − {fall_per_orbit} m"
+    );
+
+    let stop =
+        first(&f, Reason::Stop(StopReason::PerigeeFloor)).expect("perigee floor stop logged");
+    assert!(
+        stop > 10_800.0 && stop < s.duration_s,
+        "stopped at {stop} s"
+    );
+    assert_holds_after(&f, &s, stop, s.duration_s);
+}
+
 /// Two runs of one scenario and seed give the same log bytes and the same time series,
 /// bit for bit (sensor noise and dropouts on).
 #[test]
