@@ -87,6 +87,10 @@ pub struct Config {
     /// winch is declared stalled or slipping (safe mode). Range 1 ..= 10 000. Default 5
     /// (0.5 s at 10 Hz).
     pub winch_tracking_ticks: u32,
+    /// Distance from its target length within which a reel-to maneuver has arrived (once
+    /// the planned rate is within one tick of acceleration of zero), m. Range > 0.
+    /// Default 1.0.
+    pub reel_tolerance_m: f32,
 }
 
 impl Default for Config {
@@ -116,6 +120,7 @@ impl Default for Config {
             eccentricity_min: 1e-3,
             winch_tracking_tolerance_m_s: 0.5,
             winch_tracking_ticks: 5,
+            reel_tolerance_m: 1.0,
         }
     }
 }

@@ -125,6 +125,7 @@ fn target_is_finite(m: &Maneuver) -> bool {
         }
         Maneuver::KeepForce { force_m_s2 } => force_m_s2.is_finite(),
         Maneuver::Freeze { amplitude_m_s2 } => amplitude_m_s2.is_finite(),
+        Maneuver::ReelTo { length_m } => length_m.is_finite(),
         Maneuver::RaiseApsides
         | Maneuver::LowerApsides
         | Maneuver::AdvancePerigee
@@ -289,6 +290,7 @@ impl Controller {
             Maneuver::Freeze { amplitude_m_s2 } => {
                 law::keeping::fly_frozen(amplitude_m_s2, &inputs)
             }
+            Maneuver::ReelTo { length_m } => law::reel::fly(length_m, &self.cfg),
         }
     }
 
@@ -300,6 +302,9 @@ impl Controller {
         match *maneuver {
             Maneuver::SpinUp { target_rate_rad_s } => rate >= target_rate_rad_s,
             Maneuver::SpinDown { target_rate_rad_s } => rate <= target_rate_rad_s,
+            Maneuver::ReelTo { length_m } => {
+                law::reel::arrived(length_m, inputs.length_m, self.winch.rate_m_s(), &self.cfg)
+            }
             Maneuver::RaiseApsides
             | Maneuver::LowerApsides
             | Maneuver::AdvancePerigee

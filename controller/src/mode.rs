@@ -51,6 +51,12 @@ pub enum Maneuver {
         /// The amplitude A, m/s² (negative).
         amplitude_m_s2: f32,
     },
+    /// Reel the tether to a length inside the rate and acceleration limits, then hold: the
+    /// ordinary deployment or retrieval (the paper's Fig 6 retrieval, 10 → 4 km).
+    ReelTo {
+        /// Length to reel to, m, in \[`tether_min_m`, `tether_max_m`\].
+        length_m: f32,
+    },
 }
 
 impl Maneuver {
@@ -65,12 +71,16 @@ impl Maneuver {
             Self::RegressPerigee => 7,
             Self::KeepForce { .. } => 8,
             Self::Freeze { .. } => 9,
+            Self::ReelTo { .. } => 11,
         }
     }
 
     /// Whether this is an orbit law (needs the averaged model: |α̇| ≫ |ḟ|).
     pub const fn is_orbit_law(&self) -> bool {
-        !matches!(self, Self::SpinUp { .. } | Self::SpinDown { .. })
+        !matches!(
+            self,
+            Self::SpinUp { .. } | Self::SpinDown { .. } | Self::ReelTo { .. }
+        )
     }
 }
 
@@ -90,7 +100,7 @@ pub enum Mode {
 
 impl Mode {
     /// Stable one-byte code used in the command log (0 idle, 1 hold, 2–9 maneuvers,
-    /// 10 safe).
+    /// 10 safe, 11 reel to length).
     pub const fn code(&self) -> u8 {
         match self {
             Self::Idle => 0,
@@ -121,6 +131,8 @@ pub enum StopReason {
     ForceOutOfRange,
     /// A NaN or ∞ arrived in an input.
     NonFinite,
+    /// The reel-to length is outside \[`tether_min_m`, `tether_max_m`\].
+    LengthOutOfRange,
 }
 
 /// An over-limit condition (the mode goes to safe).
@@ -336,6 +348,7 @@ mod tests {
             Mode::Maneuver(Maneuver::Freeze {
                 amplitude_m_s2: 0.0,
             }),
+            Mode::Maneuver(Maneuver::ReelTo { length_m: 0.0 }),
         ];
         let mut codes: Vec<u8> = modes.iter().map(Mode::code).collect();
         codes.sort_unstable();

@@ -118,6 +118,7 @@ pub fn mode_name(code: u8) -> &'static str {
         8 => "hold-apsides",
         9 => "frozen-orbit",
         10 => "safe",
+        11 => "reel-to",
         _ => "unknown",
     }
 }

@@ -215,7 +215,14 @@ pub fn schedule_of(s: &Scenario, params: ValidParams) -> Schedule {
         Some((Maneuver::RegressPerigee, _)) => bang(perigee_arc, true),
         Some((Maneuver::HoldApsides, target)) => force(target, 0),
         Some((Maneuver::FrozenOrbit, target)) => force(target, 2),
-        Some((Maneuver::Idle | Maneuver::Hold | Maneuver::SpinUp | Maneuver::SpinDown, _))
+        Some((
+            Maneuver::Idle
+            | Maneuver::Hold
+            | Maneuver::SpinUp
+            | Maneuver::SpinDown
+            | Maneuver::ReelTo,
+            _,
+        ))
         | None => Schedule::Constant(t.length_m),
     }
 }

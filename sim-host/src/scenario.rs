@@ -201,6 +201,8 @@ pub enum Maneuver {
     HoldApsides,
     /// Section V.B, frozen orbit with F_r = A (1 + e cos f)².
     FrozenOrbit,
+    /// Reel the tether to the length `target` (m) and hold: a deployment or retrieval.
+    ReelTo,
 }
 
 /// What a telecommand does.
@@ -224,8 +226,9 @@ pub struct TimedTelecommand {
     /// The mode selected (for `select`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mode: Option<Maneuver>,
-    /// The mode's target, where it takes one: the constant F_r of `hold-apsides` or the
-    /// amplitude A of `frozen-orbit`, m/s².
+    /// The mode's target, where it takes one: the spin rate of `spin-up` and `spin-down`,
+    /// rad/s; the constant F_r of `hold-apsides` or the amplitude A of `frozen-orbit`,
+    /// m/s²; the tether length of `reel-to`, m, within the tether's range.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub target: Option<f64>,
 }
@@ -678,7 +681,18 @@ impl Scenario {
             }
             if let Some(target) = tc.target {
                 let field = format!("telecommand[{i}].target");
-                c.num(field, target, Allowed::closed(-100.0, 100.0));
+                let allowed = if tc.mode == Some(Maneuver::ReelTo) {
+                    Allowed::closed(self.tether.length_min_m, self.tether.length_max_m)
+                } else {
+                    Allowed::closed(-100.0, 100.0)
+                };
+                c.num(field, target, allowed);
+            } else if tc.mode == Some(Maneuver::ReelTo) {
+                c.found.push((
+                    format!("telecommand[{i}].target"),
+                    "missing".to_owned(),
+                    "a length in m for `reel-to`".to_owned(),
+                ));
             }
         }
         for (i, fault) in self.faults.iter().enumerate() {
@@ -755,6 +769,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
     (
         "realistic-winch",
         include_str!("../scenarios/realistic-winch.toml"),
+    ),
+    (
+        "retrieval-energy",
+        include_str!("../scenarios/retrieval-energy.toml"),
     ),
 ];
 
@@ -870,6 +888,28 @@ mod tests {
         let err = raise_with("at_s = 10.0", "at_s = 1.0e6").unwrap_err();
         assert!(
             matches!(&err, ScenarioError::Invalid { field, line: Some(_), .. } if field == "telecommand[0].at_s"),
+            "{err}"
+        );
+    }
+
+    /// A `reel-to` target is a length checked against the tether's range (4–10 km in
+    /// `retrieval-energy`), not the ±100 of the other targets, and it is required.
+    #[test]
+    fn reel_to_target_is_a_length_in_the_tether_range() {
+        let text = builtin_text("retrieval-energy").unwrap();
+        let with = |from: &str, to: &str| {
+            assert!(text.contains(from), "fixture line `{from}` missing");
+            Scenario::from_toml(&text.replacen(from, to, 1))
+        };
+        assert!(with("target = 4000.0", "target = 9000.0").is_ok());
+        let err = with("target = 4000.0", "target = 3000.0").unwrap_err();
+        assert!(
+            matches!(&err, ScenarioError::Invalid { field, allowed, .. } if field == "telecommand[0].target" && allowed == "[4000, 10000]"),
+            "{err}"
+        );
+        let err = with("target = 4000.0\n", "").unwrap_err();
+        assert!(
+            matches!(&err, ScenarioError::Invalid { field, value, .. } if field == "telecommand[0].target" && value == "missing"),
             "{err}"
         );
     }

@@ -182,6 +182,7 @@ pub fn telecommand(
             ScenarioManeuver::FrozenOrbit => Maneuver::Freeze {
                 amplitude_m_s2: target,
             },
+            ScenarioManeuver::ReelTo => Maneuver::ReelTo { length_m: target },
             ScenarioManeuver::Idle | ScenarioManeuver::Hold => return Telecommand::Hold,
         }),
     }
@@ -202,6 +203,7 @@ pub fn mode_name(mode: Mode) -> &'static str {
             Maneuver::RegressPerigee => "regress-perigee",
             Maneuver::KeepForce { .. } => "hold-apsides",
             Maneuver::Freeze { .. } => "frozen-orbit",
+            Maneuver::ReelTo { .. } => "reel-to",
         },
     }
 }

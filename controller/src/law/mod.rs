@@ -18,6 +18,8 @@ pub mod apsides;
 pub mod keeping;
 /// Table 4: advance or regress ω by switching at f = π/2 and 3π/2.
 pub mod perigee;
+/// Reel to a length and hold: the ordinary deployment or retrieval.
+pub mod reel;
 /// Table 2: spin angular momentum up or down by α quadrant.
 pub mod spin;
 /// Finite winch speed: transition time, centring, expected efficiency.

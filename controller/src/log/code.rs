@@ -14,6 +14,7 @@ pub(super) fn stop_code(r: StopReason) -> u8 {
         StopReason::WinchTooSlow => 5,
         StopReason::ForceOutOfRange => 6,
         StopReason::NonFinite => 7,
+        StopReason::LengthOutOfRange => 8,
     }
 }
 
@@ -27,6 +28,7 @@ pub(super) fn stop_from(code: u8) -> Option<StopReason> {
         5 => StopReason::WinchTooSlow,
         6 => StopReason::ForceOutOfRange,
         7 => StopReason::NonFinite,
+        8 => StopReason::LengthOutOfRange,
         _ => return None,
     })
 }

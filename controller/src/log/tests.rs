@@ -58,6 +58,7 @@ fn all_reasons_round_trip() {
         Reason::Telecommand(CommandKind::Abort, Verdict::Rejected(Rejection::InSafe)),
         Reason::Telecommand(CommandKind::Hold, Verdict::Rejected(Rejection::NotInSafe)),
         Reason::Stop(StopReason::NonFinite),
+        Reason::Stop(StopReason::LengthOutOfRange),
         Reason::OverLimit(Limit::Tension),
         Reason::OverLimit(Limit::WinchTracking),
         Reason::TargetReached,

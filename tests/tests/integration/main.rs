@@ -14,6 +14,8 @@ mod conservation;
 mod lockstep;
 /// Each law moves its target the right way at the averaged-model rate, in closed loop.
 mod maneuvers;
+/// The energy jump of a retrieval equals the winch's work and grows with the spin.
+mod retrieval;
 /// Faults end in their documented reaction and are logged; runs repeat bit for bit.
 mod safety;
 /// Table 3 on the full model and the mean-element propagator.
