@@ -38,10 +38,10 @@
 //! |---|---|---|
 //! | 0 | 8 | tick (u64) |
 //! | 8 | 4 | sequence number (u32, +1 per record, wrapping) |
-//! | 12 | 1 | mode code (0 idle, 1 hold, 2–9 maneuver, 10 safe; `Mode::code`) |
+//! | 12 | 1 | mode code (0 idle, 1 hold, 2–9 maneuver, 10 safe, 11 reel to length; `Mode::code`) |
 //! | 13 | 1 | command (0 hold, 1 deploy, 2 retrieve) |
 //! | 14 | 1 | reason kind (0 law, 1 telecommand, 2 stop fault, 3 over limit, 4 target reached, 5 orbit update) |
-//! | 15 | 1 | reason code (telecommand 0 idle, 1 hold, 2 engage, 3 abort, 4 clear safe; stop reason 0–7; limit 0–1) |
+//! | 15 | 1 | reason code (telecommand 0 idle, 1 hold, 2 engage, 3 abort, 4 clear safe; stop reason 0–8; limit 0–2) |
 //! | 16 | 1 | verdict (0 none, 1 accepted, 2 rejected) |
 //! | 17 | 1 | rejection (0 in safe, 1 not in safe, 2 law refused, 3 limit active, 4 bad orbit; 0 if none) |
 //! | 18 | 1 | rejection detail (stop reason or limit code) |
