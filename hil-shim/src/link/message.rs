@@ -323,6 +323,7 @@ mod tests {
             Maneuver::Freeze {
                 amplitude_m_s2: -2e-6,
             },
+            Maneuver::ReelTo { length_m: 4_000.0 },
         ];
         let winch = [
             WinchCommand::Hold,

@@ -72,6 +72,7 @@ enum ManeuverWire {
     RegressPerigee,
     KeepForce { force_m_s2: f32 },
     Freeze { amplitude_m_s2: f32 },
+    ReelTo { length_m: f32 },
 }
 
 #[derive(Serialize, Deserialize)]
@@ -188,6 +189,7 @@ impl From<Maneuver> for ManeuverWire {
             Maneuver::RegressPerigee => Self::RegressPerigee,
             Maneuver::KeepForce { force_m_s2 } => Self::KeepForce { force_m_s2 },
             Maneuver::Freeze { amplitude_m_s2 } => Self::Freeze { amplitude_m_s2 },
+            Maneuver::ReelTo { length_m } => Self::ReelTo { length_m },
         }
     }
 }
@@ -203,6 +205,7 @@ impl From<ManeuverWire> for Maneuver {
             ManeuverWire::RegressPerigee => Self::RegressPerigee,
             ManeuverWire::KeepForce { force_m_s2 } => Self::KeepForce { force_m_s2 },
             ManeuverWire::Freeze { amplitude_m_s2 } => Self::Freeze { amplitude_m_s2 },
+            ManeuverWire::ReelTo { length_m } => Self::ReelTo { length_m },
         }
     }
 }
