@@ -53,6 +53,14 @@ pub enum AppError {
         /// The parser's message.
         message: String,
     },
+    /// A value could not be encoded (TOML, JSON, CSV) for this file.
+    #[error("{path}: cannot encode: {message}")]
+    Encode {
+        /// The file.
+        path: PathBuf,
+        /// The encoder's message.
+        message: String,
+    },
     /// Two logs differ (`log diff` exits non-zero).
     #[error("logs differ")]
     Differ,
@@ -65,8 +73,21 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> AppError + '_ {
     }
 }
 
+fn encoding<E: std::fmt::Display>(path: &Path) -> impl FnOnce(E) -> AppError + '_ {
+    move |e| AppError::Encode {
+        path: path.to_owned(),
+        message: e.to_string(),
+    }
+}
+
 fn write(path: &Path, bytes: impl AsRef<[u8]>) -> Result<(), AppError> {
     std::fs::write(path, bytes).map_err(io(path))
+}
+
+/// Writes `value` as pretty JSON with a final newline.
+fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), AppError> {
+    let json = serde_json::to_string_pretty(value).map_err(encoding(path))?;
+    write(path, json + "\n")
 }
 
 /// Runs one command.
@@ -381,16 +402,10 @@ pub fn write_outputs(
     prediction: Option<&Prediction>,
     summary: &Summary,
 ) -> Result<(), AppError> {
-    let toml = s.to_toml().map_err(|e| AppError::Io {
-        path: dir.join("scenario.toml"),
-        source: std::io::Error::other(e.to_string()),
-    })?;
-    write(&dir.join("scenario.toml"), toml)?;
-    let json = serde_json::to_string_pretty(summary).map_err(|e| AppError::Io {
-        path: dir.join("summary.json"),
-        source: std::io::Error::other(e.to_string()),
-    })?;
-    write(&dir.join("summary.json"), json + "\n")?;
+    let toml_path = dir.join("scenario.toml");
+    let toml = s.to_toml().map_err(encoding(&toml_path))?;
+    write(&toml_path, toml)?;
+    write_json(&dir.join("summary.json"), summary)?;
     if let Some(f) = flight {
         write(&dir.join("commands.log"), &f.log)?;
         write_csv(&dir.join("timeseries.csv"), &f.rows)?;
@@ -409,15 +424,9 @@ pub fn write_outputs(
 }
 
 fn write_csv(path: &Path, rows: &[Row]) -> Result<(), AppError> {
-    let mut writer = csv::Writer::from_path(path).map_err(|e| AppError::Io {
-        path: path.to_owned(),
-        source: std::io::Error::other(e.to_string()),
-    })?;
+    let mut writer = csv::Writer::from_path(path).map_err(encoding(path))?;
     for row in rows {
-        writer.serialize(row).map_err(|e| AppError::Io {
-            path: path.to_owned(),
-            source: std::io::Error::other(e.to_string()),
-        })?;
+        writer.serialize(row).map_err(encoding(path))?;
     }
     writer.flush().map_err(io(path))
 }
@@ -528,25 +537,14 @@ fn plots(
             },
         ],
     )?;
-    let switches = logbook::switches(&fl.records);
-    let errors: Vec<(f64, f64)> = switches
+    type Points = Vec<(f64, f64)>;
+    let (mids, errors): (Points, Points) = logbook::switches(&fl.records)
         .iter()
         .map(|sw| {
-            (
-                hours(sw.start_tick as f64 * fl.tick_s),
-                sw.error_rad.to_degrees(),
-            )
+            let t = hours(sw.start_tick as f64 * fl.tick_s);
+            ((t, sw.mid_rad.to_degrees()), (t, sw.error_rad.to_degrees()))
         })
-        .collect();
-    let mids: Vec<(f64, f64)> = switches
-        .iter()
-        .map(|sw| {
-            (
-                hours(sw.start_tick as f64 * fl.tick_s),
-                sw.mid_rad.to_degrees(),
-            )
-        })
-        .collect();
+        .unzip();
     plot::stacked(
         &dir.join("switching.svg"),
         "Switching phases of the length transitions (midpoint against the ideal point)",
@@ -752,7 +750,10 @@ fn montecarlo_command(args: &MonteCarloArgs) -> Result<(), AppError> {
     };
     let outcomes = montecarlo::run_parallel(&base, args.seed, &indices, &counted)?;
     bar.finish_and_clear();
-    let text = base.to_toml().unwrap_or_default();
+    let shard_path = args
+        .out
+        .join(format!("shard-{}-of-{}.json", shard.index, shard.count));
+    let text = base.to_toml().map_err(encoding(&shard_path))?;
     let result = ShardResult {
         scenario: base.name.clone(),
         scenario_fingerprint: montecarlo::fingerprint(&text),
@@ -761,14 +762,7 @@ fn montecarlo_command(args: &MonteCarloArgs) -> Result<(), AppError> {
         shard,
         outcomes,
     };
-    let shard_path = args
-        .out
-        .join(format!("shard-{}-of-{}.json", shard.index, shard.count));
-    let json = serde_json::to_string_pretty(&result).map_err(|e| AppError::Shard {
-        path: shard_path.clone(),
-        message: e.to_string(),
-    })?;
-    write(&shard_path, json + "\n")?;
+    write_json(&shard_path, &result)?;
     println!("shard result written to {}", shard_path.display());
     if shard == Shard::WHOLE {
         let summary = montecarlo::merge(std::slice::from_ref(&result))?;
@@ -779,11 +773,7 @@ fn montecarlo_command(args: &MonteCarloArgs) -> Result<(), AppError> {
 
 fn write_campaign(out: &Path, summary: &montecarlo::CampaignSummary) -> Result<(), AppError> {
     let path = out.join("campaign.json");
-    let json = serde_json::to_string_pretty(summary).map_err(|e| AppError::Shard {
-        path: path.clone(),
-        message: e.to_string(),
-    })?;
-    write(&path, json + "\n")?;
+    write_json(&path, summary)?;
     println!(
         "campaign {} ({} runs, seed {})",
         summary.scenario, summary.runs, summary.seed

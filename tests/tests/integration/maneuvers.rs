@@ -134,29 +134,20 @@ fn regress_perigee_regresses_omega() {
 /// is conservative by 6 % since its look-ahead uses the mean spin rate of the transition.
 #[test]
 fn spin_up_increases_spin_momentum_at_the_averaged_rate() {
-    let (_, summary) = run("spin-up", 3_000.0, None);
-    let (full, avg) = rates(&summary);
-    let r = ratio(
-        full.spin_momentum_per_orbit_m2_s,
-        avg.spin_momentum_per_orbit_m2_s,
-    );
-    let promised = f64::from(
-        summary
-            .expected_efficiency
-            .expect("the law states its efficiency"),
-    );
-    assert!(full.spin_momentum_per_orbit_m2_s.unwrap() > 0.0, "{full:?}");
-    assert!(
-        (0.95 * promised..1.05).contains(&r),
-        "Δh_s full/averaged = {r}, promised {promised}"
-    );
+    assert_spin_law_between_promise_and_ideal("spin-up", 1.0);
 }
 
 /// Table 2, ΔL < 0: the reverse schedule lowers h_s, between the promised and the ideal
 /// rate as above (measured 1.004 of the ideal, promised 0.950).
 #[test]
 fn spin_down_decreases_spin_momentum_at_the_averaged_rate() {
-    let (_, summary) = run("spin-down", 3_000.0, None);
+    assert_spin_law_between_promise_and_ideal("spin-down", -1.0);
+}
+
+/// The Table 2 rate has the sign `sign` and lies between the law's promise (averaged rate
+/// × expected efficiency − 5 %) and the instantaneous-switching ideal (+ 5 %).
+fn assert_spin_law_between_promise_and_ideal(name: &str, sign: f64) {
+    let (_, summary) = run(name, 3_000.0, None);
     let (full, avg) = rates(&summary);
     let r = ratio(
         full.spin_momentum_per_orbit_m2_s,
@@ -167,7 +158,10 @@ fn spin_down_decreases_spin_momentum_at_the_averaged_rate() {
             .expected_efficiency
             .expect("the law states its efficiency"),
     );
-    assert!(full.spin_momentum_per_orbit_m2_s.unwrap() < 0.0, "{full:?}");
+    assert!(
+        sign * full.spin_momentum_per_orbit_m2_s.unwrap() > 0.0,
+        "{full:?}"
+    );
     assert!(
         (0.95 * promised..1.05).contains(&r),
         "Δh_s full/averaged = {r}, promised {promised}"
