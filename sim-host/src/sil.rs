@@ -2,7 +2,7 @@
 //!
 //! At every controller tick k (time t_k = k·Δ):
 //! truth (plant state at t_k) → [`Sensors::measure`](crate::sensor::Sensors::measure) → scenario telecommands →
-//! `Controller::step` → log records drained → injected winch faults →
+//! the controller's step ([`FlightComputer`](crate::sil::FlightComputer): in process, or on a target) → log records → injected winch faults →
 //! `Winch::command` plans the reel motion over [t_k, t_k+1] → `Plant::advance_to(t_k+1)`.
 //!
 //! The plant integrates with exact stops at every tick, so the controller sees the state
@@ -16,7 +16,9 @@ use crate::scenario::{
 use crate::sensor::{SensorFaults, Sensors, Truth};
 use crate::{Plant, PlantParams, State, Winch, WinchLimits};
 use tether_controller::log::{Header, Record};
-use tether_controller::{Config, Controller, Maneuver, Mode, Telecommand, Tick, WinchCommand};
+use tether_controller::{
+    Config, Controller, Inputs, Maneuver, Mode, Telecommand, Tick, WinchCommand,
+};
 
 /// Relative tolerance of the plant's integrator in a run.
 pub const RUN_RTOL: f64 = 1e-10;
@@ -30,6 +32,9 @@ pub enum RunError {
     /// The scenario maps onto a controller configuration the flight code refuses.
     #[error("controller configuration: {0}")]
     Config(#[from] tether_controller::ConfigError),
+    /// The flight computer could not be stepped (PIL: the link to the target failed).
+    #[error("flight computer: {0}")]
+    FlightComputer(Box<dyn std::error::Error + Send + Sync>),
     /// The sensor model's noise settings are invalid.
     #[error("sensor model: {0}")]
     Sensor(String),
@@ -232,13 +237,80 @@ struct FaultWindow {
     magnitude: f64,
 }
 
-/// Flies `scenario` closed-loop for its duration.
+/// What the controller decided in one tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Decision {
+    /// The winch command.
+    pub command: WinchCommand,
+    /// Mode after the tick.
+    pub mode: Mode,
+    /// The active law's expected efficiency, when the computer reports it.
+    pub expected_efficiency: Option<f32>,
+}
+
+/// Where the flight code runs: in this process (software in the loop) or on a target
+/// behind a link (processor in the loop). Either way it is stepped once per tick with
+/// the tick's inputs and hands back its decision and the log records of that tick.
+pub trait FlightComputer {
+    /// Why a step could not be completed (a broken link; never the controller itself).
+    type Error: std::error::Error + Send + Sync + 'static;
+
+    /// Steps the controller at `now`, appending the records it logged to `records`.
+    ///
+    /// # Errors
+    /// `Self::Error` when the step could not be carried out.
+    fn step(
+        &mut self,
+        now: Tick,
+        inputs: &Inputs,
+        records: &mut Vec<Record>,
+    ) -> Result<Decision, Self::Error>;
+}
+
+/// The flight code in this process.
+impl FlightComputer for Controller {
+    type Error = std::convert::Infallible;
+
+    fn step(
+        &mut self,
+        now: Tick,
+        inputs: &Inputs,
+        records: &mut Vec<Record>,
+    ) -> Result<Decision, Self::Error> {
+        let out = Controller::step(self, now, inputs);
+        while let Some(record) = self.log_mut().pop() {
+            records.push(record);
+        }
+        Ok(Decision {
+            command: out.command,
+            mode: out.mode,
+            expected_efficiency: out.expected_efficiency,
+        })
+    }
+}
+
+/// Flies `scenario` closed-loop for its duration, the controller in this process.
 ///
 /// # Errors
 /// [`RunError`] when the scenario maps onto a plant or controller that refuses it. A
 /// trajectory that reaches the surface is not an error: the run ends there and says so in
 /// [`Flight::ended`].
 pub fn fly(scenario: &Scenario, options: &RunOptions<'_>) -> Result<Flight, RunError> {
+    let config = controller_config(scenario).validate()?;
+    let mut controller = Controller::new(config, scenario.tether.length_m as f32);
+    fly_with(scenario, options, &mut controller)
+}
+
+/// Flies `scenario` closed-loop with the flight code on `computer` (configured by the
+/// caller with [`controller_config`] and the scenario's initial length).
+///
+/// # Errors
+/// As [`fly`], and [`RunError::FlightComputer`] when a step fails.
+pub fn fly_with<C: FlightComputer>(
+    scenario: &Scenario,
+    options: &RunOptions<'_>,
+    computer: &mut C,
+) -> Result<Flight, RunError> {
     let s = scenario;
     let tick_s = 1.0 / f64::from(s.controller.tick_hz);
     let ticks = (s.duration_s / tick_s).round() as u64;
@@ -258,7 +330,7 @@ pub fn fly(scenario: &Scenario, options: &RunOptions<'_>) -> Result<Flight, RunE
     let winch = Winch::new(limits, s.tether.length_m, 0.0)?;
     let mut plant = Plant::new(params, winch, initial_state(s), 0.0, RUN_RTOL)?;
     let config = controller_config(s);
-    let mut controller = Controller::new(config.validate()?, s.tether.length_m as f32);
+    config.validate()?;
     let mut sensors =
         Sensors::new(s.sensors, s.seed, tick_s).map_err(|e| RunError::Sensor(e.to_string()))?;
 
@@ -347,11 +419,13 @@ pub fn fly(scenario: &Scenario, options: &RunOptions<'_>) -> Result<Flight, RunE
         if pending.peek().is_some_and(|(tick, _)| *tick <= k) {
             inputs.telecommand = pending.next().map(|(_, tc)| tc);
         }
-        let out = controller.step(now, &inputs);
+        let logged = flight.records.len();
+        let out = computer
+            .step(now, &inputs, &mut flight.records)
+            .map_err(|e| RunError::FlightComputer(Box::new(e)))?;
         flight.expected_efficiency = out.expected_efficiency.or(flight.expected_efficiency);
-        while let Some(record) = controller.log_mut().pop() {
+        for record in flight.records.get(logged..).unwrap_or_default() {
             log.extend_from_slice(&record.encode());
-            flight.records.push(record);
         }
         let step = (el.arg_perigee_rad - omega_unwrapped + std::f64::consts::PI)
             .rem_euclid(std::f64::consts::TAU)
