@@ -20,7 +20,7 @@ use tether_controller::{Config, Controller, Maneuver, Tick};
 use tether_hil::host::{HostLink, Qemu};
 use tether_hil::link::records::records;
 
-/// Initial tether length of the firmware's controller, m.
+/// Initial tether length both controllers start from, m (sent to the target).
 const INITIAL_LENGTH_M: f32 = 5_000.0;
 /// Every this many ticks, one corrupted copy of the frame goes first.
 const CORRUPT_EVERY: u64 = 25;
@@ -119,6 +119,7 @@ fn main() -> Result<(), Box<dyn Error>> {
 
     let (_qemu, stream) = Qemu::start(Path::new(&elf), TIMEOUT)?;
     let mut link = HostLink::new(stream);
+    link.configure(&Config::default(), INITIAL_LENGTH_M)?;
     let config = Config::default().validate().map_err(|e| format!("{e:?}"))?;
     let mut twin = Controller::new(config, INITIAL_LENGTH_M);
     let (mut corrupted, mut records_checked, mut moving) = (0_u64, 0_usize, 0_u64);

@@ -1,8 +1,11 @@
 //! The host's end of the link (feature `std`): lockstep exchanges with a target over any
 //! byte stream, and QEMU started on the `pil` firmware with UART0 on a loopback socket.
 //!
-//! Summary: [`HostLink::exchange`] sends one sensor message and waits for the command
-//! message that answers it; [`HostLink::send_raw`] puts arbitrary bytes on the line (the
+//! Summary: [`HostLink::configure`] sends the controller's configuration and initial
+//! tether length and waits for the target's verdict; [`HostLink::exchange`] sends one
+//! sensor message and waits for the command message that answers it;
+//! [`HostLink::drain`] flushes the log records still waiting on the target at the end of
+//! a run; [`HostLink::send_raw`] puts arbitrary bytes on the line (the
 //! PIL run's corruption injection). [`Qemu::start`] runs `qemu-system-arm -machine
 //! mps2-an386` on a firmware ELF and returns the connected stream (`TCP_NODELAY` on both
 //! ends: without it a round trip takes 45 ms, see EMBEDDED.md); QEMU is killed when the
@@ -12,21 +15,26 @@
 //! fails its checks is an error (the target is trusted to speak the protocol, the line
 //! is not).
 //!
+//! [`HostLink::configure`]: crate::host::HostLink::configure
 //! [`HostLink::exchange`]: crate::host::HostLink::exchange
+//! [`HostLink::drain`]: crate::host::HostLink::drain
 //! [`HostLink::send_raw`]: crate::host::HostLink::send_raw
 //! [`Qemu::start`]: crate::host::Qemu::start
 //! [`Qemu`]: crate::host::Qemu
 
+use crate::link::records::records;
 use crate::link::{
-    CommandMessage, Direction, ENCODED_LEN_MAX, EncodeError, Message, ReceiveError, Received,
-    Receiver, RxCounters, SensorMessage, Transmitter,
+    CommandMessage, ConfigureMessage, Direction, ENCODED_LEN_MAX, EncodeError, Kind, Message,
+    ReceiveError, Received, Receiver, RxCounters, SensorMessage, Transmitter, Verdict,
 };
 use std::io::{self, Read, Write};
 use std::net::{TcpListener, TcpStream};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-use tether_controller::Tick;
+use tether_controller::config::Problem;
 use tether_controller::input::Inputs;
+use tether_controller::log::{DecodeError, Record};
+use tether_controller::{Config, Tick};
 
 /// Why an exchange with the target failed.
 #[derive(Debug)]
@@ -44,6 +52,19 @@ pub enum HostError {
         /// The tick the answer carries.
         answered: Tick,
     },
+    /// The answer is of another kind than the request calls for.
+    UnexpectedAnswer(Kind),
+    /// The target refused the configuration.
+    Refused {
+        /// The refused field.
+        field: String,
+        /// What is wrong with it.
+        problem: Problem,
+    },
+    /// A log record from the target does not decode.
+    BadRecord(DecodeError),
+    /// The target's log did not empty within the flush limit.
+    Undrained,
     /// QEMU could not be started or did not connect in time.
     Qemu(String),
 }
@@ -60,6 +81,15 @@ impl std::fmt::Display for HostError {
                 answered.count(),
                 sent.count()
             ),
+            Self::UnexpectedAnswer(kind) => write!(f, "unexpected answer of kind {kind:?}"),
+            Self::Refused { field, problem } => {
+                write!(
+                    f,
+                    "the target refused configuration field `{field}` ({problem:?})"
+                )
+            }
+            Self::BadRecord(error) => write!(f, "log record from the target: {error:?}"),
+            Self::Undrained => write!(f, "the target's log did not empty"),
             Self::Qemu(reason) => write!(f, "QEMU: {reason}"),
         }
     }
@@ -91,20 +121,39 @@ impl<S: Read + Write> HostLink<S> {
         }
     }
 
+    /// Configures the target's controller with `config` and `initial_length_m`; returns
+    /// how many sensor messages the target had answered with `Hold` before.
+    ///
+    /// # Errors
+    /// [`HostError::Refused`] with the field the target's `Config::validate` refused, or a
+    /// link failure.
+    pub fn configure(&mut self, config: &Config, initial_length_m: f32) -> Result<u32, HostError> {
+        self.send(&Message::Configure(ConfigureMessage {
+            config: *config,
+            initial_length_m,
+        }))?;
+        match self.answer()? {
+            Message::Configured(answer) => match answer.verdict {
+                Verdict::Accepted => Ok(answer.unconfigured_frames),
+                Verdict::Refused { field, problem } => Err(HostError::Refused {
+                    field: field.as_str().to_owned(),
+                    problem,
+                }),
+            },
+            other => Err(HostError::UnexpectedAnswer(other.kind())),
+        }
+    }
+
     /// Sends the inputs of `tick` and returns the target's answer.
+    ///
+    /// # Errors
+    /// A link failure, a rejected answer or an answer for another tick.
     pub fn exchange(&mut self, tick: Tick, inputs: &Inputs) -> Result<CommandMessage, HostError> {
-        let mut out = [0_u8; ENCODED_LEN_MAX];
-        let sensor = Message::Sensor(SensorMessage {
+        self.send(&Message::Sensor(SensorMessage {
             tick,
             inputs: *inputs,
-        });
-        let len = self
-            .tx
-            .encode(&sensor, &mut out)
-            .map_err(HostError::Encode)?;
-        self.stream.write_all(out.get(..len).unwrap_or(&[]))?;
-        self.stream.flush()?;
-        let answer = self.answer()?;
+        }))?;
+        let answer = self.command()?;
         if answer.tick != tick {
             return Err(HostError::WrongTick {
                 sent: tick,
@@ -112,6 +161,36 @@ impl<S: Read + Write> HostLink<S> {
             });
         }
         Ok(answer)
+    }
+
+    /// Sends one flush message and returns its answer: the last decision again, with the
+    /// next log records still waiting on the target (none when its log is empty).
+    ///
+    /// # Errors
+    /// A link failure or a rejected answer.
+    pub fn flush(&mut self) -> Result<CommandMessage, HostError> {
+        self.send(&Message::Flush)?;
+        self.command()
+    }
+
+    /// Flushes until an answer carries no record, at most `max_flushes` times; returns the
+    /// records in order.
+    ///
+    /// # Errors
+    /// As [`flush`](Self::flush), [`HostError::BadRecord`], and [`HostError::Undrained`]
+    /// when records still come after `max_flushes`.
+    pub fn drain(&mut self, max_flushes: usize) -> Result<Vec<Record>, HostError> {
+        let mut drained = Vec::new();
+        for _ in 0..max_flushes {
+            let answer = self.flush()?;
+            if answer.log.is_empty() {
+                return Ok(drained);
+            }
+            for record in records(&answer.log) {
+                drained.push(record.map_err(HostError::BadRecord)?);
+            }
+        }
+        Err(HostError::Undrained)
     }
 
     /// Encodes the inputs of `tick` as the next frame without sending it, for a caller
@@ -142,18 +221,31 @@ impl<S: Read + Write> HostLink<S> {
         self.rx.counters()
     }
 
+    fn send(&mut self, message: &Message) -> Result<(), HostError> {
+        let mut out = [0_u8; ENCODED_LEN_MAX];
+        let len = self
+            .tx
+            .encode(message, &mut out)
+            .map_err(HostError::Encode)?;
+        self.send_raw(out.get(..len).unwrap_or(&[]))
+    }
+
+    fn command(&mut self) -> Result<CommandMessage, HostError> {
+        match self.answer()? {
+            Message::Command(command) => Ok(command),
+            other => Err(HostError::UnexpectedAnswer(other.kind())),
+        }
+    }
+
     /// Reads byte by byte up to the end of one answer, so that no byte of a later frame is
     /// consumed (the stream is unbuffered; a round trip is dominated by the target).
-    fn answer(&mut self) -> Result<CommandMessage, HostError> {
+    fn answer(&mut self) -> Result<Message, HostError> {
         let mut byte = [0_u8; 1];
         loop {
             self.stream.read_exact(&mut byte)?;
             match self.rx.push(byte[0]) {
-                Some(Ok(Received {
-                    message: Message::Command(command),
-                    ..
-                })) => return Ok(command),
-                Some(Ok(_)) | None => {}
+                Some(Ok(Received { message, .. })) => return Ok(message),
+                None => {}
                 Some(Err(error)) => return Err(HostError::BadAnswer(error)),
             }
         }

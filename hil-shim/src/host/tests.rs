@@ -11,7 +11,6 @@ use tether_controller::{Config, Controller, Maneuver};
 /// at once, answers are queued for reading.
 struct Loopback {
     target: TargetLink,
-    controller: Controller,
     answers: VecDeque<u8>,
 }
 
@@ -19,17 +18,23 @@ impl Loopback {
     fn new() -> Self {
         Self {
             target: TargetLink::new(20),
-            controller: controller(),
             answers: VecDeque::new(),
         }
     }
+}
+
+/// A host link to a loopback target configured with the defaults and 5 km of tether.
+fn configured_link() -> HostLink<Loopback> {
+    let mut link = HostLink::new(Loopback::new());
+    assert_eq!(link.configure(&Config::default(), 5_000.0).unwrap(), 0);
+    link
 }
 
 impl Write for Loopback {
     fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
         let mut out = [0_u8; ENCODED_LEN_MAX];
         for &byte in bytes {
-            if let Some(encoded) = self.target.serve(byte, 0, &mut self.controller, &mut out) {
+            if let Some(encoded) = self.target.serve(byte, 0, &mut out) {
                 let len = encoded.map_err(|e| io::Error::other(e.to_string()))?;
                 self.answers.extend(&out[..len]);
             }
@@ -84,7 +89,7 @@ fn inputs(k: u64) -> Inputs {
 /// controller stepped directly (over-tension from tick 10 makes the commands move).
 #[test]
 fn exchanges_return_the_controllers_answers() {
-    let mut link = HostLink::new(Loopback::new());
+    let mut link = configured_link();
     let mut twin = controller();
     for k in 0..20 {
         let answer = link.exchange(Tick::new(k), &inputs(k)).unwrap();
@@ -95,14 +100,18 @@ fn exchanges_return_the_controllers_answers() {
             (expected.command, expected.mode)
         );
     }
-    assert_eq!(link.counters().accepted, 20);
+    assert_eq!(
+        link.counters().accepted,
+        21,
+        "the configured answer and 20 commands"
+    );
 }
 
 /// A damaged frame sent raw gets no answer and is counted by the target; the next
 /// exchange is answered normally.
 #[test]
 fn damaged_raw_frame_gets_no_answer() {
-    let mut link = HostLink::new(Loopback::new());
+    let mut link = configured_link();
     link.exchange(Tick::new(0), &inputs(0)).unwrap();
     let mut damaged = link.encode_next(Tick::new(1), &inputs(1)).unwrap();
     damaged[10] ^= 0x01;
@@ -118,7 +127,7 @@ fn damaged_raw_frame_gets_no_answer() {
 /// next exchange as an answer for the wrong tick.
 #[test]
 fn stray_answer_is_wrong_tick() {
-    let mut link = HostLink::new(Loopback::new());
+    let mut link = configured_link();
     let valid = link.encode_next(Tick::new(5), &inputs(5)).unwrap();
     link.send_raw(&valid).unwrap();
     match link.exchange(Tick::new(6), &inputs(6)) {

@@ -1,10 +1,16 @@
 //! The messages of the link and their payload encoding (postcard over serde).
 //!
-//! Summary: the host sends one [`SensorMessage`] per controller tick (measurements and at
-//! most one telecommand); the target answers with one [`CommandMessage`] (winch command,
-//! mode, health and the controller's log records of that tick as opaque bytes). A
-//! [`Message`] is either; its [`Kind`] byte goes in the frame header, its body is the
-//! frame payload.
+//! Summary: the host first sends a [`ConfigureMessage`] (the controller's `Config` and the
+//! initial tether length), which the target answers with a [`ConfiguredMessage`]
+//! (accepted, or the field it refused). Then one [`SensorMessage`] per controller tick
+//! (measurements and at most one telecommand); the target answers with one
+//! [`CommandMessage`] (winch command, mode, health and the controller's log records of that
+//! tick as opaque bytes). At the end [`Message::Flush`] asks for the records still in the
+//! target's ring, answered by a [`CommandMessage`] that repeats the last decision. A
+//! [`Message`] is any of these; its [`Kind`] byte goes in the frame header, its body is the
+//! frame payload. The configure, configured and flush kinds were added after the first
+//! two without changing their encodings, so the protocol [`VERSION`] stays 1 (an older
+//! peer counts the new kinds as unknown and never acts on them).
 //!
 //! Encoding: postcard 1 (stable, documented wire format: varint integers, `f32` as 4
 //! little-endian bytes, `Option` as a 0/1 tag, enums as a varint variant index). Parsing is
@@ -16,6 +22,9 @@
 //!
 //! [`SensorMessage`]: crate::link::SensorMessage
 //! [`CommandMessage`]: crate::link::CommandMessage
+//! [`ConfigureMessage`]: crate::link::ConfigureMessage
+//! [`ConfiguredMessage`]: crate::link::ConfiguredMessage
+//! [`Message::Flush`]: crate::link::Message::Flush
 //! [`Message`]: crate::link::Message
 //! [`Kind`]: crate::link::Kind
 //! [`VERSION`]: crate::link::frame::VERSION
@@ -27,10 +36,11 @@
 use super::health::Health;
 use super::wire;
 use serde::{Deserialize, Serialize};
-use tether_controller::WinchCommand;
+use tether_controller::config::Problem;
 use tether_controller::input::Inputs;
 use tether_controller::mode::Mode;
 use tether_controller::time::Tick;
+use tether_controller::{Config, ConfigError, WinchCommand};
 
 /// Most controller log records one command message carries (more wait in the
 /// controller's ring for the next tick).
@@ -42,6 +52,10 @@ pub const LOG_BYTES_MAX: usize = LOG_RECORDS_MAX * tether_controller::log::RECOR
 /// Most payload bytes of any message: the largest [`CommandMessage`] (304 bytes with a
 /// full log, see the test `largest_command_is_304_bytes_and_fits`) rounded up.
 pub const PAYLOAD_LEN_MAX: usize = 320;
+
+/// Longest configuration field name a refusal carries, bytes (the longest `Config` field
+/// name has 28).
+pub const FIELD_NAME_LEN_MAX: usize = 32;
 
 /// The controller's log records of one tick, as opaque encoded bytes.
 pub type LogBytes = heapless::Vec<u8, LOG_BYTES_MAX>;
@@ -62,8 +76,14 @@ pub enum Direction {
 pub enum Kind {
     /// [`SensorMessage`], host to target (0x01).
     Sensor,
+    /// [`ConfigureMessage`], host to target (0x02).
+    Configure,
+    /// [`Message::Flush`], host to target (0x03).
+    Flush,
     /// [`CommandMessage`], target to host (0x81).
     Command,
+    /// [`ConfiguredMessage`], target to host (0x82).
+    Configured,
     /// Any other byte.
     Unknown(u8),
 }
@@ -72,8 +92,8 @@ impl Kind {
     /// The direction messages of this kind travel, `None` for an unknown kind.
     pub const fn direction(self) -> Option<Direction> {
         match self {
-            Self::Sensor => Some(Direction::ToTarget),
-            Self::Command => Some(Direction::ToHost),
+            Self::Sensor | Self::Configure | Self::Flush => Some(Direction::ToTarget),
+            Self::Command | Self::Configured => Some(Direction::ToHost),
             Self::Unknown(_) => None,
         }
     }
@@ -83,7 +103,10 @@ impl From<u8> for Kind {
     fn from(byte: u8) -> Self {
         match byte {
             0x01 => Self::Sensor,
+            0x02 => Self::Configure,
+            0x03 => Self::Flush,
             0x81 => Self::Command,
+            0x82 => Self::Configured,
             other => Self::Unknown(other),
         }
     }
@@ -93,7 +116,10 @@ impl From<Kind> for u8 {
     fn from(kind: Kind) -> Self {
         match kind {
             Kind::Sensor => 0x01,
+            Kind::Configure => 0x02,
+            Kind::Flush => 0x03,
             Kind::Command => 0x81,
+            Kind::Configured => 0x82,
             Kind::Unknown(other) => other,
         }
     }
@@ -130,17 +156,72 @@ pub struct CommandMessage {
     pub log: LogBytes,
 }
 
+/// Host to target: the configuration the controller is built with, and its initial
+/// tether length. The target validates it with `Config::validate` before building.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ConfigureMessage {
+    /// The controller's configuration, every field.
+    #[serde(with = "wire::config")]
+    pub config: Config,
+    /// Tether length the controller starts from, m.
+    pub initial_length_m: f32,
+}
+
+/// The target's verdict on a configuration.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Verdict {
+    /// Valid: a new controller runs on it from the next sensor message.
+    Accepted,
+    /// Refused by `Config::validate` (or a non-finite or non-positive initial length,
+    /// reported as the field `initial_length_m`); the previous state is kept.
+    Refused {
+        /// Name of the refused field.
+        field: heapless::String<FIELD_NAME_LEN_MAX>,
+        /// What is wrong with it.
+        #[serde(with = "wire::problem")]
+        problem: Problem,
+    },
+}
+
+impl Verdict {
+    /// The refusal of `error`'s field (a name longer than [`FIELD_NAME_LEN_MAX`] is cut).
+    pub fn refused(error: ConfigError) -> Self {
+        let mut field = heapless::String::new();
+        for c in error.field.chars() {
+            if field.push(c).is_err() {
+                break;
+            }
+        }
+        Self::Refused {
+            field,
+            problem: error.problem,
+        }
+    }
+}
+
+/// Target to host: the answer to a [`ConfigureMessage`].
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ConfiguredMessage {
+    /// Accepted or refused.
+    pub verdict: Verdict,
+    /// Sensor messages answered with `Hold` since start because no valid configuration
+    /// was in place.
+    pub unconfigured_frames: u32,
+}
+
 /// Any message of the link.
 #[derive(Clone, Debug, PartialEq)]
-#[expect(
-    clippy::large_enum_variant,
-    reason = "no heap to box into; one message lives on the stack per tick"
-)]
 pub enum Message {
     /// Host to target.
     Sensor(SensorMessage),
     /// Target to host.
     Command(CommandMessage),
+    /// Host to target, before the first sensor message.
+    Configure(ConfigureMessage),
+    /// Target to host, the answer to a configuration.
+    Configured(ConfiguredMessage),
+    /// Host to target, at the end of a run: send the log records still waiting (no body).
+    Flush,
 }
 
 /// Why a payload is not a message.
@@ -188,6 +269,9 @@ impl Message {
         match self {
             Self::Sensor(_) => Kind::Sensor,
             Self::Command(_) => Kind::Command,
+            Self::Configure(_) => Kind::Configure,
+            Self::Configured(_) => Kind::Configured,
+            Self::Flush => Kind::Flush,
         }
     }
 
@@ -196,6 +280,9 @@ impl Message {
         match kind {
             Kind::Sensor => parse_exact(payload).map(Self::Sensor),
             Kind::Command => parse_exact(payload).map(Self::Command),
+            Kind::Configure => parse_exact(payload).map(Self::Configure),
+            Kind::Configured => parse_exact(payload).map(Self::Configured),
+            Kind::Flush => parse_exact::<()>(payload).map(|()| Self::Flush),
             Kind::Unknown(byte) => Err(ParseError::UnknownKind(byte)),
         }
     }
@@ -205,6 +292,9 @@ impl Message {
         let written = match self {
             Self::Sensor(body) => postcard::to_slice(body, buffer),
             Self::Command(body) => postcard::to_slice(body, buffer),
+            Self::Configure(body) => postcard::to_slice(body, buffer),
+            Self::Configured(body) => postcard::to_slice(body, buffer),
+            Self::Flush => postcard::to_slice(&(), buffer),
         };
         written
             .map(|bytes| bytes.len())
@@ -395,7 +485,14 @@ mod tests {
             Message::parse(Kind::from(0x42), &[]),
             Err(ParseError::UnknownKind(0x42))
         );
-        for kind in [Kind::Sensor, Kind::Command] {
+        let kinds = [
+            Kind::Sensor,
+            Kind::Command,
+            Kind::Configure,
+            Kind::Configured,
+            Kind::Flush,
+        ];
+        for kind in kinds {
             assert_eq!(Kind::from(u8::from(kind)), kind);
         }
     }

@@ -1,6 +1,7 @@
 //! The serial link protocol a hardware-in-the-loop rig speaks (issue 5).
 //!
-//! Summary: the host sends one [`SensorMessage`] per tick, the target answers with one
+//! Summary: the host configures the target's controller once ([`ConfigureMessage`]), then
+//! sends one [`SensorMessage`] per tick, the target answers with one
 //! [`CommandMessage`]. Each message travels as one frame: a version byte, a kind byte, a
 //! sequence number, the postcard-encoded body and a CRC-32, COBS-stuffed between two 0x00
 //! delimiters. The same code runs in the firmware and in the host's HIL runner.
@@ -15,6 +16,7 @@
 //! smoltcp `wire` pattern by hand because it is six bytes.
 //!
 //! [`SensorMessage`]: crate::link::SensorMessage
+//! [`ConfigureMessage`]: crate::link::ConfigureMessage
 //! [`CommandMessage`]: crate::link::CommandMessage
 //! [`Transmitter::encode`]: crate::link::Transmitter::encode
 //! [`Receiver::push`]: crate::link::Receiver::push
@@ -43,7 +45,10 @@ pub mod wire;
 mod fixture;
 
 pub use health::{Health, LinkState, RxCounters};
-pub use message::{CommandMessage, Direction, Kind, Message, SensorMessage};
+pub use message::{
+    CommandMessage, ConfigureMessage, ConfiguredMessage, Direction, Kind, Message, SensorMessage,
+    Verdict,
+};
 pub use monitor::LinkMonitor;
 pub use receiver::{ReceiveError, Received, Receiver};
 pub use target_link::TargetLink;

@@ -1,14 +1,20 @@
 //! The target's end of the link around the controller: what the firmware does with each
 //! received byte and each tick, sans-IO.
 //!
-//! Summary: [`TargetLink::serve`] takes one received byte; when it completes a good
-//! sensor frame, the controller steps once on exactly that frame's inputs and the answer
-//! (winch command, mode, link health, up to five log records) is encoded for the host.
-//! A bad frame is counted and never reaches the controller. [`TargetLink::guard`] gives
-//! the command the winch may fly at a tick of the target's own clock: the controller's
-//! while the link is fresh, [`WinchCommand::Hold`] once no good frame has arrived for
-//! more than the configured timeout (and before the first one). Good frames make the link
-//! fresh again at once.
+//! Summary: the target's controller does not exist until the host configures it:
+//! [`TargetLink::serve`] takes one received byte; a good configure frame is validated
+//! with `Config::validate` (and the initial length checked finite and positive) and, when
+//! valid, builds a fresh controller; either way it is answered with the verdict (the
+//! refused field, never a panic). A good sensor frame steps the controller once on
+//! exactly that frame's inputs and the answer (winch command, mode, link health, up to
+//! five log records) is encoded for the host; before a valid configuration it is answered
+//! with `Hold` and counted. A good flush frame is answered with the last decision again
+//! and the next records still in the controller's ring, so that none is lost at the end of
+//! a run. A bad frame is counted and never reaches the controller. [`TargetLink::guard`]
+//! gives the command the winch may fly at a tick of the target's own clock: the
+//! controller's while the link is fresh, [`WinchCommand::Hold`] once no good frame has
+//! arrived for more than the configured timeout (and before the first one). Good frames
+//! make the link fresh again at once.
 //!
 //! I/O: bytes in, encoded command frames out, the winch command to apply; the firmware
 //! moves the bytes over its UART and owns the clock, so the same code runs on the host in
@@ -23,61 +29,100 @@
 //! [`WinchCommand::Hold`]: tether_controller::WinchCommand::Hold
 
 use super::health::Health;
-use super::message::{CommandMessage, Direction, LogBytes, Message};
+use super::message::{
+    CommandMessage, ConfigureMessage, ConfiguredMessage, Direction, LogBytes, Message, Verdict,
+};
 use super::monitor::LinkMonitor;
 use super::receiver::Receiver;
 use super::records::drain_records;
 use super::transmitter::{EncodeError, Transmitter};
-use tether_controller::{Controller, Output, Tick, WinchCommand};
+use tether_controller::config::Problem;
+use tether_controller::{ConfigError, Controller, Mode, Tick, WinchCommand};
 
-/// Receiver, transmitter and staleness monitor of the target.
+/// Receiver, transmitter, staleness monitor and (once configured) the controller of the
+/// target.
 #[derive(Debug)]
 pub struct TargetLink {
     rx: Receiver,
     tx: Transmitter,
     monitor: LinkMonitor,
-    last_command: WinchCommand,
+    controller: Option<Controller>,
+    last: Decided,
+    unconfigured_frames: u32,
+}
+
+/// The last decision sent, repeated in the answers to flush messages.
+#[derive(Clone, Copy, Debug)]
+struct Decided {
+    tick: Tick,
+    command: WinchCommand,
+    mode: Mode,
 }
 
 impl TargetLink {
-    /// A link that goes stale after more than `stale_timeout_ticks` target ticks without a
-    /// good frame.
+    /// An unconfigured link that goes stale after more than `stale_timeout_ticks` target
+    /// ticks without a good frame.
     pub const fn new(stale_timeout_ticks: u64) -> Self {
         Self {
             rx: Receiver::new(Direction::ToTarget),
             tx: Transmitter::new(),
             monitor: LinkMonitor::new(stale_timeout_ticks),
-            last_command: WinchCommand::Hold,
+            controller: None,
+            last: Decided {
+                tick: Tick::new(0),
+                command: WinchCommand::Hold,
+                mode: Mode::Hold,
+            },
+            unconfigured_frames: 0,
         }
     }
 
-    /// Takes one byte received at target tick `now_tick`. When it completes a good sensor
-    /// frame, steps `controller` on it and encodes the answer into `out` (at least
+    /// Takes one byte received at target tick `now_tick`. When it completes a good frame,
+    /// acts on it (configure, step, flush) and encodes the answer into `out` (at least
     /// [`ENCODED_LEN_MAX`](super::ENCODED_LEN_MAX) bytes), returning the encoded length.
     pub fn serve(
         &mut self,
         byte: u8,
         now_tick: u64,
-        controller: &mut Controller,
         out: &mut [u8],
     ) -> Option<Result<usize, EncodeError>> {
         let received = self.rx.push(byte)?.ok()?;
-        let Message::Sensor(sensor) = received.message else {
-            // The receiver only accepts host-to-target kinds; nothing else reaches here.
-            return None;
-        };
         self.monitor.frame_received(now_tick);
-        let output = controller.step(sensor.tick, &sensor.inputs);
-        self.last_command = output.command;
-        let message = self.answer(sensor.tick, &output, controller);
-        Some(self.tx.encode(&Message::Command(message), out))
+        let answer = match received.message {
+            Message::Configure(configure) => Message::Configured(self.configure(configure)),
+            Message::Sensor(sensor) => {
+                self.last = match &mut self.controller {
+                    Some(controller) => {
+                        let output = controller.step(sensor.tick, &sensor.inputs);
+                        Decided {
+                            tick: sensor.tick,
+                            command: output.command,
+                            mode: output.mode,
+                        }
+                    }
+                    None => {
+                        self.unconfigured_frames = self.unconfigured_frames.saturating_add(1);
+                        Decided {
+                            tick: sensor.tick,
+                            command: WinchCommand::Hold,
+                            mode: Mode::Hold,
+                        }
+                    }
+                };
+                Message::Command(self.answer())
+            }
+            Message::Flush => Message::Command(self.answer()),
+            // The receiver only accepts host-to-target kinds; nothing else reaches here.
+            Message::Command(_) | Message::Configured(_) => return None,
+        };
+        Some(self.tx.encode(&answer, out))
     }
 
     /// The winch command to fly at target tick `now_tick`: the controller's last command
     /// while the link is fresh, `Hold` while it is waiting or stale.
     pub fn guard(&mut self, now_tick: u64) -> WinchCommand {
         self.monitor.update(now_tick);
-        self.monitor.guard(self.last_command)
+        self.monitor.guard(self.last.command)
     }
 
     /// The health the target reports.
@@ -89,13 +134,53 @@ impl TargetLink {
         }
     }
 
-    fn answer(&self, tick: Tick, output: &Output, controller: &mut Controller) -> CommandMessage {
+    /// The controller, once a valid configuration has arrived.
+    pub const fn controller(&self) -> Option<&Controller> {
+        self.controller.as_ref()
+    }
+
+    /// Sensor messages answered with `Hold` because no valid configuration was in place.
+    pub const fn unconfigured_frames(&self) -> u32 {
+        self.unconfigured_frames
+    }
+
+    /// Validates `configure`; when valid, a fresh controller replaces any previous one.
+    fn configure(&mut self, configure: ConfigureMessage) -> ConfiguredMessage {
+        let length = configure.initial_length_m;
+        let verdict = if !length.is_finite() || length <= 0.0 {
+            Verdict::refused(ConfigError {
+                field: "initial_length_m",
+                problem: if length.is_finite() {
+                    Problem::OutOfRange
+                } else {
+                    Problem::NotFinite
+                },
+            })
+        } else {
+            match configure.config.validate() {
+                Ok(valid) => {
+                    self.controller = Some(Controller::new(valid, length));
+                    Verdict::Accepted
+                }
+                Err(error) => Verdict::refused(error),
+            }
+        };
+        ConfiguredMessage {
+            verdict,
+            unconfigured_frames: self.unconfigured_frames,
+        }
+    }
+
+    /// The last decision with the next log records waiting in the controller's ring.
+    fn answer(&mut self) -> CommandMessage {
         let mut log = LogBytes::new();
-        drain_records(controller.log_mut(), &mut log);
+        if let Some(controller) = &mut self.controller {
+            drain_records(controller.log_mut(), &mut log);
+        }
         CommandMessage {
-            tick,
-            winch: output.command,
-            mode: output.mode,
+            tick: self.last.tick,
+            winch: self.last.command,
+            mode: self.last.mode,
             health: self.health(),
             log,
         }

@@ -3,7 +3,8 @@
 //!
 //! Summary: the controller crate has no serde (it need not know about the link); each of
 //! its types that crosses the link has a private mirror here with the same fields, and the
-//! `with` modules ([`tick`], [`inputs`], [`mode`], [`winch_command`]) serialize the
+//! `with` modules ([`tick`], [`inputs`], [`mode`], [`winch_command`], [`config`],
+//! [`problem`]) serialize the
 //! controller's type through its mirror. Conversions are exhaustive struct literals and
 //! matches with no `_` arm: a change of a controller type breaks this build rather than the
 //! wire. `f64` orbit values and `f32` readings travel as their exact bits, so the firmware
@@ -18,15 +19,18 @@
 //! [`inputs`]: crate::link::wire::inputs
 //! [`mode`]: crate::link::wire::mode
 //! [`winch_command`]: crate::link::wire::winch_command
+//! [`config`]: crate::link::wire::config
+//! [`problem`]: crate::link::wire::problem
 //! [`VERSION`]: crate::link::frame::VERSION
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
-use tether_controller::WinchCommand;
+use tether_controller::config::{Problem, SafeReaction};
 use tether_controller::input::{
     Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading,
 };
 use tether_controller::mode::{Maneuver, Mode};
 use tether_controller::time::Tick;
+use tether_controller::{Config, WinchCommand};
 
 #[derive(Serialize, Deserialize)]
 struct ReadingWire<T> {
@@ -106,6 +110,47 @@ enum WinchCommandWire {
     Hold,
     Deploy { rate_m_s: f32 },
     Retrieve { rate_m_s: f32 },
+}
+
+#[derive(Serialize, Deserialize)]
+enum SafeReactionWire {
+    HoldLength,
+    DeployToMax,
+}
+
+#[derive(Serialize, Deserialize)]
+struct ConfigWire {
+    lambda1: f32,
+    tether_min_m: f32,
+    tether_max_m: f32,
+    winch_rate_max_m_s: f32,
+    winch_accel_max_m_s2: f32,
+    tick_period_us: u32,
+    mu_m3_s2: f64,
+    body_radius_m: f32,
+    perigee_floor_altitude_m: f32,
+    spin_rate_max_rad_s: f32,
+    tension_max_n: f32,
+    safe_reaction: SafeReactionWire,
+    alpha_timeout_ticks: u32,
+    length_timeout_ticks: u32,
+    tension_timeout_ticks: u32,
+    orbit_timeout_ticks: u32,
+    alpha_gain: f32,
+    rate_gain: f32,
+    averaging_ratio_min: f32,
+    transition_fraction_max: f32,
+    efficiency_min: f32,
+    eccentricity_min: f32,
+    winch_tracking_tolerance_m_s: f32,
+    winch_tracking_ticks: u32,
+    reel_tolerance_m: f32,
+}
+
+#[derive(Serialize, Deserialize)]
+enum ProblemWire {
+    NotFinite,
+    OutOfRange,
 }
 
 fn reading_to_wire<T, W>(reading: Reading<T>, value: impl FnOnce(T) -> W) -> ReadingWire<W> {
@@ -300,6 +345,76 @@ impl From<WinchCommandWire> for WinchCommand {
     }
 }
 
+impl From<SafeReaction> for SafeReactionWire {
+    fn from(r: SafeReaction) -> Self {
+        match r {
+            SafeReaction::HoldLength => Self::HoldLength,
+            SafeReaction::DeployToMax => Self::DeployToMax,
+        }
+    }
+}
+
+impl From<SafeReactionWire> for SafeReaction {
+    fn from(w: SafeReactionWire) -> Self {
+        match w {
+            SafeReactionWire::HoldLength => Self::HoldLength,
+            SafeReactionWire::DeployToMax => Self::DeployToMax,
+        }
+    }
+}
+
+impl From<Problem> for ProblemWire {
+    fn from(p: Problem) -> Self {
+        match p {
+            Problem::NotFinite => Self::NotFinite,
+            Problem::OutOfRange => Self::OutOfRange,
+        }
+    }
+}
+
+impl From<ProblemWire> for Problem {
+    fn from(w: ProblemWire) -> Self {
+        match w {
+            ProblemWire::NotFinite => Self::NotFinite,
+            ProblemWire::OutOfRange => Self::OutOfRange,
+        }
+    }
+}
+
+/// Generates both conversions between [`Config`] and its mirror from one field list, as
+/// exhaustive struct literals (a field added to `Config` breaks this build).
+macro_rules! config_mirror {
+    ($($field:ident),* ; $($converted:ident),*) => {
+        impl From<Config> for ConfigWire {
+            fn from(c: Config) -> Self {
+                Self {
+                    $($field: c.$field,)*
+                    $($converted: c.$converted.into(),)*
+                }
+            }
+        }
+
+        impl From<ConfigWire> for Config {
+            fn from(w: ConfigWire) -> Self {
+                Self {
+                    $($field: w.$field,)*
+                    $($converted: w.$converted.into(),)*
+                }
+            }
+        }
+    };
+}
+
+config_mirror!(
+    lambda1, tether_min_m, tether_max_m, winch_rate_max_m_s, winch_accel_max_m_s2,
+    tick_period_us, mu_m3_s2, body_radius_m, perigee_floor_altitude_m, spin_rate_max_rad_s,
+    tension_max_n, alpha_timeout_ticks, length_timeout_ticks, tension_timeout_ticks,
+    orbit_timeout_ticks, alpha_gain, rate_gain, averaging_ratio_min, transition_fraction_max,
+    efficiency_min, eccentricity_min, winch_tracking_tolerance_m_s, winch_tracking_ticks,
+    reel_tolerance_m;
+    safe_reaction
+);
+
 /// `#[serde(with)]` for [`Tick`]: its count as a `u64`.
 pub mod tick {
     use super::*;
@@ -352,4 +467,12 @@ with_mirror!(
 with_mirror!(
     /// `#[serde(with)]` for the controller's [`WinchCommand`].
     winch_command, WinchCommand, WinchCommandWire
+);
+with_mirror!(
+    /// `#[serde(with)]` for the controller's [`Config`] (every field, declaration order).
+    config, Config, ConfigWire
+);
+with_mirror!(
+    /// `#[serde(with)]` for the controller's configuration [`Problem`].
+    problem, Problem, ProblemWire
 );
