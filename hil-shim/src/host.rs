@@ -9,7 +9,7 @@
 //! PIL run's corruption injection). [`Qemu::start`] runs `qemu-system-arm -machine
 //! mps2-an386` on a firmware ELF and returns the connected stream (`TCP_NODELAY` on both
 //! ends: without it a round trip takes 45 ms, see EMBEDDED.md); QEMU is killed when the
-//! [`Qemu`] is dropped.
+//! [`Qemu`] is dropped. [`Loopback`] serves a target in this process instead.
 //!
 //! Assumptions and limitations: one answer per sensor message, in order; an answer that
 //! fails its checks is an error (the target is trusted to speak the protocol, the line
@@ -21,6 +21,7 @@
 //! [`HostLink::send_raw`]: crate::host::HostLink::send_raw
 //! [`Qemu::start`]: crate::host::Qemu::start
 //! [`Qemu`]: crate::host::Qemu
+//! [`Loopback`]: crate::host::loopback::Loopback
 
 use crate::link::records::records;
 use crate::link::{
@@ -319,6 +320,9 @@ fn accept(listener: &TcpListener, timeout: Duration) -> Result<TcpStream, HostEr
         }
     }
 }
+
+/// A target served in this process, for host code tested without QEMU.
+pub mod loopback;
 
 #[cfg(test)]
 mod tests;

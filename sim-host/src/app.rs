@@ -1,6 +1,6 @@
 //! What each `tether-sim` command does; `main.rs` only parses and reports errors.
 
-use crate::cli::{Command, LogCommand, ModelChoice, MonteCarloArgs, RunArgs};
+use crate::cli::{Command, LogCommand, ModelChoice, MonteCarloArgs, PilArgs, RunArgs};
 use crate::logbook::{self, Log};
 use crate::mean_elements::MeanElements;
 use crate::montecarlo::{self, Shard, ShardResult};
@@ -116,6 +116,7 @@ pub fn execute(command: &Command) -> Result<(), AppError> {
         }
         Command::Log(cmd) => log(cmd),
         Command::Montecarlo(args) => montecarlo_command(args),
+        Command::Pil(args) => pil(args),
     }
 }
 
@@ -386,6 +387,45 @@ fn run(args: &RunArgs) -> Result<(), AppError> {
         &summary,
     )?;
     print!("{}", summary_table(&summary));
+    println!("report written to {}", args.out.display());
+    Ok(())
+}
+
+/// `tether-sim pil`: the full model in the loop with the controller on QEMU; the outputs
+/// of `run --model full` plus `pil.json` (the target's link health, the corruption
+/// injected, the drained records, the lockstep rate).
+fn pil(args: &PilArgs) -> Result<(), AppError> {
+    let s = with_overrides(load(&args.scenario)?, args.duration_s, args.seed)?;
+    std::fs::create_dir_all(&args.out).map_err(io(&args.out))?;
+    let bar = progress_bar(&s);
+    let report = |x: f64| {
+        if let Some(b) = &bar {
+            b.set_position((x * 1000.0) as u64);
+        }
+    };
+    let options = RunOptions {
+        sample_period_s: sample_period_s(&s),
+        progress: Some(&report),
+    };
+    let run = crate::pil::fly_on_qemu(&args.firmware, &s, &options, args.corrupt_every)?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let summary = summarize(&s, Some(&run.flight), None, run.link.wall_s)?;
+    write_outputs(&args.out, &s, Some(&run.flight), None, &summary)?;
+    write_json(&args.out.join("pil.json"), &run.link)?;
+    print!("{}", summary_table(&summary));
+    let (link, rx) = (&run.link, &run.link.end.health.rx);
+    println!(
+        "pil: {} ticks in {:.1} s ({:.0} ticks/s), {} bad frames injected and rejected, \
+         {} frames accepted, {} records drained at the end",
+        link.ticks,
+        link.wall_s,
+        link.ticks_per_wall_s,
+        link.end.injected,
+        rx.accepted,
+        link.end.drained_records
+    );
     println!("report written to {}", args.out.display());
     Ok(())
 }

@@ -34,6 +34,9 @@ pub enum Command {
     Log(LogCommand),
     /// Monte Carlo campaign over a scenario's dispersions.
     Montecarlo(MonteCarloArgs),
+    /// Fly a scenario processor-in-the-loop: the controller on the `pil` firmware under
+    /// QEMU (mps2-an386), the plant here; the same report as `run` plus `pil.json`.
+    Pil(PilArgs),
 }
 
 /// Which models a run integrates.
@@ -64,6 +67,30 @@ pub struct RunArgs {
     /// Which models to run.
     #[arg(long, value_enum, default_value_t = ModelChoice::Both)]
     pub model: ModelChoice,
+}
+
+/// Arguments of `pil`.
+#[derive(Debug, Args)]
+pub struct PilArgs {
+    /// A built-in scenario name or a scenario TOML file.
+    pub scenario: String,
+    /// The `pil` firmware ELF (`hil-shim/firmware`,
+    /// `target/thumbv7em-none-eabihf/release/pil`).
+    #[arg(long)]
+    pub firmware: PathBuf,
+    /// Output folder (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Override the scenario's duration, s.
+    #[arg(long)]
+    pub duration_s: Option<f64>,
+    /// Override the scenario's seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Put one bad frame on the line before every N-th tick's frame (flipped bit, cut
+    /// frame, garbage burst in turn); the run fails unless the target rejects each.
+    #[arg(long)]
+    pub corrupt_every: Option<u64>,
 }
 
 /// `log` subcommands.

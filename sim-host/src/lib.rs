@@ -66,6 +66,8 @@ pub mod cli;
 pub mod logbook;
 /// Monte Carlo campaigns over dispersions, sharded for batch systems.
 pub mod montecarlo;
+/// Processor in the loop: the SIL runner with the controller on QEMU behind the link.
+pub mod pil;
 /// SVG plots.
 pub mod plot;
 /// The averaged model's prediction of a scenario's mean elements and spin momentum.

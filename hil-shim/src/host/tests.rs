@@ -1,60 +1,16 @@
 //! The host's end against the target's end over an in-memory line (no QEMU): answers are
 //! the controller's, damaged frames get none, and a stray answer is caught.
 
+use super::loopback::Loopback;
 use super::*;
-use crate::link::TargetLink;
-use std::collections::VecDeque;
 use tether_controller::input::{Reading, Telecommand, TetherReading};
-use tether_controller::{Config, Controller, Maneuver};
-
-/// A line whose far end is a [`TargetLink`] serving a controller: written bytes are served
-/// at once, answers are queued for reading.
-struct Loopback {
-    target: TargetLink,
-    answers: VecDeque<u8>,
-}
-
-impl Loopback {
-    fn new() -> Self {
-        Self {
-            target: TargetLink::new(20),
-            answers: VecDeque::new(),
-        }
-    }
-}
+use tether_controller::{Config, Controller, Maneuver, WinchCommand};
 
 /// A host link to a loopback target configured with the defaults and 5 km of tether.
 fn configured_link() -> HostLink<Loopback> {
-    let mut link = HostLink::new(Loopback::new());
+    let mut link = HostLink::new(Loopback::new(20));
     assert_eq!(link.configure(&Config::default(), 5_000.0).unwrap(), 0);
     link
-}
-
-impl Write for Loopback {
-    fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
-        let mut out = [0_u8; ENCODED_LEN_MAX];
-        for &byte in bytes {
-            if let Some(encoded) = self.target.serve(byte, 0, &mut out) {
-                let len = encoded.map_err(|e| io::Error::other(e.to_string()))?;
-                self.answers.extend(&out[..len]);
-            }
-        }
-        Ok(bytes.len())
-    }
-
-    fn flush(&mut self) -> io::Result<()> {
-        Ok(())
-    }
-}
-
-impl Read for Loopback {
-    fn read(&mut self, buffer: &mut [u8]) -> io::Result<usize> {
-        let n = buffer.len().min(self.answers.len());
-        for (slot, byte) in buffer.iter_mut().zip(self.answers.drain(..n)) {
-            *slot = byte;
-        }
-        Ok(n)
-    }
 }
 
 fn controller() -> Controller {
@@ -158,4 +114,44 @@ fn silent_target_is_an_io_error() {
     let mut link = HostLink::new(Silent);
     let error = link.exchange(Tick::new(0), &inputs(0)).unwrap_err();
     assert!(matches!(error, HostError::Io(ref e) if e.kind() == io::ErrorKind::UnexpectedEof));
+}
+
+/// A configuration the target's `Config::validate` refuses comes back as the named field
+/// and problem; the target stays unconfigured and answers sensor messages with `Hold`
+/// (counted, and reported by the next accepted configuration).
+#[test]
+fn refused_configuration_is_an_error_naming_the_field() {
+    let mut link = HostLink::new(Loopback::new(20));
+    let bad = Config {
+        tension_max_n: -1.0,
+        ..Config::default()
+    };
+    match link.configure(&bad, 5_000.0) {
+        Err(HostError::Refused { field, problem }) => {
+            assert_eq!(field, "tension_max_n");
+            assert_eq!(problem, Problem::OutOfRange);
+        }
+        other => panic!("expected a refusal, got {other:?}"),
+    }
+    let answer = link.exchange(Tick::new(0), &inputs(0)).unwrap();
+    assert_eq!(answer.winch, WinchCommand::Hold);
+    assert_eq!(link.configure(&Config::default(), 5_000.0).unwrap(), 1);
+}
+
+/// After lockstep exchanges the target's ring is empty (each answer carries its tick's
+/// record), so draining takes one flush and returns nothing; the flush answers repeat the
+/// last tick.
+#[test]
+fn drain_after_lockstep_returns_nothing_in_one_flush() {
+    let mut link = configured_link();
+    let mut last = None;
+    for k in 0..12 {
+        last = Some(link.exchange(Tick::new(k), &inputs(k)).unwrap());
+    }
+    let accepted = link.counters().accepted;
+    assert_eq!(link.drain(3).unwrap(), Vec::new());
+    assert_eq!(link.counters().accepted, accepted + 1, "one flush answered");
+    let again = link.flush().unwrap();
+    let last = last.unwrap();
+    assert_eq!((again.tick, again.winch, again.mode), (last.tick, last.winch, last.mode));
 }

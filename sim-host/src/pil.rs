@@ -1,0 +1,294 @@
+//! Processor in the loop: the SIL runner with the flight code on a target behind the link.
+//!
+//! Summary: [`TargetComputer`] is a [`FlightComputer`] whose every step is one
+//! [`HostLink::exchange`] with a target (the `pil` firmware on QEMU `mps2-an386`, or an
+//! in-process [`Loopback`] in tests): the tick's inputs go out as a sensor frame, the
+//! command, the mode and the log records of that tick come back in the command frame
+//! (records decoded with the controller's own `Record::decode`). [`fly_on_qemu`] starts
+//! QEMU on a firmware ELF, configures the target with [`controller_config`] and the
+//! scenario's initial length, flies [`sil::fly_with`] and then drains the records still
+//! in the target's ring into the flight's log, so that `commands.log` is built exactly as
+//! in SIL (header from the same configuration, then every record in order).
+//!
+//! Corruption injection: with `corrupt_every_ticks` = N, before every N-th tick's frame
+//! the host puts one bad frame on the line, in turn a copy of that frame with one bit
+//! flipped, a copy cut in half, and a burst of pseudo-random bytes (SplitMix64 of the
+//! tick, so every run injects the same). Each is built to end as exactly one rejected
+//! frame at the target; [`TargetComputer::finish`] checks that the target's rejection
+//! counters add up to the number injected, and the lockstep itself checks that none was
+//! answered (an answered one would be taken for the next tick's answer:
+//! [`HostError::WrongTick`]).
+//!
+//! Assumptions and limitations: the target's command frame carries no expected
+//! efficiency, so a PIL `summary.json` has none (`expected_efficiency` is null) where the
+//! SIL one may; `commands.log` and `timeseries.csv` are unaffected. The firmware's defmt
+//! log is not captured (the `pil` firmware logs nothing; see BENCHMARKS.md "HIL shim").
+//!
+//! [`TargetComputer`]: crate::pil::TargetComputer
+//! [`TargetComputer::finish`]: crate::pil::TargetComputer::finish
+//! [`FlightComputer`]: crate::sil::FlightComputer
+//! [`HostLink::exchange`]: tether_hil::host::HostLink::exchange
+//! [`Loopback`]: tether_hil::host::loopback::Loopback
+//! [`fly_on_qemu`]: crate::pil::fly_on_qemu
+//! [`controller_config`]: crate::sil::controller_config
+//! [`sil::fly_with`]: crate::sil::fly_with
+//! [`HostError::WrongTick`]: tether_hil::host::HostError::WrongTick
+
+use crate::scenario::Scenario;
+use crate::sil::{self, Decision, Flight, FlightComputer, RunError, RunOptions};
+use std::io::{Read, Write};
+use std::path::Path;
+use std::time::{Duration, Instant};
+use tether_controller::log::{DecodeError, Record};
+use tether_controller::{Inputs, Tick};
+use tether_hil::host::{HostError, HostLink, Qemu};
+use tether_hil::link::Health;
+use tether_hil::link::records::records;
+
+/// Longest wait for QEMU to connect, or for one answer.
+pub const LINK_TIMEOUT: Duration = Duration::from_secs(10);
+
+/// Most flush messages sent to empty the target's ring at the end (the ring holds 64
+/// records, five leave per answer: 13 flushes empty a full ring, the last one confirms).
+pub const MAX_FLUSHES: usize = 14;
+
+/// Why a PIL step or run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum PilError {
+    /// The link or QEMU failed, or the target refused the configuration.
+    #[error("{0}")]
+    Link(#[from] HostError),
+    /// A log record from the target does not decode.
+    #[error("log record from the target: {0:?}")]
+    Record(DecodeError),
+    /// The target's rejection counters do not add up to the corruption injected.
+    #[error("{injected} bad frames injected, the target rejected {rejected}")]
+    Unaccounted {
+        /// Bad frames the host put on the line.
+        injected: u64,
+        /// Frames the target counted as rejected.
+        rejected: u64,
+    },
+}
+
+/// The link at the end of a run, after the drain.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct LinkEnd {
+    /// The target's link health after the last flush.
+    pub health: Health,
+    /// Bad frames the host injected.
+    pub injected: u64,
+    /// Records that were still in the target's ring after the last tick.
+    pub drained_records: usize,
+}
+
+/// What the link reports at the end of a PIL run (`pil.json`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct LinkReport {
+    /// Health, injection and drain.
+    #[serde(flatten)]
+    pub end: LinkEnd,
+    /// Ticks flown.
+    pub ticks: u64,
+    /// Wall time of the run from QEMU start to the last flush, s.
+    pub wall_s: f64,
+    /// Lockstep rate: ticks (plant step, exchange) per wall second.
+    pub ticks_per_wall_s: f64,
+}
+
+/// A PIL run: the flight, as from `tether-sim run`, and the link's report.
+pub struct PilRun {
+    /// The flight, with the drained records in its log.
+    pub flight: Flight,
+    /// Health, injection and timing.
+    pub link: LinkReport,
+}
+
+/// The flight code on a target behind a [`HostLink`].
+#[derive(Debug)]
+pub struct TargetComputer<S> {
+    link: HostLink<S>,
+    corrupt_every_ticks: Option<u64>,
+    injected: u64,
+}
+
+impl<S: Read + Write> TargetComputer<S> {
+    /// Configures the target on `stream` for `scenario` ([`sil::controller_config`] and
+    /// its initial tether length); with `corrupt_every_ticks` = N, a bad frame goes before
+    /// every N-th tick's frame.
+    ///
+    /// # Errors
+    /// [`PilError::Link`]: the link failed or the target refused the configuration.
+    pub fn configure(
+        stream: S,
+        scenario: &Scenario,
+        corrupt_every_ticks: Option<u64>,
+    ) -> Result<Self, PilError> {
+        let mut link = HostLink::new(stream);
+        let config = sil::controller_config(scenario);
+        link.configure(&config, scenario.tether.length_m as f32)?;
+        Ok(Self {
+            link,
+            corrupt_every_ticks: corrupt_every_ticks.filter(|&n| n > 0),
+            injected: 0,
+        })
+    }
+
+    /// Drains the records left in the target's ring into `flight` (records and encoded
+    /// log) and checks the target's rejections against the injected corruption.
+    ///
+    /// # Errors
+    /// [`PilError::Link`], [`PilError::Unaccounted`].
+    pub fn finish(mut self, flight: &mut Flight) -> Result<LinkEnd, PilError> {
+        let drained = self.link.drain(MAX_FLUSHES)?;
+        for record in &drained {
+            flight.log.extend_from_slice(&record.encode());
+        }
+        let count = drained.len();
+        flight.records.extend(drained);
+        let health = self.link.flush()?.health;
+        let rx = health.rx;
+        let rejected = [
+            rx.framing,
+            rx.oversize,
+            rx.truncated,
+            rx.crc,
+            rx.version,
+            rx.unknown_kind,
+            rx.wrong_direction,
+            rx.malformed,
+            rx.replayed,
+        ]
+        .into_iter()
+        .map(u64::from)
+        .sum();
+        if rejected != self.injected {
+            return Err(PilError::Unaccounted {
+                injected: self.injected,
+                rejected,
+            });
+        }
+        Ok(LinkEnd {
+            health,
+            injected: self.injected,
+            drained_records: count,
+        })
+    }
+
+    /// Puts the bad frame of tick `now` on the line (one of three kinds, in turn).
+    fn inject(&mut self, now: Tick, inputs: &Inputs) -> Result<(), HostError> {
+        let k = now.count();
+        let bytes = match self.injected % 3 {
+            0 => {
+                let mut frame = self.link.encode_next(now, inputs)?;
+                let middle = frame.len() / 2;
+                if let Some(byte) = frame.get_mut(middle) {
+                    // Never 0x00: that would split the frame into two rejected runs.
+                    *byte ^= if *byte == 0x10 { 0x01 } else { 0x10 };
+                }
+                frame
+            }
+            1 => {
+                let mut frame = self.link.encode_next(now, inputs)?;
+                // Opening delimiter kept, closing one cut: the next frame's opening
+                // delimiter ends this run.
+                frame.truncate(frame.len() / 2);
+                frame
+            }
+            _ => {
+                let len = 1 + (splitmix(k) % 64) as usize;
+                let mut burst: Vec<u8> = (0..len as u64)
+                    .map(|i| (splitmix(k ^ (i << 32)) % 255) as u8 + 1)
+                    .collect();
+                burst.push(0);
+                burst
+            }
+        };
+        self.link.send_raw(&bytes)?;
+        self.injected += 1;
+        Ok(())
+    }
+}
+
+impl<S: Read + Write> FlightComputer for TargetComputer<S> {
+    type Error = PilError;
+
+    fn step(
+        &mut self,
+        now: Tick,
+        inputs: &Inputs,
+        records_out: &mut Vec<Record>,
+    ) -> Result<Decision, Self::Error> {
+        if let Some(every) = self.corrupt_every_ticks
+            && now.count() % every == every - 1
+        {
+            self.inject(now, inputs)?;
+        }
+        let answer = self.link.exchange(now, inputs)?;
+        for record in records(&answer.log) {
+            records_out.push(record.map_err(PilError::Record)?);
+        }
+        Ok(Decision {
+            command: answer.winch,
+            mode: answer.mode,
+            expected_efficiency: None,
+        })
+    }
+}
+
+/// SplitMix64 of `x`: a deterministic pseudo-random word.
+fn splitmix(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Flies `scenario` with the flight code on `stream`'s target: configure, lockstep run,
+/// drain, corruption check.
+///
+/// # Errors
+/// [`RunError`]; every link failure is a [`RunError::FlightComputer`] holding a
+/// [`PilError`].
+pub fn fly_on_target<S: Read + Write>(
+    stream: S,
+    scenario: &Scenario,
+    options: &RunOptions<'_>,
+    corrupt_every_ticks: Option<u64>,
+) -> Result<(Flight, LinkEnd), RunError> {
+    let failed = |e: PilError| RunError::FlightComputer(Box::new(e));
+    let mut computer =
+        TargetComputer::configure(stream, scenario, corrupt_every_ticks).map_err(failed)?;
+    let mut flight = sil::fly_with(scenario, options, &mut computer)?;
+    let end = computer.finish(&mut flight).map_err(failed)?;
+    Ok((flight, end))
+}
+
+/// Starts QEMU on the `pil` firmware `firmware` and flies `scenario` on it
+/// ([`fly_on_target`]); QEMU is stopped at the end.
+///
+/// # Errors
+/// As [`fly_on_target`]; QEMU that does not start or connect is a
+/// [`RunError::FlightComputer`].
+pub fn fly_on_qemu(
+    firmware: &Path,
+    scenario: &Scenario,
+    options: &RunOptions<'_>,
+    corrupt_every_ticks: Option<u64>,
+) -> Result<PilRun, RunError> {
+    let started = Instant::now();
+    let (_qemu, stream) = Qemu::start(firmware, LINK_TIMEOUT)
+        .map_err(|e| RunError::FlightComputer(Box::new(PilError::Link(e))))?;
+    let (flight, end) = fly_on_target(stream, scenario, options, corrupt_every_ticks)?;
+    let wall_s = started.elapsed().as_secs_f64();
+    let ticks = flight.ticks;
+    Ok(PilRun {
+        flight,
+        link: LinkReport {
+            end,
+            ticks,
+            wall_s,
+            ticks_per_wall_s: ticks as f64 / wall_s,
+        },
+    })
+}
