@@ -323,6 +323,8 @@ pub fn summarize(
             Conservation {
                 angular_momentum_rel: f.angular_momentum_drift,
                 energy_minus_work_rel: ((e1 - e0 - work) / e0).abs(),
+                energy_change_j_kg: e1 - e0,
+                winch_work_j_kg: work,
             }
         }),
         wall_time_s: wall_s,
@@ -648,8 +650,11 @@ pub fn summary_table(s: &Summary) -> String {
     }
     if let Some(c) = s.conservation {
         out += &format!(
-            "conservation: |ΔM|/M {:.2e}   |ΔE − W|/|E0| {:.2e}\n",
-            c.angular_momentum_rel, c.energy_minus_work_rel
+            "energy: ΔE {:.6e} J/kg, winch work {:.6e} J/kg\nconservation: |ΔM|/M {:.2e}   |ΔE − W|/|E0| {:.2e}\n",
+            c.energy_change_j_kg,
+            c.winch_work_j_kg,
+            c.angular_momentum_rel,
+            c.energy_minus_work_rel
         );
     }
     out

@@ -292,3 +292,65 @@ pub fn fly_on_qemu(
         },
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario;
+    use tether_hil::host::loopback::Loopback;
+
+    fn options() -> RunOptions<'static> {
+        RunOptions {
+            sample_period_s: 0.0,
+            progress: None,
+        }
+    }
+
+    /// The realistic-winch scenario over 300 s (3 000 ticks, the winch reeling and the law
+    /// engaged) flown with the controller behind the link on an in-process target, with a
+    /// bad frame before every 7th tick's: `commands.log` and every time-series row equal
+    /// the SIL run's exactly (same code, same inputs bit for bit over the link, so any
+    /// difference is a defect of the link), and every bad frame is counted as rejected.
+    #[test]
+    fn loopback_pil_equals_sil_under_corruption() {
+        let mut s = scenario::builtin("realistic-winch").unwrap();
+        s.duration_s = 300.0;
+        let sil = sil::fly(&s, &options()).unwrap();
+        let (pil, end) = fly_on_target(Loopback::new(20), &s, &options(), Some(7)).unwrap();
+        assert!(sil.records.len() >= 3, "{} records", sil.records.len());
+        assert_eq!(pil.log, sil.log);
+        assert_eq!(pil.records, sil.records);
+        assert_eq!(pil.rows, sil.rows);
+        assert_eq!(end.injected, 3_000 / 7);
+        assert_eq!(end.drained_records, 0);
+        // Configure, 3 000 sensor frames, one flush in the drain and one for the health.
+        assert_eq!(end.health.rx.accepted, 3_003);
+    }
+
+    /// A line that loses an injected bad frame's rejection (here: corruption promised but
+    /// the target's count is off because a good configure frame was counted instead) is
+    /// caught: the rejections must add up exactly.
+    #[test]
+    fn unaccounted_corruption_fails_the_run() {
+        let s = scenario::builtin("realistic-winch").unwrap();
+        let mut computer = TargetComputer::configure(Loopback::new(20), &s, None).unwrap();
+        // A bad frame the target rejects, sent behind the computer's back: one rejection
+        // with none injected.
+        computer.link.send_raw(&[0x00, 0x05, 0x01, 0x02, 0x00]).unwrap();
+        let mut flight = sil::fly_with(
+            &scenario::Scenario {
+                duration_s: 1.0,
+                ..s.clone()
+            },
+            &options(),
+            &mut computer,
+        )
+        .unwrap();
+        match computer.finish(&mut flight) {
+            Err(PilError::Unaccounted { injected, rejected }) => {
+                assert_eq!((injected, rejected), (0, 1));
+            }
+            other => panic!("expected Unaccounted, got {other:?}"),
+        }
+    }
+}

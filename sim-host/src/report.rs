@@ -82,6 +82,10 @@ pub struct Conservation {
     pub angular_momentum_rel: f64,
     /// |E − E0 − W| / |E0| at the end, W the winch's work (Eqs 18–19).
     pub energy_minus_work_rel: f64,
+    /// E − E0 over the run, J/kg (Fig 6's energy increments).
+    pub energy_change_j_kg: f64,
+    /// The winch's work −∫T dl over the run, J/kg.
+    pub winch_work_j_kg: f64,
 }
 
 /// `summary.json`.

@@ -139,6 +139,12 @@ pub struct ControllerSettings {
     pub alpha_timeout_s: f64,
     /// Time after the last orbit update before the orbit is stale, s.
     pub orbit_timeout_s: f64,
+    /// Largest departure of the measured reel rate from the planned one before a reading
+    /// counts against the winch, m/s.
+    pub winch_tracking_tolerance_m_s: f64,
+    /// Readings off the planned rate in a row before the winch is declared stalled or
+    /// slipping (safe mode).
+    pub winch_tracking_ticks: u32,
 }
 
 impl Default for ControllerSettings {
@@ -153,6 +159,8 @@ impl Default for ControllerSettings {
             averaging_ratio_min: 20.0,
             alpha_timeout_s: 2.0,
             orbit_timeout_s: 259_200.0,
+            winch_tracking_tolerance_m_s: 0.5,
+            winch_tracking_ticks: 5,
         }
     }
 }
@@ -579,6 +587,11 @@ impl Scenario {
             k.orbit_timeout_s,
             Allowed::closed(tick, 3.0e7),
         );
+        let tolerance = k.winch_tracking_tolerance_m_s;
+        let band = Allowed::left_open(0.0, 1.0e3);
+        c.num("controller.winch_tracking_tolerance_m_s", tolerance, band);
+        let strikes = u64::from(k.winch_tracking_ticks);
+        c.int("controller.winch_tracking_ticks", strikes, 1..=10_000);
         self.check_sensors(c);
         self.check_timeline(c);
         let d = &self.dispersions;

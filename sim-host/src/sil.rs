@@ -157,6 +157,8 @@ pub fn controller_config(s: &Scenario) -> Config {
         averaging_ratio_min: k.averaging_ratio_min as f32,
         alpha_timeout_ticks: (k.alpha_timeout_s * f64::from(k.tick_hz)).round() as u32,
         orbit_timeout_ticks: (k.orbit_timeout_s * f64::from(k.tick_hz)).round() as u32,
+        winch_tracking_tolerance_m_s: k.winch_tracking_tolerance_m_s as f32,
+        winch_tracking_ticks: k.winch_tracking_ticks,
         ..Config::default()
     }
 }
