@@ -407,6 +407,21 @@ mod tests {
         }
     }
 
+    /// Shard files are JSON: reading them back gives the same campaign bit for bit (this
+    /// needs serde_json's exact float parsing; without it the last digit of a percentile
+    /// differed between a sharded and a whole campaign).
+    #[test]
+    fn shard_files_round_trip_exactly() {
+        let mut s = shard(1, 1, 9, "x");
+        for (i, o) in s.outcomes.iter_mut().enumerate() {
+            let rates = o.summary.rates_full.as_mut().unwrap();
+            rates.a_m_per_h = Some(1.2018259528919483e-7 * (1.0 + i as f64 / 7.0));
+        }
+        let back: ShardResult = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
+        assert_eq!(back, s);
+        assert_eq!(merge(&[back]).unwrap(), merge(&[s]).unwrap());
+    }
+
     /// Two shards of one campaign merge into the same percentiles as the whole campaign;
     /// a missing shard or one of another campaign is refused.
     #[test]

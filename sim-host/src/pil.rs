@@ -327,18 +327,21 @@ mod tests {
         assert_eq!(end.health.rx.accepted, 3_003);
     }
 
-    /// A line that loses an injected bad frame's rejection (here: corruption promised but
-    /// the target's count is off because a good configure frame was counted instead) is
-    /// caught: the rejections must add up exactly.
+    /// The rejections must add up to the injections exactly: one bad frame on the line
+    /// that the computer did not inject (a frame the target may have acted on, as far as
+    /// the count can tell) fails the run.
     #[test]
     fn unaccounted_corruption_fails_the_run() {
         let s = scenario::builtin("realistic-winch").unwrap();
         let mut computer = TargetComputer::configure(Loopback::new(20), &s, None).unwrap();
         // A bad frame the target rejects, sent behind the computer's back: one rejection
         // with none injected.
-        computer.link.send_raw(&[0x00, 0x05, 0x01, 0x02, 0x00]).unwrap();
+        computer
+            .link
+            .send_raw(&[0x00, 0x05, 0x01, 0x02, 0x00])
+            .unwrap();
         let mut flight = sil::fly_with(
-            &scenario::Scenario {
+            &Scenario {
                 duration_s: 1.0,
                 ..s.clone()
             },
