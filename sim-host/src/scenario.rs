@@ -115,6 +115,10 @@ pub struct Winch {
     pub rate_max_m_s: f64,
     /// Largest reel acceleration, m/s².
     pub accel_max_m_s2: f64,
+    /// Time constant of the motor's first-order lag behind the commanded rate, s
+    /// (0: none).
+    #[serde(default)]
+    pub lag_s: f64,
 }
 
 /// Controller tick and limits (the rest of its configuration keeps its defaults).
@@ -183,6 +187,22 @@ pub struct Sensors {
     pub orbit_update_period_s: f64,
     /// Standard deviation of the uplinked position error, m.
     pub orbit_position_error_m: f64,
+    /// What orbit knowledge arrives: uplinked `elements` or a position/velocity `fix`.
+    pub orbit_source: OrbitSource,
+    /// Standard deviation of a fix's velocity error, per axis, m/s.
+    pub orbit_velocity_error_m_s: f64,
+}
+
+/// The form in which orbit knowledge reaches the controller.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum OrbitSource {
+    /// Osculating elements with their epoch, as a ground station uplinks them.
+    #[default]
+    Elements,
+    /// A planar position/velocity fix of the mass center (a GNSS receiver on board),
+    /// which the controller turns into elements itself.
+    Fix,
 }
 
 /// A maneuver mode a telecommand can select.
@@ -247,6 +267,8 @@ pub struct TimedTelecommand {
 pub enum FaultKind {
     /// The winch stops moving whatever it is told (for `duration_s`).
     WinchStall,
+    /// The drum slips: it reels `magnitude` (a fraction in [0, 1]) slower than driven.
+    WinchSlip,
     /// The tension reading jumps to `magnitude` N (for `duration_s`).
     TensionSpike,
     /// No α measurement arrives (for `duration_s`).
@@ -546,6 +568,7 @@ impl Scenario {
             w.accel_max_m_s2,
             Allowed::left_open(0.0, 1.0e4),
         );
+        c.num("winch.lag_s", w.lag_s, Allowed::closed(0.0, 100.0));
         let k = &self.controller;
         c.int("controller.tick_hz", u64::from(k.tick_hz), 1..=1000);
         let floor = Allowed::at_least(0.0);
@@ -679,6 +702,9 @@ impl Scenario {
             error,
             Allowed::closed(0.0, 1.0e5),
         );
+        let error = s.orbit_velocity_error_m_s;
+        let allowed = Allowed::closed(0.0, 100.0);
+        c.num("sensors.orbit_velocity_error_m_s", error, allowed);
     }
 
     fn check_timeline(&self, c: &mut Checks) {
@@ -715,11 +741,11 @@ impl Scenario {
                 fault.duration_s,
                 Allowed::at_least(0.0),
             );
-            c.num(
-                format!("fault[{i}].magnitude"),
-                fault.magnitude,
-                Allowed::at_least(0.0),
-            );
+            let magnitude = match fault.kind {
+                FaultKind::WinchSlip => Allowed::closed(0.0, 1.0),
+                _ => Allowed::at_least(0.0),
+            };
+            c.num(format!("fault[{i}].magnitude"), fault.magnitude, magnitude);
         }
     }
 }

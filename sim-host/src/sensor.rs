@@ -7,20 +7,21 @@
 //!   dropouts;
 //! - winch encoder: length quantized to `encoder_quantum_m`, rate from the tachometer;
 //! - tension: the truth (Eq 17, in newtons), or the injected spike;
-//! - orbit: osculating elements of the mass center uplinked every
-//!   `orbit_update_period_s` (once at the start when 0), with the position error mapped to
-//!   a semi-major-axis error σ and a mean-anomaly error σ/a, until an injected orbit loss.
+//! - orbit, every `orbit_update_period_s` (once at the start when 0) until an injected
+//!   orbit loss: either osculating elements of the mass center, with the position error
+//!   mapped to a semi-major-axis error σ and a mean-anomaly error σ/a, or a position and
+//!   velocity fix with Gaussian errors on each axis (`orbit_source`).
 //!
 //! Every draw comes from one ChaCha8 stream seeded by the scenario's seed, in a fixed
 //! order per tick, so a run is bit-for-bit repeatable on any machine.
 
-use crate::scenario::Sensors as SensorSettings;
+use crate::scenario::{OrbitSource, Sensors as SensorSettings};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal, StandardUniform};
 use std::collections::VecDeque;
 use tether_controller::input::{
-    Elements as UplinkElements, Inputs, OrbitUpdate, Reading, TetherReading,
+    Elements as UplinkElements, Inputs, OrbitUpdate, Reading, StateFix, TetherReading,
 };
 use tether_controller::time::Tick;
 
@@ -43,6 +44,10 @@ pub struct Truth {
     pub omega_rad: f64,
     /// Osculating mean anomaly, rad.
     pub mean_anomaly_rad: f64,
+    /// Inertial position of the mass center in the orbit plane, m.
+    pub position_m: [f64; 2],
+    /// Inertial velocity of the mass center, m/s.
+    pub velocity_m_s: [f64; 2],
 }
 
 /// Faults the sensor model is told about this tick.
@@ -62,6 +67,7 @@ pub struct Sensors {
     rng: ChaCha8Rng,
     alpha_noise: Normal<f64>,
     orbit_noise: Normal<f64>,
+    velocity_noise: Normal<f64>,
     /// α truths waiting out the latency, oldest first.
     alpha_delay: VecDeque<f64>,
     /// Ticks between orbit uplinks (0: only the first).
@@ -83,6 +89,7 @@ impl Sensors {
             rng: ChaCha8Rng::seed_from_u64(seed),
             alpha_noise: Normal::new(0.0, settings.alpha_noise_rad)?,
             orbit_noise: Normal::new(0.0, settings.orbit_position_error_m)?,
+            velocity_noise: Normal::new(0.0, settings.orbit_velocity_error_m_s)?,
             alpha_delay: VecDeque::with_capacity(settings.alpha_latency_ticks as usize + 1),
             uplink_every_ticks: if period > 0.0 {
                 (period / tick_s).round().max(1.0) as u64
@@ -102,6 +109,12 @@ impl Sensors {
         let dropout_draw: f64 = StandardUniform.sample(&mut self.rng);
         let a_error = self.orbit_noise.sample(&mut self.rng);
         let m_error = self.orbit_noise.sample(&mut self.rng);
+        let fix_error = [
+            self.orbit_noise.sample(&mut self.rng),
+            self.orbit_noise.sample(&mut self.rng),
+            self.velocity_noise.sample(&mut self.rng),
+            self.velocity_noise.sample(&mut self.rng),
+        ];
 
         self.alpha_delay.push_back(truth.alpha_rad);
         let latency = s.alpha_latency_ticks as usize;
@@ -135,14 +148,25 @@ impl Sensors {
 
         let due = now.count() == 0
             || (self.uplink_every_ticks > 0 && now.count().is_multiple_of(self.uplink_every_ticks));
-        let orbit = (due && !faults.orbit_lost).then(|| {
-            OrbitUpdate::Elements(UplinkElements {
+        let orbit = (due && !faults.orbit_lost).then(|| match s.orbit_source {
+            OrbitSource::Elements => OrbitUpdate::Elements(UplinkElements {
                 semi_major_axis_m: truth.a_m + a_error,
                 eccentricity: truth.e,
                 argument_of_perigee_rad: truth.omega_rad,
                 mean_anomaly_rad: truth.mean_anomaly_rad + m_error / truth.a_m,
                 epoch: now,
-            })
+            }),
+            OrbitSource::Fix => OrbitUpdate::Fix(StateFix {
+                position_m: [
+                    truth.position_m[0] + fix_error[0],
+                    truth.position_m[1] + fix_error[1],
+                ],
+                velocity_m_s: [
+                    truth.velocity_m_s[0] + fix_error[2],
+                    truth.velocity_m_s[1] + fix_error[3],
+                ],
+                epoch: now,
+            }),
         });
         Inputs {
             alpha_rad,
@@ -177,6 +201,8 @@ mod tests {
             e: 0.02,
             omega_rad: 0.1,
             mean_anomaly_rad: 0.2,
+            position_m: [7.0e6, 0.0],
+            velocity_m_s: [0.0, 7.5e3],
         }
     }
 

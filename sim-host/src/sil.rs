@@ -385,6 +385,14 @@ pub fn fly_with<C: FlightComputer>(
         expected_efficiency: None,
         means: Vec::new(),
     };
+    // The motor follows the command with a first-order lag (exact for a command held over
+    // the tick); the drum may then stall or slip (injected faults).
+    let motor_follow = if s.winch.lag_s > 0.0 {
+        1.0 - (-tick_s / s.winch.lag_s).exp()
+    } else {
+        1.0
+    };
+    let mut motor_rate = 0.0;
     let window_ticks = ((period_s / tick_s).round() as u64).max(1);
     let mut window = WindowSum::default();
     let mut omega_unwrapped = plant.elements().arg_perigee_rad;
@@ -402,6 +410,7 @@ pub fn fly_with<C: FlightComputer>(
         let diag = plant.diagnostics();
         let el = plant.elements();
         let tension_n = diag.tension_n(s.tether.total_mass_kg);
+        let (sin_phi, cos_phi) = state.phi_rad.sin_cos();
         let truth = Truth {
             alpha_rad: state.alpha_rad,
             length_m: tether.length_m,
@@ -411,6 +420,11 @@ pub fn fly_with<C: FlightComputer>(
             e: el.eccentricity,
             omega_rad: el.arg_perigee_rad,
             mean_anomaly_rad: mean_anomaly(el.true_anomaly_rad, el.eccentricity),
+            position_m: [state.rho_m * cos_phi, state.rho_m * sin_phi],
+            velocity_m_s: [
+                state.rho_dot_m_s * cos_phi - state.rho_m * state.phi_dot_rad_s * sin_phi,
+                state.rho_dot_m_s * sin_phi + state.rho_m * state.phi_dot_rad_s * cos_phi,
+            ],
         };
         let sensor_faults = SensorFaults {
             alpha_dropout: active(FaultKind::AlphaDropout).is_some(),
@@ -471,11 +485,12 @@ pub fn fly_with<C: FlightComputer>(
                 command_rate_m_s: f64::from(out.command.signed_rate_m_s()),
             });
         }
-        let stalled = active(FaultKind::WinchStall).is_some();
-        let rate = if stalled {
+        motor_rate += (f64::from(out.command.signed_rate_m_s()) - motor_rate) * motor_follow;
+        let slip = active(FaultKind::WinchSlip).map_or(0.0, |w| w.magnitude.clamp(0.0, 1.0));
+        let rate = if active(FaultKind::WinchStall).is_some() {
             0.0
         } else {
-            f64::from(out.command.signed_rate_m_s())
+            motor_rate * (1.0 - slip)
         };
         plant.length_mut().command(t, rate, tick_s);
         flight.ticks = k + 1;

@@ -225,3 +225,43 @@ fn closed_loop_run_conserves_momentum_and_balances_energy() {
     assert!(c.angular_momentum_rel < 1e-11, "{c:?}");
     assert!(c.energy_minus_work_rel < 1e-8, "{c:?}");
 }
+
+/// Orbit knowledge as on-board position/velocity fixes (50 m and 0.05 m/s per axis, every
+/// 3 h) instead of uplinked elements: the controller converts them to elements itself,
+/// and Table 3 still raises a at the averaged rate within 10 % over four orbits.
+#[test]
+fn raise_apsides_flies_on_position_velocity_fixes() {
+    let mut s = scenario::builtin("raise-apsides").expect("built-in");
+    s.duration_s = FOUR_ORBITS_S;
+    s.sensors.orbit_source = scenario::OrbitSource::Fix;
+    s.sensors.orbit_velocity_error_m_s = 0.05;
+    let (flight, summary) = fly_scenario(&s);
+    assert!(!flight.records.iter().any(|r| matches!(
+        r.reason,
+        tether_controller::log::Reason::OrbitUpdate(tether_controller::log::Verdict::Rejected(_))
+    )));
+    let (full, avg) = rates(&summary);
+    let r = ratio(full.a_m_per_h, avg.a_m_per_h);
+    assert!((r - 1.0).abs() < 0.10, "ȧ full/averaged = {r}");
+}
+
+/// A motor lagging its command by a 2 s time constant on the 3 m/s winch: the law still
+/// flies (no tracking fault: the lag keeps the reel within about 0.1 m/s of the plan) and
+/// ȧ stays within 10 % of the averaged rate over four orbits.
+#[test]
+fn realistic_winch_with_motor_lag_still_raises_a() {
+    let mut s = scenario::builtin("realistic-winch").expect("built-in");
+    s.duration_s = FOUR_ORBITS_S;
+    s.winch.lag_s = 2.0;
+    let (flight, summary) = fly_scenario(&s);
+    assert!(
+        flight.rows.iter().all(|r| r.mode != "safe"),
+        "went to safe mode"
+    );
+    let (full, avg) = rates(&summary);
+    let r = ratio(full.a_m_per_h, avg.a_m_per_h);
+    assert!(
+        full.a_m_per_h.unwrap() > 0.0 && (r - 1.0).abs() < 0.10,
+        "ȧ full/averaged = {r}"
+    );
+}

@@ -174,6 +174,27 @@ fn raise_winch_stall_ends_in_safe_mode() {
     );
 }
 
+/// The drum slips at 2 900 s, in the same cruise: it reels half as fast as driven (200 m/s
+/// short of the 400 m/s plan). The winch model reaches the slipped rate at its 2 m/s²
+/// limit, as it does for the stall, so the rate leaves the 0.7 m/s band at the same
+/// reading and `OverLimit(WinchTracking)` is logged at the same tick, 2 900.9 s; then
+/// safe mode.
+#[test]
+fn raise_winch_slip_ends_in_safe_mode() {
+    let mut s = raise(3_000.0);
+    s.faults
+        .push(fault(FaultKind::WinchSlip, 2_900.0, 100.0, 0.5));
+    let f = flown(&s);
+    let at = first(&f, Reason::OverLimit(Limit::WinchTracking)).expect("slip detected");
+    assert!((at - 2_900.9).abs() < 1e-6, "slip logged at {at} s");
+    assert!(
+        f.rows
+            .iter()
+            .filter(|r| r.t_s > at + 0.5)
+            .all(|r| r.mode == "safe")
+    );
+}
+
 /// Raising with orbit uplinks only every 3 h and the perigee floor 4.86 km below the
 /// initial perigee (449 km): the mean perigee falls about 1 km/h, so it would cross the
 /// floor about 5 h in, between the uplinks at 3 h and 6 h. A check of the last uplinked
