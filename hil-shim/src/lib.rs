@@ -3,10 +3,12 @@
 //!
 //! - [`adapter`]: the winch driver (motor duty, direction and brake from the controller's
 //!   winch command, with rate and acceleration limits) and the encoder scale.
-//! - `host` (feature `std`): the host's end of the link (lockstep exchanges, corruption
-//!   injection) and QEMU started on the `pil` firmware with UART0 on a loopback socket.
-//! - [`link`]: the framed, checksummed, sequenced serial protocol (sensor messages in,
-//!   command messages out), a byte-at-a-time receiver with health counters, and a
+//! - `host` (feature `std`): the host's end of the link (configuring the target's
+//!   controller, lockstep exchanges, the final drain of log records, corruption
+//!   injection), QEMU started on the `pil` firmware with UART0 on a loopback socket, and an
+//!   in-process target for tests without QEMU.
+//! - [`link`]: the framed, checksummed, sequenced serial protocol (configure and sensor
+//!   messages in, command messages out), a byte-at-a-time receiver with health counters, and a
 //!   staleness monitor that holds the tether when the link falls silent.
 //!
 //! `no_std`, no heap, no `unsafe`; every buffer is fixed and every access is checked

@@ -153,5 +153,8 @@ fn drain_after_lockstep_returns_nothing_in_one_flush() {
     assert_eq!(link.counters().accepted, accepted + 1, "one flush answered");
     let again = link.flush().unwrap();
     let last = last.unwrap();
-    assert_eq!((again.tick, again.winch, again.mode), (last.tick, last.winch, last.mode));
+    assert_eq!(
+        (again.tick, again.winch, again.mode),
+        (last.tick, last.winch, last.mode)
+    );
 }
