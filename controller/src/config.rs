@@ -233,6 +233,8 @@ impl Config {
         check("winch_tracking_tolerance_m_s", tol, tol > 0.0)?;
         let strikes = c.winch_tracking_ticks;
         check("winch_tracking_ticks", 0.0, (1..=10_000).contains(&strikes))?;
+        let reel = c.reel_tolerance_m;
+        check("reel_tolerance_m", reel, reel > 0.0)?;
         let tick_s = tick as f32 * 1e-6;
         Ok(ValidConfig {
             config: self,
@@ -309,6 +311,16 @@ mod tests {
                 problem: Problem::NotFinite
             })
         );
+        for reel in [0.0, -1.0, f32::NAN] {
+            let c = Config {
+                reel_tolerance_m: reel,
+                ..Config::default()
+            };
+            assert_eq!(
+                c.validate().map(|_| ()).unwrap_err().field,
+                "reel_tolerance_m"
+            );
+        }
         let c = Config {
             tick_period_us: 0,
             ..Config::default()

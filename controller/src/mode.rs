@@ -99,6 +99,9 @@ pub enum Mode {
 }
 
 impl Mode {
+    /// The largest code [`Mode::code`] returns: a log reader refuses anything above.
+    pub const CODE_MAX: u8 = 11;
+
     /// Stable one-byte code used in the command log (0 idle, 1 hold, 2–9 maneuvers,
     /// 10 safe, 11 reel to length).
     pub const fn code(&self) -> u8 {
@@ -351,6 +354,7 @@ mod tests {
             Mode::Maneuver(Maneuver::ReelTo { length_m: 0.0 }),
         ];
         let mut codes: Vec<u8> = modes.iter().map(Mode::code).collect();
+        assert!(codes.iter().all(|&c| c <= Mode::CODE_MAX), "{codes:?}");
         codes.sort_unstable();
         codes.dedup();
         assert_eq!(codes.len(), modes.len());

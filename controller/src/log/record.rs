@@ -47,7 +47,7 @@ impl Record {
             _ => return Err(DecodeError::BadField),
         };
         let [mode_code] = take::<1>(b, 12);
-        if mode_code > 10 {
+        if mode_code > crate::mode::Mode::CODE_MAX {
             return Err(DecodeError::BadField);
         }
         Ok(Self {

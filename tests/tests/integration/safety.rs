@@ -306,3 +306,17 @@ fn damaged_logs_are_read_to_the_last_valid_record() {
     bad_header[5] ^= 1;
     assert!(Log::parse(&bad_header).is_err());
 }
+
+/// Every built-in scenario's command log reads back complete with the flight code's own
+/// decoder (a mode code the decoder did not know once made the reel-to log "malformed").
+#[test]
+fn every_builtin_log_reads_back_complete() {
+    for (name, _) in scenario::BUILTIN {
+        let mut s = scenario::builtin(name).expect("built-in");
+        s.duration_s = s.duration_s.min(600.0);
+        let f = flown(&s);
+        let log = Log::parse(&f.log).expect("header");
+        assert_eq!(log.completeness, Completeness::Complete, "{name}");
+        assert_eq!(log.records.len(), f.records.len(), "{name}");
+    }
+}
