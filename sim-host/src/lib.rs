@@ -62,6 +62,8 @@ pub mod winch;
 pub mod app;
 /// The `tether-sim` command line.
 pub mod cli;
+/// The figures of a run and of a command log.
+pub mod figures;
 /// Reading winch command logs: inspect, export, plot, diff.
 pub mod logbook;
 /// Monte Carlo campaigns over dispersions, sharded for batch systems.

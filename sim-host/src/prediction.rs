@@ -13,12 +13,13 @@
 //! over the fast spin); with them, and in idle or hold, the schedule is the constant
 //! initial length.
 
-use crate::ValidParams;
 use crate::mean_elements::{
     LengthSchedule, MeanElementPropagator, MeanElements, MeanElementsError, mean_rates,
 };
 use crate::scenario::{Maneuver, Scenario};
+use crate::sil::Flight;
 use crate::tidal::perturbation_force;
+use crate::{ParamError, ValidParams};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// A bang-bang law's l(f): short on one arc between two switch anomalies, long on the
@@ -302,6 +303,48 @@ pub fn spin_momentum_rate(
     let (short, long) = lengths_m;
     let (ws, wl) = (turn_rate(short), turn_rate(long));
     3.0 * mu * red / PI * inv_rho3 * (long * long / wl - short * short / ws) / (1.0 / wl + 1.0 / ws)
+}
+
+/// The averaged model's prediction for a scenario. It starts from the full run's first
+/// orbit mean when there is one (at that window's mid-time), so both curves start
+/// together; otherwise from the scenario's initial osculating elements at t = 0.
+///
+/// # Errors
+/// [`ParamError`] when the plant refuses the scenario's parameters.
+pub fn of_scenario(s: &Scenario, flight: Option<&Flight>) -> Result<Prediction, ParamError> {
+    let params = crate::sil::plant_params(s)?;
+    let (t0, start) = match flight.and_then(|f| f.means.first()) {
+        Some(m) => (
+            m.t_s,
+            MeanElements {
+                semi_major_axis_m: m.a_m,
+                eccentricity: m.e,
+                arg_perigee_rad: m.omega_rad,
+            },
+        ),
+        None => (
+            0.0,
+            MeanElements {
+                semi_major_axis_m: s.perigee_radius_m() / (1.0 - s.orbit.eccentricity),
+                eccentricity: s.orbit.eccentricity,
+                arg_perigee_rad: s.orbit.argument_of_perigee_rad,
+            },
+        ),
+    };
+    let a = start.semi_major_axis_m;
+    let period = TAU * (a * a * a / s.body.mu_m3_s2).sqrt();
+    let schedule = schedule_of(s, params);
+    let mut p = predict(
+        params,
+        &schedule,
+        start,
+        (s.duration_s - t0).max(0.0),
+        period,
+    );
+    for (t, _) in &mut p.history {
+        *t += t0;
+    }
+    Ok(p)
 }
 
 #[cfg(test)]

@@ -5,7 +5,14 @@
 //! initial and final mean elements, the secular rates measured on the full model next to
 //! the averaged model's prediction, command and fault counts and the conservation errors.
 
+use crate::logbook;
+use crate::mean_elements::MeanElements as AveragedElements;
+use crate::prediction::Prediction;
+use crate::scenario::{Maneuver, Scenario};
+use crate::sil::{self, Flight};
+use crate::{ParamError, ValidParams};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// One row of `timeseries.csv`: truth, osculating elements, diagnostics and the command.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -111,9 +118,9 @@ pub struct Summary {
     /// The averaged model's prediction of the same rates under the same tether schedule.
     pub rates_averaged: Option<Rates>,
     /// Winch commands issued, by kind.
-    pub commands: std::collections::BTreeMap<String, u64>,
+    pub commands: BTreeMap<String, u64>,
     /// Log records by reason.
-    pub reasons: std::collections::BTreeMap<String, u64>,
+    pub reasons: BTreeMap<String, u64>,
     /// The efficiency against instantaneous switching the law expected (last reported).
     pub expected_efficiency: Option<f32>,
     /// Faults injected by the scenario.
@@ -138,6 +145,172 @@ pub fn slope(points: &[(f64, f64)]) -> Option<f64> {
     let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
     let sxx: f64 = points.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
     (sxx > 0.0).then(|| sxy / sxx)
+}
+
+/// Element rates from the orbit means; the spin-momentum rate from every sampled row
+/// (a spin law can finish within one orbit).
+fn rates_of(flight: &Flight) -> Rates {
+    let pts = |f: fn(&sil::WindowMean) -> f64| {
+        flight
+            .means
+            .iter()
+            .map(|m| (m.t_s, f(m)))
+            .collect::<Vec<_>>()
+    };
+    let spin: Vec<(f64, f64)> = flight
+        .rows
+        .iter()
+        .map(|r| (r.t_s, r.spin_momentum_m2_s))
+        .collect();
+    Rates {
+        a_m_per_h: slope(&pts(|m| m.a_m)).map(|r| r * 3_600.0),
+        e_per_day: slope(&pts(|m| m.e)).map(|r| r * 86_400.0),
+        omega_deg_per_s: slope(&pts(|m| m.omega_rad.to_degrees())),
+        spin_momentum_per_orbit_m2_s: slope(&spin).map(|r| r * flight.period_s),
+    }
+}
+
+/// The averaged model's rates: slopes of its history over the same span as the full run's
+/// orbit means (`window`), or its initial rates when the run is shorter than two orbits;
+/// for Table 2, the first-order torque average.
+fn averaged_rates(
+    s: &Scenario,
+    params: &ValidParams,
+    p: &Prediction,
+    window: Option<(f64, f64)>,
+) -> Rates {
+    let inside: Vec<&(f64, AveragedElements)> = match window {
+        Some((t0, t1)) if t1 > t0 => p
+            .history
+            .iter()
+            .filter(|(t, _)| (t0..=t1).contains(t))
+            .collect(),
+        _ => Vec::new(),
+    };
+    let slope_of = |f: fn(&AveragedElements) -> f64| {
+        let pts: Vec<(f64, f64)> = inside.iter().map(|(t, el)| (*t, f(el))).collect();
+        slope(&pts)
+    };
+    let (a0, e0, w0) = p.initial_rates;
+    let sense = match s.telecommands.iter().find_map(|tc| tc.mode) {
+        Some(Maneuver::SpinUp) => 1.0,
+        Some(Maneuver::SpinDown) => -1.0,
+        _ => 0.0,
+    };
+    let spin = p.history.first().map(|(_, el)| {
+        let (a, e) = (el.semi_major_axis_m, el.eccentricity);
+        let period = std::f64::consts::TAU * (a.powi(3) / s.body.mu_m3_s2).sqrt();
+        let lengths = (s.tether.length_min_m, s.tether.length_max_m);
+        let l = s.tether.length_m;
+        let h_s = params.reduced_mass() * l * l * s.tether.spin_rate_rad_s;
+        sense * crate::prediction::spin_momentum_rate(params, a, e, lengths, h_s) * period
+    });
+    Rates {
+        a_m_per_h: Some(slope_of(|el| el.semi_major_axis_m).unwrap_or(a0) * 3_600.0),
+        e_per_day: Some(slope_of(|el| el.eccentricity).unwrap_or(e0) * 86_400.0),
+        omega_deg_per_s: Some(slope_of(|el| el.arg_perigee_rad).unwrap_or(w0).to_degrees()),
+        spin_momentum_per_orbit_m2_s: spin,
+    }
+}
+
+/// The summary of a run (either model may be absent).
+pub fn summarize(
+    s: &Scenario,
+    flight: Option<&Flight>,
+    prediction: Option<&Prediction>,
+    wall_s: f64,
+) -> Result<Summary, ParamError> {
+    let params = sil::plant_params(s)?;
+    let mean_row = |m: &sil::WindowMean| MeanElements {
+        t_s: m.t_s,
+        a_m: m.a_m,
+        e: m.e,
+        omega_deg: m.omega_rad.to_degrees(),
+    };
+    let mut commands = BTreeMap::new();
+    let mut reasons = BTreeMap::new();
+    if let Some(f) = flight {
+        for r in &f.records {
+            *commands
+                .entry(sil::command_name(r.command).to_owned())
+                .or_insert(0) += 1;
+            *reasons.entry(logbook::reason_name(&r.reason)).or_insert(0) += 1;
+        }
+    }
+    let window = flight.and_then(|f| Some((f.means.first()?.t_s, f.means.last()?.t_s)));
+    let rates_averaged = prediction.map(|p| averaged_rates(s, &params, p, window));
+    Ok(Summary {
+        scenario: s.name.clone(),
+        seed: s.seed,
+        duration_s: s.duration_s,
+        ticks: flight.map_or(0, |f| f.ticks),
+        ended: flight.map_or_else(|| "averaged model only".to_owned(), |f| f.ended.clone()),
+        initial: flight.and_then(|f| f.means.first()).map(mean_row),
+        final_: flight.and_then(|f| f.means.last()).map(mean_row),
+        rates_full: flight.map(rates_of),
+        rates_averaged,
+        commands,
+        reasons,
+        expected_efficiency: flight.and_then(|f| f.expected_efficiency),
+        faults_injected: flight.map_or(0, |f| f.faults_injected),
+        conservation: flight.map(|f| {
+            let (e0, e1, work) = f.energy;
+            Conservation {
+                angular_momentum_rel: f.angular_momentum_drift,
+                energy_minus_work_rel: ((e1 - e0 - work) / e0).abs(),
+                energy_change_j_kg: e1 - e0,
+                winch_work_j_kg: work,
+            }
+        }),
+        wall_time_s: wall_s,
+    })
+}
+
+/// The summary as a small table for stdout.
+pub fn summary_table(s: &Summary) -> String {
+    let mut out = format!(
+        "scenario {}  seed {}  {} ticks  {}\n",
+        s.scenario, s.seed, s.ticks, s.ended
+    );
+    if let (Some(i), Some(f)) = (s.initial, s.final_) {
+        out += &format!(
+            "mean a {:.1} → {:.1} m   e {:.6} → {:.6}   ω {:.5} → {:.5} deg\n",
+            i.a_m, f.a_m, i.e, f.e, i.omega_deg, f.omega_deg
+        );
+    }
+    out += &format!(
+        "{:<26}{:>16}{:>16}\n",
+        "rate", "full model", "averaged model"
+    );
+    let cell = |r: Option<Rates>, f: fn(&Rates) -> Option<f64>| {
+        r.and_then(|r| f(&r))
+            .map_or("—".to_owned(), |v| format!("{v:.4e}"))
+    };
+    let lines: [(&str, RateOf); 4] = [
+        ("da/dt (m/h)", |r| r.a_m_per_h),
+        ("de/dt (1/day)", |r| r.e_per_day),
+        ("dω/dt (deg/s)", |r| r.omega_deg_per_s),
+        ("Δh_s per orbit (m²/s)", |r| {
+            r.spin_momentum_per_orbit_m2_s
+        }),
+    ];
+    for (name, f) in lines {
+        out += &format!(
+            "{name:<26}{:>16}{:>16}\n",
+            cell(s.rates_full, f),
+            cell(s.rates_averaged, f)
+        );
+    }
+    if let Some(c) = s.conservation {
+        out += &format!(
+            "energy: ΔE {:.6e} J/kg, winch work {:.6e} J/kg\nconservation: |ΔM|/M {:.2e}   |ΔE − W|/|E0| {:.2e}\n",
+            c.energy_change_j_kg,
+            c.winch_work_j_kg,
+            c.angular_momentum_rel,
+            c.energy_minus_work_rel
+        );
+    }
+    out
 }
 
 #[cfg(test)]

@@ -135,6 +135,20 @@ pub fn initial_state(s: &Scenario) -> State {
     }
 }
 
+/// The plant parameters of a scenario (mass split, central body).
+///
+/// # Errors
+/// [`ParamError`](crate::ParamError) when the plant refuses them.
+pub fn plant_params(s: &Scenario) -> Result<crate::ValidParams, crate::ParamError> {
+    PlantParams {
+        lambda1: s.tether.lambda1,
+        mu_m3_s2: s.body.mu_m3_s2,
+        body_radius_m: s.body.radius_m,
+        ..PlantParams::default()
+    }
+    .validate()
+}
+
 /// The flight configuration a scenario flies with (fields it does not set keep the
 /// controller's defaults).
 pub fn controller_config(s: &Scenario) -> Config {
@@ -316,13 +330,7 @@ pub fn fly_with<C: FlightComputer>(
     let s = scenario;
     let tick_s = 1.0 / f64::from(s.controller.tick_hz);
     let ticks = (s.duration_s / tick_s).round() as u64;
-    let params = PlantParams {
-        lambda1: s.tether.lambda1,
-        mu_m3_s2: s.body.mu_m3_s2,
-        body_radius_m: s.body.radius_m,
-        ..PlantParams::default()
-    }
-    .validate()?;
+    let params = plant_params(s)?;
     let limits = WinchLimits {
         length_min_m: s.tether.length_min_m,
         length_max_m: s.tether.length_max_m,

@@ -10,7 +10,8 @@
 //! and orbit (DESIGN.md), which the averaged model leaves out: the bounds leave room for
 //! that, a few per cent, and no more.
 
-use tether_sim::app::{predict, summarize};
+use tether_sim::prediction::of_scenario as predict;
+use tether_sim::report::summarize;
 use tether_sim::report::{Rates, Summary};
 use tether_sim::scenario::{self, Maneuver, Scenario};
 use tether_sim::sil::{Flight, RunOptions, fly};

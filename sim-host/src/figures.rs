@@ -1,0 +1,225 @@
+//! The figures a run and a command log produce (SVG, drawn by [`crate::plot`]).
+
+use crate::logbook::{self, Log};
+use crate::mean_elements::MeanElements;
+use crate::plot::{self, Panel, PlotError, Series};
+use crate::prediction::Prediction;
+use crate::report::Row;
+use crate::sil::{self, Flight};
+use std::path::Path;
+
+/// The figures of a run: `elements.svg` (mean a, e, ω of the full model against the
+/// averaged model), `tether.svg` (length, reel rate, spin rate, h_s) and `switching.svg`
+/// (the phase of every length transition against its ideal switching point).
+///
+/// # Errors
+/// [`PlotError`] when a file cannot be drawn.
+pub fn of_run(
+    dir: &Path,
+    flight: Option<&Flight>,
+    prediction: Option<&Prediction>,
+) -> Result<(), PlotError> {
+    let hours = |t: f64| t / 3_600.0;
+    let means = |f: fn(&sil::WindowMean) -> f64| -> Vec<(f64, f64)> {
+        flight
+            .map(|fl| fl.means.iter().map(|m| (hours(m.t_s), f(m))).collect())
+            .unwrap_or_default()
+    };
+    let averaged = |f: fn(&MeanElements) -> f64| -> Vec<(f64, f64)> {
+        prediction
+            .map(|p| p.history.iter().map(|(t, el)| (hours(*t), f(el))).collect())
+            .unwrap_or_default()
+    };
+    let rows = |f: fn(&Row) -> f64| -> Vec<(f64, f64)> {
+        flight
+            .map(|fl| fl.rows.iter().map(|r| (hours(r.t_s), f(r))).collect())
+            .unwrap_or_default()
+    };
+    let (a_full, e_full, w_full) = (
+        means(|m| m.a_m / 1e3),
+        means(|m| m.e),
+        means(|m| m.omega_rad.to_degrees()),
+    );
+    let (a_avg, e_avg, w_avg) = (
+        averaged(|el| el.semi_major_axis_m / 1e3),
+        averaged(|el| el.eccentricity),
+        averaged(|el| el.arg_perigee_rad.to_degrees()),
+    );
+    fn pair<'a>(full: &'a [(f64, f64)], avg: &'a [(f64, f64)]) -> Vec<Series<'a>> {
+        vec![
+            Series {
+                label: "full model (orbit means)",
+                points: full,
+                dots: false,
+            },
+            Series {
+                label: "averaged model",
+                points: avg,
+                dots: false,
+            },
+        ]
+    }
+    plot::stacked(
+        &dir.join("elements.svg"),
+        "Mean elements: full dynamics in the loop against the averaged model",
+        "t (h)",
+        &[
+            Panel {
+                y_label: "a (km)",
+                series: pair(&a_full, &a_avg),
+            },
+            Panel {
+                y_label: "e",
+                series: pair(&e_full, &e_avg),
+            },
+            Panel {
+                y_label: "ω (deg)",
+                series: pair(&w_full, &w_avg),
+            },
+        ],
+    )?;
+    let Some(fl) = flight else { return Ok(()) };
+    let (length, rate) = (rows(|r| r.length_m / 1e3), rows(|r| r.length_rate_m_s));
+    let (spin, h) = (rows(|r| r.spin_rate_rad_s), rows(|r| r.spin_momentum_m2_s));
+    plot::stacked(
+        &dir.join("tether.svg"),
+        "Tether length, reel rate, spin rate and spin angular momentum",
+        "t (h)",
+        &[
+            Panel {
+                y_label: "l (km)",
+                series: vec![Series {
+                    label: "length",
+                    points: &length,
+                    dots: false,
+                }],
+            },
+            Panel {
+                y_label: "dl/dt (m/s)",
+                series: vec![Series {
+                    label: "reel rate",
+                    points: &rate,
+                    dots: false,
+                }],
+            },
+            Panel {
+                y_label: "φ̇+α̇ (rad/s)",
+                series: vec![Series {
+                    label: "spin rate",
+                    points: &spin,
+                    dots: false,
+                }],
+            },
+            Panel {
+                y_label: "h_s (m²/s)",
+                series: vec![Series {
+                    label: "spin momentum",
+                    points: &h,
+                    dots: false,
+                }],
+            },
+        ],
+    )?;
+    type Points = Vec<(f64, f64)>;
+    let (mids, errors): (Points, Points) = logbook::switches(&fl.records)
+        .iter()
+        .map(|sw| {
+            let t = hours(sw.start_tick as f64 * fl.tick_s);
+            ((t, sw.mid_rad.to_degrees()), (t, sw.error_rad.to_degrees()))
+        })
+        .unzip();
+    plot::stacked(
+        &dir.join("switching.svg"),
+        "Switching phases of the length transitions (midpoint against the ideal point)",
+        "t (h)",
+        &[
+            Panel {
+                y_label: "midpoint phase (deg)",
+                series: vec![Series {
+                    label: "f or α at mid-transition",
+                    points: &mids,
+                    dots: true,
+                }],
+            },
+            Panel {
+                y_label: "error (deg)",
+                series: vec![Series {
+                    label: "midpoint − ideal",
+                    points: &errors,
+                    dots: true,
+                }],
+            },
+        ],
+    )?;
+    Ok(())
+}
+
+/// The figure of a command log, `log.svg`: commanded rates, lengths acted on, modes and
+/// switching errors against time.
+///
+/// # Errors
+/// [`PlotError`] when the file cannot be drawn.
+pub fn of_log(out: &Path, log: &Log) -> Result<(), PlotError> {
+    let tick_h = log.tick_s() / 3_600.0;
+    let at = |r: &tether_controller::log::Record| r.tick.count() as f64 * tick_h;
+    let rate: Vec<(f64, f64)> = log
+        .records
+        .iter()
+        .map(|r| (at(r), f64::from(r.command.signed_rate_m_s())))
+        .collect();
+    let length: Vec<(f64, f64)> = log
+        .records
+        .iter()
+        .map(|r| (at(r), f64::from(r.length_m) / 1e3))
+        .collect();
+    let mode: Vec<(f64, f64)> = log
+        .records
+        .iter()
+        .map(|r| (at(r), f64::from(r.mode_code)))
+        .collect();
+    let switches = logbook::switches(&log.records);
+    let errors: Vec<(f64, f64)> = switches
+        .iter()
+        .map(|sw| (sw.start_tick as f64 * tick_h, sw.error_rad.to_degrees()))
+        .collect();
+    plot::stacked(
+        &out.join("log.svg"),
+        "Winch command log",
+        "t (h)",
+        &[
+            Panel {
+                y_label: "commanded rate (m/s)",
+                series: vec![Series {
+                    label: "rate",
+                    points: &rate,
+                    dots: true,
+                }],
+            },
+            Panel {
+                y_label: "l acted on (km)",
+                series: vec![Series {
+                    label: "length",
+                    points: &length,
+                    dots: true,
+                }],
+            },
+            Panel {
+                y_label: "mode code",
+                series: vec![Series {
+                    label: "mode",
+                    points: &mode,
+                    dots: true,
+                }],
+            },
+            Panel {
+                y_label: "switch error (deg)",
+                series: vec![Series {
+                    label: "midpoint − ideal",
+                    points: &errors,
+                    dots: true,
+                }],
+            },
+        ],
+    )?;
+    Ok(())
+}
