@@ -33,7 +33,7 @@
 //!   `fmt.rs`.
 //! - `micromath` is not used: libm's accuracy costs nothing the tick budget needs, and
 //!   no approximation error had to be accepted.
-#![cfg_attr(not(test), no_std)]
+#![no_std]
 #![forbid(unsafe_code)]
 // `!(x > y)` is deliberate throughout: it is true when x is NaN, so a NaN input takes the
 // refusing branch. The lint's suggested `partial_cmp` form hides that.
@@ -51,6 +51,10 @@
     )
 )]
 
+// Host unit tests use std (the harness, Vec, format!); the library never does.
+#[cfg(test)]
+#[macro_use]
+extern crate std;
 /// Mission configuration and its validation.
 pub mod config;
 /// The controller step: estimator, modes, laws, limiter, log.

@@ -214,6 +214,7 @@ pub fn next_mode(mode: Mode, event: Event) -> Result<Mode, Rejection> {
 mod tests {
     use super::*;
     use Telecommand as Tc;
+    use std::vec::Vec;
 
     const M: Maneuver = Maneuver::RaiseApsides;
     const ALL: [Mode; 4] = [Mode::Idle, Mode::Hold, Mode::Maneuver(M), Mode::Safe];

@@ -5,6 +5,7 @@ use crate::config::Config;
 use crate::input::{Elements, Reading, StateFix, TetherReading};
 use crate::log::Record;
 use proptest::prelude::*;
+use std::vec::Vec;
 
 const MU: f64 = 3.986_004_418e14;
 

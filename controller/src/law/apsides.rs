@@ -143,6 +143,7 @@ pub fn fly(sense: Sense, inputs: &LawInputs<'_>) -> LawResult {
 mod tests {
     use super::*;
     use crate::law::tests_support::{inputs_at, with};
+    use std::{boxed::Box, vec::Vec};
 
     use crate::config::{Config, ValidConfig};
     use crate::tidal::TidalModel;

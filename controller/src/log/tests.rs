@@ -1,6 +1,7 @@
 //! Log tests: golden layout, round trips, overflow, damage detection.
 
 use super::*;
+use std::vec::Vec;
 
 fn record(k: u64, reason: Reason) -> Record {
     Record {
