@@ -3,7 +3,9 @@
 //! socket, sends a scripted sensor frame each tick (with corrupted frames injected), and
 //! checks that every answer equals, bit for bit, what the same controller stepped on the
 //! host (the twin) decides: command, mode, tick and log records. Corrupted frames must get
-//! no answer and leave the controller untouched.
+//! no answer and leave the controller untouched. At the end, the firmware's defmt log
+//! (QEMU's stdout, decoded against the ELF's table) must hold the accepted configuration
+//! and exactly one line per change of the answered mode and of the winch direction.
 //!
 //! `cargo run --release -p tether-hil --features std --example pil_twin -- ELF [TICKS]` (ELF: the `pil`
 //! binary of `hil-shim/firmware`, TICKS default 2000 = 200 s of flight at 10 Hz).
@@ -16,8 +18,8 @@ use tether_controller::input::{
     Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading,
 };
 use tether_controller::log::Record;
-use tether_controller::{Config, Controller, Maneuver, Tick};
-use tether_hil::host::{HostLink, Qemu};
+use tether_controller::{Config, Controller, Maneuver, Mode, Tick, WinchCommand};
+use tether_hil::host::{HostLink, Qemu, defmt_log};
 use tether_hil::link::records::records;
 
 /// Initial tether length both controllers start from, m (sent to the target).
@@ -117,7 +119,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let elf = args.next().ok_or("usage: pil_twin ELF [TICKS]")?;
     let ticks: u64 = args.next().map(|t| t.parse()).transpose()?.unwrap_or(2_000);
 
-    let (_qemu, stream) = Qemu::start(Path::new(&elf), TIMEOUT)?;
+    let (qemu, stream) = Qemu::start(Path::new(&elf), TIMEOUT)?;
     let mut link = HostLink::new(stream);
     link.configure(&Config::default(), INITIAL_LENGTH_M)?;
     let config = Config::default().validate().map_err(|e| format!("{e:?}"))?;
@@ -127,6 +129,9 @@ fn main() -> Result<(), Box<dyn Error>> {
     // The winch follows the last command exactly: the encoder reads the integrated length.
     let tick_s = config_tick_s()?;
     let (mut length_m, mut rate_m_s) = (INITIAL_LENGTH_M, 0.0_f32);
+    // What the firmware's log last said: it starts from `Hold`, `Hold`.
+    let (mut last_mode, mut last_winch) = (Mode::Hold, std::mem::discriminant(&WinchCommand::Hold));
+    let (mut mode_changes, mut winch_changes) = (0_usize, 0_usize);
     let started = Instant::now();
     for k in 0..ticks {
         let tick = Tick::new(k);
@@ -158,6 +163,11 @@ fn main() -> Result<(), Box<dyn Error>> {
             .into());
         }
         records_checked += sent.len();
+        mode_changes += usize::from(got.mode != last_mode);
+        last_mode = got.mode;
+        let winch = std::mem::discriminant(&got.winch);
+        winch_changes += usize::from(winch != last_winch);
+        last_winch = winch;
         *ticks_in_mode.entry(got.mode.code()).or_default() += 1;
         rate_m_s = got.winch.signed_rate_m_s();
         length_m += rate_m_s * tick_s;
@@ -168,11 +178,27 @@ fn main() -> Result<(), Box<dyn Error>> {
         }
     }
     let seconds = started.elapsed().as_secs_f64();
+    let log = defmt_log::decode(&std::fs::read(&elf)?, &qemu.stop()?)?;
+    let count = |what: &str| log.lines.iter().filter(|l| l.contains(what)).count();
+    if log.malformed != 0
+        || count("configure #1: accepted") != 1
+        || count(": mode code ") != mode_changes
+        || count(": winch ") != winch_changes
+    {
+        return Err(format!(
+            "defmt log: {} malformed frames; {mode_changes} mode and {winch_changes} winch \
+             changes answered; lines: {:#?}",
+            log.malformed, log.lines
+        )
+        .into());
+    }
     println!(
         "pil_twin: {ticks} ticks ({moving} with the winch moving; ticks by mode code \
          {ticks_in_mode:?}), {records_checked} log records, {corrupted} corrupted frames \
-         rejected, 0 mismatches; {:.0} ticks/s",
-        ticks as f64 / seconds
+         rejected, 0 mismatches; {:.0} ticks/s; defmt log: {} lines, {mode_changes} mode \
+         and {winch_changes} winch changes, as answered",
+        ticks as f64 / seconds,
+        log.lines.len()
     );
     Ok(())
 }

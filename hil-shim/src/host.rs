@@ -8,8 +8,10 @@
 //! a run; [`HostLink::send_raw`] puts arbitrary bytes on the line (the
 //! PIL run's corruption injection). [`Qemu::start`] runs `qemu-system-arm -machine
 //! mps2-an386` on a firmware ELF and returns the connected stream (`TCP_NODELAY` on both
-//! ends: without it a round trip takes 45 ms, see EMBEDDED.md); QEMU is killed when the
-//! [`Qemu`] is dropped. [`Loopback`] serves a target in this process instead.
+//! ends: without it a round trip takes 45 ms, see EMBEDDED.md) and collects QEMU's
+//! stdout; [`Qemu::stop`] kills QEMU and returns that output (the firmware's defmt
+//! frames, decoded by [`defmt_log::decode`]); QEMU is also killed when the [`Qemu`] is
+//! dropped. [`Loopback`] serves a target in this process instead.
 //!
 //! Assumptions and limitations: one answer per sensor message, in order; an answer that
 //! fails its checks is an error (the target is trusted to speak the protocol, the line
@@ -20,6 +22,8 @@
 //! [`HostLink::drain`]: crate::host::HostLink::drain
 //! [`HostLink::send_raw`]: crate::host::HostLink::send_raw
 //! [`Qemu::start`]: crate::host::Qemu::start
+//! [`Qemu::stop`]: crate::host::Qemu::stop
+//! [`defmt_log::decode`]: crate::host::defmt_log::decode
 //! [`Qemu`]: crate::host::Qemu
 //! [`Loopback`]: crate::host::loopback::Loopback
 
@@ -31,6 +35,7 @@ use crate::link::{
 use std::io::{self, Read, Write};
 use std::net::{TcpListener, TcpStream};
 use std::process::{Child, Command, Stdio};
+use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 use tether_controller::config::Problem;
 use tether_controller::input::Inputs;
@@ -68,6 +73,8 @@ pub enum HostError {
     Undrained,
     /// QEMU could not be started or did not connect in time.
     Qemu(String),
+    /// The firmware ELF's defmt table could not be read.
+    DefmtTable(String),
 }
 
 impl std::fmt::Display for HostError {
@@ -92,6 +99,7 @@ impl std::fmt::Display for HostError {
             Self::BadRecord(error) => write!(f, "log record from the target: {error:?}"),
             Self::Undrained => write!(f, "the target's log did not empty"),
             Self::Qemu(reason) => write!(f, "QEMU: {reason}"),
+            Self::DefmtTable(reason) => write!(f, "defmt table of the firmware: {reason}"),
         }
     }
 }
@@ -257,16 +265,20 @@ impl<S: Read + Write> HostLink<S> {
 #[derive(Debug)]
 pub struct Qemu {
     child: Child,
+    /// Collects QEMU's stdout (the firmware's semihosting output) until QEMU ends.
+    stdout: Option<JoinHandle<io::Result<Vec<u8>>>>,
 }
 
 impl Qemu {
     /// Starts `qemu-system-arm` (mps2-an386, Cortex-M4, semihosting on) on `elf` and waits
-    /// up to `timeout` for its UART0 to connect; returns QEMU and the stream.
+    /// up to `timeout` for its UART0 to connect; returns QEMU and the stream. QEMU's
+    /// stdout, where the firmware's semihosting writes (its defmt frames) arrive, is
+    /// collected until [`stop`](Self::stop).
     pub fn start(elf: &std::path::Path, timeout: Duration) -> Result<(Self, TcpStream), HostError> {
         let listener = TcpListener::bind("127.0.0.1:0")?;
         let port = listener.local_addr()?.port();
         let chardev = format!("socket,id=u0,host=127.0.0.1,port={port},server=off,nodelay=on");
-        let child = Command::new("qemu-system-arm")
+        let mut child = Command::new("qemu-system-arm")
             .args([
                 "-machine",
                 "mps2-an386",
@@ -286,14 +298,38 @@ impl Qemu {
             .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
             .arg(elf)
             .stdin(Stdio::null())
-            .stdout(Stdio::null())
+            .stdout(Stdio::piped())
             .spawn()
             .map_err(|e| HostError::Qemu(format!("cannot start qemu-system-arm: {e}")))?;
-        let qemu = Self { child };
+        let stdout = child.stdout.take().map(|mut out| {
+            std::thread::spawn(move || {
+                let mut bytes = Vec::new();
+                out.read_to_end(&mut bytes).map(|_| bytes)
+            })
+        });
+        let qemu = Self { child, stdout };
         let stream = accept(&listener, timeout)?;
         stream.set_nodelay(true)?;
         stream.set_read_timeout(Some(timeout))?;
         Ok((qemu, stream))
+    }
+}
+
+impl Qemu {
+    /// Stops QEMU and returns everything it wrote on stdout. The firmware's semihosting
+    /// writes complete before the guest runs on, so every byte logged before the last
+    /// answer the host received is in.
+    ///
+    /// # Errors
+    /// [`HostError::Io`] when reading QEMU's stdout failed.
+    pub fn stop(mut self) -> Result<Vec<u8>, HostError> {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+        match self.stdout.take().map(JoinHandle::join) {
+            Some(Ok(read)) => Ok(read?),
+            Some(Err(_)) => Err(HostError::Qemu("the stdout reader panicked".to_owned())),
+            None => Ok(Vec::new()),
+        }
     }
 }
 
@@ -321,6 +357,8 @@ fn accept(listener: &TcpListener, timeout: Duration) -> Result<TcpStream, HostEr
     }
 }
 
+/// The firmware's defmt log decoded against its ELF's defmt table.
+pub mod defmt_log;
 /// A target served in this process, for host code tested without QEMU.
 pub mod loopback;
 

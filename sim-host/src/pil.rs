@@ -21,8 +21,16 @@
 //!
 //! Assumptions and limitations: the target's command frame carries no expected
 //! efficiency, so a PIL `summary.json` has none (`expected_efficiency` is null) where the
-//! SIL one may; `commands.log` and `timeseries.csv` are unaffected. The firmware's defmt
-//! log is not captured (the `pil` firmware logs nothing; see BENCHMARKS.md "HIL shim").
+//! SIL one may; `commands.log` and `timeseries.csv` are unaffected.
+//!
+//! The firmware's defmt log: QEMU's stdout (the `pil` firmware's `defmt-semihosting`
+//! frames) is collected for the whole run and decoded at the end against the firmware
+//! ELF's defmt table ([`tether_hil::host::defmt_log::decode`], the `defmt-decoder` crate);
+//! the lines are in [`PilRun::defmt_log`] and in `pil.json` (`defmt_log`), and
+//! [`PilRun::write_defmt_log`] writes them to `pil-defmt.log`, one line per frame.
+//!
+//! [`PilRun::defmt_log`]: crate::pil::PilRun::defmt_log
+//! [`PilRun::write_defmt_log`]: crate::pil::PilRun::write_defmt_log
 //!
 //! [`TargetComputer`]: crate::pil::TargetComputer
 //! [`TargetComputer::finish`]: crate::pil::TargetComputer::finish
@@ -41,6 +49,7 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 use tether_controller::log::{DecodeError, Record};
 use tether_controller::{Inputs, Tick};
+use tether_hil::host::defmt_log::{self, DecodedLog};
 use tether_hil::host::{HostError, HostLink, Qemu};
 use tether_hil::link::Health;
 use tether_hil::link::records::records;
@@ -83,7 +92,7 @@ pub struct LinkEnd {
 }
 
 /// What the link reports at the end of a PIL run (`pil.json`).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LinkReport {
     /// Health, injection and drain.
     #[serde(flatten)]
@@ -94,14 +103,37 @@ pub struct LinkReport {
     pub wall_s: f64,
     /// Lockstep rate: ticks (plant step, exchange) per wall second.
     pub ticks_per_wall_s: f64,
+    /// The firmware's defmt log, decoded: one line per frame.
+    pub defmt_log: Vec<String>,
+    /// defmt frames that did not decode against the firmware's table.
+    pub defmt_malformed: usize,
 }
 
 /// A PIL run: the flight, as from `tether-sim run`, and the link's report.
 pub struct PilRun {
     /// The flight, with the drained records in its log.
     pub flight: Flight,
-    /// Health, injection and timing.
+    /// Health, injection, timing and the firmware's decoded defmt log.
     pub link: LinkReport,
+}
+
+impl PilRun {
+    /// The firmware's decoded defmt log, one line per frame.
+    pub fn defmt_log(&self) -> &[String] {
+        &self.link.defmt_log
+    }
+
+    /// Writes the decoded defmt log to `dir/pil-defmt.log`, one line per frame.
+    ///
+    /// # Errors
+    /// The file cannot be written.
+    pub fn write_defmt_log(&self, dir: &Path) -> std::io::Result<()> {
+        let mut text = self.link.defmt_log.join("\n");
+        if !text.is_empty() {
+            text.push('\n');
+        }
+        std::fs::write(dir.join("pil-defmt.log"), text)
+    }
 }
 
 /// The flight code on a target behind a [`HostLink`].
@@ -265,22 +297,28 @@ pub fn fly_on_target<S: Read + Write>(
 }
 
 /// Starts QEMU on the `pil` firmware `firmware` and flies `scenario` on it
-/// ([`fly_on_target`]); QEMU is stopped at the end.
+/// ([`fly_on_target`]); QEMU is stopped at the end and its defmt log decoded against the
+/// firmware's table.
 ///
 /// # Errors
-/// As [`fly_on_target`]; QEMU that does not start or connect is a
-/// [`RunError::FlightComputer`].
+/// As [`fly_on_target`]; QEMU that does not start or connect, and a firmware whose defmt
+/// table cannot be read, are a [`RunError::FlightComputer`].
 pub fn fly_on_qemu(
     firmware: &Path,
     scenario: &Scenario,
     options: &RunOptions<'_>,
     corrupt_every_ticks: Option<u64>,
 ) -> Result<PilRun, RunError> {
+    let failed = |e: HostError| RunError::FlightComputer(Box::new(PilError::Link(e)));
+    // Read first: a firmware that cannot be decoded fails before the flight, not after.
+    let elf = std::fs::read(firmware).map_err(|e| failed(HostError::Io(e)))?;
+    defmt_log::decode(&elf, &[]).map_err(failed)?;
     let started = Instant::now();
-    let (_qemu, stream) = Qemu::start(firmware, LINK_TIMEOUT)
-        .map_err(|e| RunError::FlightComputer(Box::new(PilError::Link(e))))?;
+    let (qemu, stream) = Qemu::start(firmware, LINK_TIMEOUT).map_err(failed)?;
     let (flight, end) = fly_on_target(stream, scenario, options, corrupt_every_ticks)?;
     let wall_s = started.elapsed().as_secs_f64();
+    let logged = qemu.stop().map_err(failed)?;
+    let DecodedLog { lines, malformed } = defmt_log::decode(&elf, &logged).map_err(failed)?;
     let ticks = flight.ticks;
     Ok(PilRun {
         flight,
@@ -289,6 +327,8 @@ pub fn fly_on_qemu(
             ticks,
             wall_s,
             ticks_per_wall_s: ticks as f64 / wall_s,
+            defmt_log: lines,
+            defmt_malformed: malformed,
         },
     })
 }

@@ -49,6 +49,8 @@ pub struct TargetLink {
     controller: Option<Controller>,
     last: Decided,
     unconfigured_frames: u32,
+    configures: u32,
+    last_configure: Option<Result<(), ConfigError>>,
 }
 
 /// The last decision sent, repeated in the answers to flush messages.
@@ -74,6 +76,8 @@ impl TargetLink {
                 mode: Mode::Hold,
             },
             unconfigured_frames: 0,
+            configures: 0,
+            last_configure: None,
         }
     }
 
@@ -139,6 +143,18 @@ impl TargetLink {
         self.controller.as_ref()
     }
 
+    /// The winch command and mode of the last answer (`Hold`, `Hold` before any sensor
+    /// message): what the firmware logs when either changes.
+    pub const fn decision(&self) -> (WinchCommand, Mode) {
+        (self.last.command, self.last.mode)
+    }
+
+    /// How many configure messages were served, and the verdict on the last one (`None`
+    /// before any): `Ok` when it built a controller, else the refused field.
+    pub const fn configure_outcome(&self) -> (u32, Option<Result<(), ConfigError>>) {
+        (self.configures, self.last_configure)
+    }
+
     /// Sensor messages answered with `Hold` because no valid configuration was in place.
     pub const fn unconfigured_frames(&self) -> u32 {
         self.unconfigured_frames
@@ -147,8 +163,8 @@ impl TargetLink {
     /// Validates `configure`; when valid, a fresh controller replaces any previous one.
     fn configure(&mut self, configure: ConfigureMessage) -> ConfiguredMessage {
         let length = configure.initial_length_m;
-        let verdict = if !length.is_finite() || length <= 0.0 {
-            Verdict::refused(ConfigError {
+        let outcome = if !length.is_finite() || length <= 0.0 {
+            Err(ConfigError {
                 field: "initial_length_m",
                 problem: if length.is_finite() {
                     Problem::OutOfRange
@@ -157,13 +173,15 @@ impl TargetLink {
                 },
             })
         } else {
-            match configure.config.validate() {
-                Ok(valid) => {
-                    self.controller = Some(Controller::new(valid, length));
-                    Verdict::Accepted
-                }
-                Err(error) => Verdict::refused(error),
-            }
+            configure.config.validate().map(|valid| {
+                self.controller = Some(Controller::new(valid, length));
+            })
+        };
+        self.configures = self.configures.saturating_add(1);
+        self.last_configure = Some(outcome);
+        let verdict = match outcome {
+            Ok(()) => Verdict::Accepted,
+            Err(error) => Verdict::refused(error),
         };
         ConfiguredMessage {
             verdict,

@@ -7,6 +7,14 @@
 //! health the answers carry. The target clock is SysTick at 10 Hz (the default tick);
 //! a link silent for more than 20 ticks makes the winch command `Hold`.
 //!
+//! Log (defmt, `info`, from this loop only, never from inside `Controller::step`): each
+//! configure verdict (accepted, or the refused field and problem), each change of the
+//! answered mode (its `Mode::code`) or winch direction, and each change of the link state
+//! (with the stale episodes and the rejected-frame total so far). Under QEMU the frames go
+//! out on semihosting stdout (`defmt-semihosting`), which `tether-sim pil` decodes into
+//! `pil-defmt.log`; with the feature `rtt` the same lines go to `defmt-rtt` for a real
+//! board.
+//!
 //! Run by the host: `tether-sim pil` (the scenario's plant in the loop) and
 //! `cargo run --release -p tether-hil --features std --example pil_twin -- <this ELF>`
 //! (scripted inputs, checked against a controller stepped on the host) start QEMU with
@@ -16,9 +24,14 @@
 
 use cortex_m::peripheral::{Peripherals, syst::SystClkSource};
 use cortex_m_rt::entry;
+#[cfg(feature = "rtt")]
+use defmt_rtt as _;
+#[cfg(not(feature = "rtt"))]
+use defmt_semihosting as _;
 use panic_semihosting as _;
-use tether_controller::Config;
-use tether_hil::link::{ENCODED_LEN_MAX, TargetLink};
+use tether_controller::config::Problem;
+use tether_controller::{Config, Mode, WinchCommand};
+use tether_hil::link::{ENCODED_LEN_MAX, Health, LinkState, TargetLink};
 use tether_hil_firmware::{exit::exit, uart::Uart};
 
 /// Target ticks without a good frame before the link is stale.
@@ -46,17 +59,116 @@ fn main() -> ! {
     let mut link = TargetLink::new(STALE_TIMEOUT_TICKS);
     let mut out = [0_u8; ENCODED_LEN_MAX];
     let mut now_tick: u64 = 0;
+    let mut logged = Logged::of(&link);
+    defmt::info!("pil firmware up: waiting for the configuration");
     loop {
         if systick.has_wrapped() {
             now_tick += 1;
             // No winch on this rig: the guarded command only shows in the link state.
             let _ = link.guard(now_tick);
+            logged.log_changes(&link, now_tick);
         }
         let Some(byte) = uart.read_byte() else {
             continue;
         };
         if let Some(Ok(len)) = link.serve(byte, now_tick, &mut out) {
             uart.write_all(out.get(..len).unwrap_or(&[]));
+            logged.log_changes(&link, now_tick);
         }
     }
+}
+
+/// What the log last said about the link: a line goes out when the link moves off it.
+struct Logged {
+    configures: u32,
+    mode: Mode,
+    direction: &'static str,
+    state: LinkState,
+}
+
+impl Logged {
+    /// The state of `link` as it stands, logged as nothing new.
+    fn of(link: &TargetLink) -> Self {
+        let (command, mode) = link.decision();
+        Self {
+            configures: link.configure_outcome().0,
+            mode,
+            direction: direction(command),
+            state: link.health().link,
+        }
+    }
+
+    /// Logs each way `link` differs from the last lines, at target tick `now_tick`.
+    fn log_changes(&mut self, link: &TargetLink, now_tick: u64) {
+        if let (count, Some(outcome)) = link.configure_outcome()
+            && count != self.configures
+        {
+            self.configures = count;
+            match outcome {
+                Ok(()) => defmt::info!("configure #{=u32}: accepted", count),
+                Err(error) => defmt::info!(
+                    "configure #{=u32}: refused field {=str} ({=str})",
+                    count,
+                    error.field,
+                    match error.problem {
+                        Problem::NotFinite => "not finite",
+                        Problem::OutOfRange => "out of range",
+                    }
+                ),
+            }
+        }
+        let (command, mode) = link.decision();
+        if mode != self.mode {
+            self.mode = mode;
+            defmt::info!("tick {=u64}: mode code {=u8}", now_tick, mode.code());
+        }
+        let direction = direction(command);
+        if direction != self.direction {
+            self.direction = direction;
+            defmt::info!("tick {=u64}: winch {=str}", now_tick, direction);
+        }
+        let health = link.health();
+        if health.link != self.state {
+            self.state = health.link;
+            defmt::info!(
+                "tick {=u64}: link {=str}, {=u32} stale episodes, {=u64} frames rejected",
+                now_tick,
+                match health.link {
+                    LinkState::Waiting => "waiting",
+                    LinkState::Fresh => "fresh",
+                    LinkState::Stale => "stale",
+                },
+                health.stale_episodes,
+                rejected(&health)
+            );
+        }
+    }
+}
+
+/// The winch direction of `command`, as logged.
+const fn direction(command: WinchCommand) -> &'static str {
+    match command {
+        WinchCommand::Hold => "hold",
+        WinchCommand::Deploy { .. } => "deploy",
+        WinchCommand::Retrieve { .. } => "retrieve",
+    }
+}
+
+/// Frames the target has rejected so far, every kind of error together.
+fn rejected(health: &Health) -> u64 {
+    let rx = &health.rx;
+    [
+        rx.framing,
+        rx.oversize,
+        rx.truncated,
+        rx.crc,
+        rx.version,
+        rx.unknown_kind,
+        rx.wrong_direction,
+        rx.malformed,
+        rx.replayed,
+    ]
+    .into_iter()
+    .map(u64::from)
+    .sum()
 }

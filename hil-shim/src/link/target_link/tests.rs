@@ -407,7 +407,8 @@ fn damaged_configure_is_not_acted_on_and_sensor_frames_hold_until_configured() {
 
 /// What `Config::validate` refuses is refused by the target with the same field and
 /// problem, and so is a non-finite or non-positive initial length; no controller is built,
-/// and a refusal after an accepted configuration keeps the running controller.
+/// and a refusal after an accepted configuration keeps the running controller. The
+/// firmware's log reads the same verdicts from `configure_outcome`, counted one a message.
 #[test]
 fn refused_configuration_names_the_field_and_builds_nothing() {
     let refused = |field: &str, problem| Verdict::Refused {
@@ -452,18 +453,25 @@ fn refused_configuration_names_the_field_and_builds_nothing() {
     ];
     let mut host = Host::new();
     let mut target = TargetLink::new(TIMEOUT_TICKS);
-    for (config, length, verdict) in &cases {
+    assert_eq!(target.configure_outcome(), (0, None));
+    for (served, (config, length, verdict)) in (1..).zip(&cases) {
         assert_eq!(
             host.configure(&mut target, config, *length).verdict,
             *verdict
         );
         assert!(target.controller().is_none());
+        let (count, Some(Err(error))) = target.configure_outcome() else {
+            panic!("expected a refusal, got {:?}", target.configure_outcome());
+        };
+        assert_eq!(count, served);
+        assert_eq!(Verdict::refused(error), *verdict);
     }
     assert_eq!(
         host.configure(&mut target, &Config::default(), 5_000.0)
             .verdict,
         Verdict::Accepted
     );
+    assert_eq!(target.configure_outcome(), (6, Some(Ok(()))));
     for k in 0..3 {
         let frame = host.frame(k, inputs(k, None, (k == 1).then_some(Telecommand::Hold)));
         host.exchange(&mut target, &frame, k);
@@ -495,6 +503,7 @@ fn flush_repeats_last_decision_with_waiting_records() {
         last = host.exchange(&mut target, &frame, k).pop();
     }
     let last = last.unwrap();
+    assert_eq!(target.decision(), (last.winch, last.mode));
     let flush = host.encode(&Message::Flush);
     let answers = host.exchange(&mut target, &flush, 5);
     assert_eq!(answers.len(), 1);
