@@ -367,6 +367,37 @@ mod tests {
         assert_eq!(end.health.rx.accepted, 3_003);
     }
 
+    /// `pil-defmt.log` holds the decoded lines in order, one per frame, each ended by a
+    /// newline; an empty log writes an empty file (not a lone newline).
+    #[test]
+    fn defmt_log_file_has_one_line_per_frame() {
+        let mut s = scenario::builtin("realistic-winch").unwrap();
+        s.duration_s = 1.0;
+        let (flight, end) = fly_on_target(Loopback::new(20), &s, &options(), None).unwrap();
+        let mut run = PilRun {
+            flight,
+            link: LinkReport {
+                end,
+                ticks: 10,
+                wall_s: 1.0,
+                ticks_per_wall_s: 10.0,
+                defmt_log: vec!["INFO a".to_owned(), "INFO b".to_owned()],
+                defmt_malformed: 0,
+            },
+        };
+        let dir = std::env::temp_dir().join(format!("tether-sim-pil-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let written = |run: &PilRun| {
+            run.write_defmt_log(&dir).unwrap();
+            std::fs::read_to_string(dir.join("pil-defmt.log")).unwrap()
+        };
+        assert_eq!(written(&run), "INFO a\nINFO b\n");
+        assert_eq!(run.defmt_log().len(), 2);
+        run.link.defmt_log.clear();
+        assert_eq!(written(&run), "");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
     /// The rejections must add up to the injections exactly: one bad frame on the line
     /// that the computer did not inject (a frame the target may have acted on, as far as
     /// the count can tell) fails the run.

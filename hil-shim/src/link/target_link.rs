@@ -143,10 +143,10 @@ impl TargetLink {
         self.controller.as_ref()
     }
 
-    /// The winch command and mode of the last answer (`Hold`, `Hold` before any sensor
-    /// message): what the firmware logs when either changes.
-    pub const fn decision(&self) -> (WinchCommand, Mode) {
-        (self.last.command, self.last.mode)
+    /// The tick, winch command and mode of the last answer (tick 0, `Hold`, `Hold` before
+    /// any sensor message): what the firmware logs when the command or mode changes.
+    pub const fn decision(&self) -> (Tick, WinchCommand, Mode) {
+        (self.last.tick, self.last.command, self.last.mode)
     }
 
     /// How many configure messages were served, and the verdict on the last one (`None`

@@ -9,8 +9,9 @@
 //!
 //! Log (defmt, `info`, from this loop only, never from inside `Controller::step`): each
 //! configure verdict (accepted, or the refused field and problem), each change of the
-//! answered mode (its `Mode::code`) or winch direction, and each change of the link state
-//! (with the stale episodes and the rejected-frame total so far). Under QEMU the frames go
+//! answered mode (its `Mode::code`) or winch direction, at the controller tick of the
+//! answer, and each change of the link state, at the target clock's tick (with the stale
+//! episodes and the rejected-frame total so far). Under QEMU the frames go
 //! out on semihosting stdout (`defmt-semihosting`), which `tether-sim pil` decodes into
 //! `pil-defmt.log`; with the feature `rtt` the same lines go to `defmt-rtt` for a real
 //! board.
@@ -89,7 +90,7 @@ struct Logged {
 impl Logged {
     /// The state of `link` as it stands, logged as nothing new.
     fn of(link: &TargetLink) -> Self {
-        let (command, mode) = link.decision();
+        let (_, command, mode) = link.decision();
         Self {
             configures: link.configure_outcome().0,
             mode,
@@ -98,7 +99,7 @@ impl Logged {
         }
     }
 
-    /// Logs each way `link` differs from the last lines, at target tick `now_tick`.
+    /// Logs each way `link` differs from the last lines; `now_tick` is the target clock.
     fn log_changes(&mut self, link: &TargetLink, now_tick: u64) {
         if let (count, Some(outcome)) = link.configure_outcome()
             && count != self.configures
@@ -117,21 +118,21 @@ impl Logged {
                 ),
             }
         }
-        let (command, mode) = link.decision();
+        let (tick, command, mode) = link.decision();
         if mode != self.mode {
             self.mode = mode;
-            defmt::info!("tick {=u64}: mode code {=u8}", now_tick, mode.code());
+            defmt::info!("tick {=u64}: mode code {=u8}", tick.count(), mode.code());
         }
         let direction = direction(command);
         if direction != self.direction {
             self.direction = direction;
-            defmt::info!("tick {=u64}: winch {=str}", now_tick, direction);
+            defmt::info!("tick {=u64}: winch {=str}", tick.count(), direction);
         }
         let health = link.health();
         if health.link != self.state {
             self.state = health.link;
             defmt::info!(
-                "tick {=u64}: link {=str}, {=u32} stale episodes, {=u64} frames rejected",
+                "target clock {=u64}: link {=str}, {=u32} stale episodes, {=u64} frames rejected",
                 now_tick,
                 match health.link {
                     LinkState::Waiting => "waiting",

@@ -503,7 +503,7 @@ fn flush_repeats_last_decision_with_waiting_records() {
         last = host.exchange(&mut target, &frame, k).pop();
     }
     let last = last.unwrap();
-    assert_eq!(target.decision(), (last.winch, last.mode));
+    assert_eq!(target.decision(), (last.tick, last.winch, last.mode));
     let flush = host.encode(&Message::Flush);
     let answers = host.exchange(&mut target, &flush, 5);
     assert_eq!(answers.len(), 1);
