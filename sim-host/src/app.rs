@@ -229,7 +229,8 @@ fn run(args: &RunArgs) -> Result<(), AppError> {
 
 /// `tether-sim pil`: the full model in the loop with the controller on QEMU; the outputs
 /// of `run --model full` plus `pil.json` (the target's link health, the corruption
-/// injected, the drained records, the lockstep rate).
+/// injected, the drained records, the lockstep rate) and `pil-defmt.log` (the firmware's
+/// defmt log, decoded against the ELF's defmt table).
 fn pil(args: &PilArgs) -> Result<(), AppError> {
     let s = with_overrides(load(&args.scenario)?, args.duration_s, args.seed)?;
     std::fs::create_dir_all(&args.out).map_err(io(&args.out))?;
@@ -250,6 +251,8 @@ fn pil(args: &PilArgs) -> Result<(), AppError> {
     let summary = report::summarize(&s, Some(&run.flight), None, run.link.wall_s)?;
     write_outputs(&args.out, &s, Some(&run.flight), None, &summary)?;
     write_json(&args.out.join("pil.json"), &run.link)?;
+    let defmt_log = args.out.join("pil-defmt.log");
+    run.write_defmt_log(&args.out).map_err(io(&defmt_log))?;
     print!("{}", report::summary_table(&summary));
     let (link, rx) = (&run.link, &run.link.end.health.rx);
     println!(
