@@ -179,21 +179,7 @@ impl<S: Read + Write> TargetComputer<S> {
         let count = drained.len();
         flight.records.extend(drained);
         let health = self.link.flush()?.health;
-        let rx = health.rx;
-        let rejected = [
-            rx.framing,
-            rx.oversize,
-            rx.truncated,
-            rx.crc,
-            rx.version,
-            rx.unknown_kind,
-            rx.wrong_direction,
-            rx.malformed,
-            rx.replayed,
-        ]
-        .into_iter()
-        .map(u64::from)
-        .sum();
+        let rejected = health.rx.rejected();
         if rejected != self.injected {
             return Err(PilError::Unaccounted {
                 injected: self.injected,

@@ -39,6 +39,27 @@ pub struct RxCounters {
     pub lost: u32,
 }
 
+impl RxCounters {
+    /// Frames rejected so far, every kind of error together (`accepted` and `lost` are
+    /// not rejections).
+    pub fn rejected(&self) -> u64 {
+        [
+            self.framing,
+            self.oversize,
+            self.truncated,
+            self.crc,
+            self.version,
+            self.unknown_kind,
+            self.wrong_direction,
+            self.malformed,
+            self.replayed,
+        ]
+        .into_iter()
+        .map(u64::from)
+        .sum()
+    }
+}
+
 /// State of the link as judged by the staleness monitor.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]

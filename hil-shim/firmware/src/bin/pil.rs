@@ -32,7 +32,7 @@ use defmt_semihosting as _;
 use panic_semihosting as _;
 use tether_controller::config::Problem;
 use tether_controller::{Config, Mode, WinchCommand};
-use tether_hil::link::{ENCODED_LEN_MAX, Health, LinkState, TargetLink};
+use tether_hil::link::{ENCODED_LEN_MAX, LinkState, TargetLink};
 use tether_hil_firmware::{exit::exit, uart::Uart};
 
 /// Target ticks without a good frame before the link is stale.
@@ -140,7 +140,7 @@ impl Logged {
                     LinkState::Stale => "stale",
                 },
                 health.stale_episodes,
-                rejected(&health)
+                health.rx.rejected()
             );
         }
     }
@@ -153,23 +153,4 @@ const fn direction(command: WinchCommand) -> &'static str {
         WinchCommand::Deploy { .. } => "deploy",
         WinchCommand::Retrieve { .. } => "retrieve",
     }
-}
-
-/// Frames the target has rejected so far, every kind of error together.
-fn rejected(health: &Health) -> u64 {
-    let rx = &health.rx;
-    [
-        rx.framing,
-        rx.oversize,
-        rx.truncated,
-        rx.crc,
-        rx.version,
-        rx.unknown_kind,
-        rx.wrong_direction,
-        rx.malformed,
-        rx.replayed,
-    ]
-    .into_iter()
-    .map(u64::from)
-    .sum()
 }
