@@ -4,13 +4,99 @@ use crate::cli::{Command, LogCommand, ModelChoice, MonteCarloArgs, PilArgs, RunA
 use crate::figures;
 use crate::logbook::{self, Log};
 use crate::montecarlo::{self, Shard, ShardResult};
+use crate::outcome::Outcome;
+use crate::output_folder::{OutputError, OutputFolder};
 use crate::plot;
 use crate::prediction::{self, Prediction};
 use crate::report::{self, Row, Summary};
 use crate::scenario::{self, Scenario};
 use crate::sil::{self, Flight, RunOptions};
+use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
+
+/// Process exit codes of `tether-sim` (the README and `--help` list them).
+pub mod exit_code {
+    /// The command did what was asked; a run flew every commanded maneuver as commanded.
+    pub const NOMINAL: u8 = 0;
+    /// The command ran and its answer is "no": a run's outcome is not nominal (a law
+    /// refused or stopped, safe mode, the surface, an averaged propagation that stopped),
+    /// a Monte Carlo campaign with any such run, two logs that differ.
+    pub const NOT_NOMINAL: u8 = 1;
+    /// The command line could not be parsed (clap's usage error).
+    pub const USAGE: u8 = 2;
+    /// The input is invalid: a scenario, a log, a shard file, a `--shard` or `--out`.
+    pub const INVALID_INPUT: u8 = 3;
+    /// A file or the link to the target could not be read or written.
+    pub const IO: u8 = 4;
+    /// An internal error: the product failed where it should not (please report it).
+    pub const INTERNAL: u8 = 5;
+    /// The run was interrupted by SIGINT or SIGTERM (what was flown is written, marked
+    /// interrupted).
+    pub const INTERRUPTED: u8 = 130;
+}
+
+/// What a command that ran to its end reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Finished {
+    /// Everything as asked (exit 0).
+    Nominal,
+    /// It ran; the outcome is not nominal (exit 1).
+    NotNominal,
+    /// Stopped by a signal; the outputs hold what was done (exit 130).
+    Interrupted,
+}
+
+impl Finished {
+    /// The process exit code.
+    pub fn exit_code(self) -> u8 {
+        match self {
+            Self::Nominal => exit_code::NOMINAL,
+            Self::NotNominal => exit_code::NOT_NOMINAL,
+            Self::Interrupted => exit_code::INTERRUPTED,
+        }
+    }
+
+    fn of(outcome: &Outcome) -> Self {
+        match outcome {
+            Outcome::Nominal => Self::Nominal,
+            Outcome::Interrupted { .. } => Self::Interrupted,
+            Outcome::LawRefused { .. }
+            | Outcome::LawStopped { .. }
+            | Outcome::SafeMode { .. }
+            | Outcome::SurfaceReached { .. }
+            | Outcome::PlantStopped { .. }
+            | Outcome::AveragedStopped { .. } => Self::NotNominal,
+        }
+    }
+}
+
+/// Set by SIGINT or SIGTERM: runs stop at their next tick and write what was flown.
+static INTERRUPT: AtomicBool = AtomicBool::new(false);
+
+/// Installs the SIGINT/SIGTERM handler once per process (later calls keep the first).
+fn catch_signals() -> &'static AtomicBool {
+    static INSTALLED: std::sync::Once = std::sync::Once::new();
+    INSTALLED.call_once(|| {
+        // A process that cannot install it (a handler already set by an embedding
+        // program) still runs; it only cannot be interrupted cleanly.
+        let _ = ctrlc::set_handler(|| INTERRUPT.store(true, Ordering::Relaxed));
+    });
+    &INTERRUPT
+}
+
+/// Writes `text` to stdout; a reader that went away (`| head`) ends the output quietly.
+fn emit(text: &str) -> Result<(), AppError> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(AppError::Io {
+            path: PathBuf::from("<stdout>"),
+            source: e,
+        }),
+        Ok(()) | Err(_) => Ok(()),
+    }
+}
 
 /// Any failure of a command, with the context a user needs to fix it.
 #[derive(Debug, thiserror::Error)]
@@ -43,6 +129,9 @@ pub enum AppError {
     /// A campaign or merge was refused.
     #[error(transparent)]
     Campaign(#[from] montecarlo::CampaignError),
+    /// The kept runs of a campaign could not be used.
+    #[error(transparent)]
+    Store(#[from] montecarlo::StoreError),
     /// A shard file is not a shard result.
     #[error("{path}: not a shard result: {message}")]
     Shard {
@@ -59,9 +148,52 @@ pub enum AppError {
         /// The encoder's message.
         message: String,
     },
-    /// Two logs differ (`log diff` exits non-zero).
-    #[error("logs differ")]
-    Differ,
+    /// A command-line option has a value outside its range.
+    #[error("{option} = {value}: allowed {allowed}")]
+    Option {
+        /// The option.
+        option: &'static str,
+        /// The value given.
+        value: String,
+        /// What is allowed.
+        allowed: &'static str,
+    },
+    /// The output folder could not be prepared or put in place.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+impl AppError {
+    /// The process exit code of this failure ([`exit_code`]).
+    pub fn exit_code(&self) -> u8 {
+        use exit_code::{INTERNAL, INVALID_INPUT, IO};
+        match self {
+            Self::Scenario { .. }
+            | Self::Campaign(_)
+            | Self::Shard { .. }
+            | Self::Option { .. } => INVALID_INPUT,
+            Self::Io { .. } | Self::Plot(_) => IO,
+            Self::Run(e) => match e {
+                sil::RunError::FlightComputer(_) => IO,
+                sil::RunError::Plant(_) | sil::RunError::Config(_) | sil::RunError::Sensor(_) => {
+                    INVALID_INPUT
+                }
+            },
+            Self::Log(e) => match e {
+                logbook::LogError::Io { .. } => IO,
+                _ => INVALID_INPUT,
+            },
+            Self::Output(e) => match e {
+                OutputError::NotEmpty(_) | OutputError::NotAFolder(_) => INVALID_INPUT,
+                OutputError::Io { .. } => IO,
+            },
+            Self::Store(e) => match e {
+                montecarlo::StoreError::OtherCampaign(_) => INVALID_INPUT,
+                montecarlo::StoreError::File { .. } => IO,
+            },
+            Self::Encode { .. } => INTERNAL,
+        }
+    }
 }
 
 impl From<crate::ParamError> for AppError {
@@ -98,25 +230,27 @@ fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), AppError
 ///
 /// # Errors
 /// [`AppError`] with the context of the failure.
-pub fn execute(command: &Command) -> Result<(), AppError> {
+pub fn execute(command: &Command) -> Result<Finished, AppError> {
     match command {
         Command::Run(args) => run(args),
         Command::Scenarios => {
-            for (name, text) in scenario::BUILTIN {
-                let description = Scenario::from_toml(text)
+            let mut text = String::new();
+            for (name, toml) in scenario::BUILTIN {
+                let description = Scenario::from_toml(toml)
                     .map(|s| s.description)
                     .unwrap_or_default();
-                println!("{name:<18} {description}");
+                text += &format!("{name:<18} {description}\n");
             }
-            Ok(())
+            emit(&text)?;
+            Ok(Finished::Nominal)
         }
         Command::Scenario { name } => {
             let text = scenario::builtin_text(name).map_err(|error| AppError::Scenario {
                 source_name: name.clone(),
                 error,
             })?;
-            print!("{text}");
-            Ok(())
+            emit(text)?;
+            Ok(Finished::Nominal)
         }
         Command::Log(cmd) => log(cmd),
         Command::Montecarlo(args) => montecarlo_command(args),
@@ -142,13 +276,24 @@ pub fn load(name_or_file: &str) -> Result<Scenario, AppError> {
     }
 }
 
+/// The scenario with the command line's overrides; a shorter `--duration-s` drops the
+/// telecommands and faults after the new end (returned, so the run can say so).
 fn with_overrides(
     mut s: Scenario,
     duration_s: Option<f64>,
     seed: Option<u64>,
-) -> Result<Scenario, AppError> {
+) -> Result<(Scenario, Vec<f64>), AppError> {
+    let mut dropped = Vec::new();
     if let Some(d) = duration_s {
         s.duration_s = d;
+        dropped = s
+            .telecommands
+            .iter()
+            .map(|tc| tc.at_s)
+            .filter(|&t| t >= d)
+            .collect();
+        s.telecommands.retain(|tc| tc.at_s < d);
+        s.faults.retain(|f| f.at_s < d);
     }
     if let Some(seed) = seed {
         s.seed = seed;
@@ -157,12 +302,44 @@ fn with_overrides(
         source_name: s.name.clone(),
         error,
     })?;
-    Ok(s)
+    if !dropped.is_empty() {
+        eprintln!(
+            "note: {} telecommand(s) after the end of the run (at {dropped:?} s) not sent",
+            dropped.len()
+        );
+    }
+    Ok((s, dropped))
 }
 
-/// Sampling of `timeseries.csv`: every tick for runs up to an hour, else every 10 s.
-fn sample_period_s(s: &Scenario) -> f64 {
-    if s.duration_s <= 3_600.0 { 0.0 } else { 10.0 }
+/// The sampling periods offered by default, s (0: every tick).
+const SAMPLE_LADDER_S: [f64; 7] = [0.0, 0.1, 1.0, 10.0, 60.0, 600.0, 3_600.0];
+/// Most rows the default sampling writes: a month at 60 s, about 15 MB of CSV.
+pub const DEFAULT_MAX_ROWS: f64 = 50_000.0;
+
+/// Sampling of `timeseries.csv`: `--sample-s` when given, else the finest period of
+/// [`SAMPLE_LADDER_S`] that keeps the run within [`DEFAULT_MAX_ROWS`] rows (every tick
+/// for an hour at 10 Hz, 10 s for a day, 60 s for a month).
+pub fn sample_period_s(s: &Scenario, asked: Option<f64>) -> f64 {
+    if let Some(p) = asked {
+        return p;
+    }
+    let tick_s = 1.0 / f64::from(s.controller.tick_hz);
+    SAMPLE_LADDER_S
+        .into_iter()
+        .find(|&p| s.duration_s / p.max(tick_s) <= DEFAULT_MAX_ROWS)
+        .unwrap_or(3_600.0)
+}
+
+/// `--sample-s` must be a finite period ≥ 0 (0: every tick).
+fn check_sample(asked: Option<f64>) -> Result<(), AppError> {
+    match asked {
+        Some(p) if !(p.is_finite() && p >= 0.0) => Err(AppError::Option {
+            option: "--sample-s",
+            value: p.to_string(),
+            allowed: "a finite period ≥ 0 s (0: every tick)",
+        }),
+        _ => Ok(()),
+    }
 }
 
 fn progress_bar(s: &Scenario) -> Option<indicatif::ProgressBar> {
@@ -180,10 +357,31 @@ fn progress_bar(s: &Scenario) -> Option<indicatif::ProgressBar> {
     })
 }
 
+/// The scenario a `run` flies: as given, or run K of a campaign (`--campaign-seed`,
+/// `--campaign-run`) with that run's dispersions, bit for bit as the campaign flew it.
+fn scenario_of_run(args: &RunArgs) -> Result<(Scenario, Vec<f64>), AppError> {
+    let base = load(&args.scenario)?;
+    match (args.campaign_seed, args.campaign_run) {
+        (Some(seed), Some(run)) => {
+            let (base, dropped) = with_overrides(base, args.duration_s, None)?;
+            let s = montecarlo::dispersed(&base, seed, run);
+            s.validate().map_err(|error| AppError::Scenario {
+                source_name: format!("{} run {run} of campaign seed {seed}", s.name),
+                error,
+            })?;
+            Ok((s, dropped))
+        }
+        _ => with_overrides(base, args.duration_s, args.seed),
+    }
+}
+
 /// `tether-sim run`.
-fn run(args: &RunArgs) -> Result<(), AppError> {
-    let s = with_overrides(load(&args.scenario)?, args.duration_s, args.seed)?;
-    std::fs::create_dir_all(&args.out).map_err(io(&args.out))?;
+fn run(args: &RunArgs) -> Result<Finished, AppError> {
+    check_sample(args.sample_s)?;
+    let (s, dropped) = scenario_of_run(args)?;
+    // Before anything is simulated: the folder must be writable and replaceable.
+    let folder = OutputFolder::prepare(&args.out, args.replace)?;
+    let interrupt = catch_signals();
     let started = Instant::now();
     let flight = if args.model == ModelChoice::Averaged {
         None
@@ -195,8 +393,9 @@ fn run(args: &RunArgs) -> Result<(), AppError> {
             }
         };
         let options = RunOptions {
-            sample_period_s: sample_period_s(&s),
+            sample_period_s: sample_period_s(&s, args.sample_s),
             progress: Some(&report),
+            interrupt: Some(interrupt),
         };
         let flight = sil::fly(&s, &options)?;
         if let Some(b) = bar {
@@ -209,31 +408,34 @@ fn run(args: &RunArgs) -> Result<(), AppError> {
     } else {
         Some(prediction::of_scenario(&s, flight.as_ref())?)
     };
-    let summary = report::summarize(
+    let mut summary = report::summarize(
         &s,
         flight.as_ref(),
         prediction.as_ref(),
         started.elapsed().as_secs_f64(),
     )?;
+    summary.telecommands_not_sent = dropped;
     write_outputs(
-        &args.out,
+        folder.path(),
         &s,
         flight.as_ref(),
         prediction.as_ref(),
         &summary,
     )?;
-    print!("{}", report::summary_table(&summary));
-    println!("report written to {}", args.out.display());
-    Ok(())
+    let out = folder.commit()?;
+    emit(&report::summary_table(&summary))?;
+    emit(&format!("report written to {}\n", out.display()))?;
+    Ok(Finished::of(&summary.outcome))
 }
 
 /// `tether-sim pil`: the full model in the loop with the controller on QEMU; the outputs
 /// of `run --model full` plus `pil.json` (the target's link health, the corruption
 /// injected, the drained records, the lockstep rate) and `pil-defmt.log` (the firmware's
 /// defmt log, decoded against the ELF's defmt table).
-fn pil(args: &PilArgs) -> Result<(), AppError> {
-    let s = with_overrides(load(&args.scenario)?, args.duration_s, args.seed)?;
-    std::fs::create_dir_all(&args.out).map_err(io(&args.out))?;
+fn pil(args: &PilArgs) -> Result<Finished, AppError> {
+    check_sample(args.sample_s)?;
+    let (s, dropped) = with_overrides(load(&args.scenario)?, args.duration_s, args.seed)?;
+    let folder = OutputFolder::prepare(&args.out, args.replace)?;
     let bar = progress_bar(&s);
     let report = |x: f64| {
         if let Some(b) = &bar {
@@ -241,32 +443,36 @@ fn pil(args: &PilArgs) -> Result<(), AppError> {
         }
     };
     let options = RunOptions {
-        sample_period_s: sample_period_s(&s),
+        sample_period_s: sample_period_s(&s, args.sample_s),
         progress: Some(&report),
+        interrupt: Some(catch_signals()),
     };
     let run = crate::pil::fly_on_qemu(&args.firmware, &s, &options, args.corrupt_every)?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let summary = report::summarize(&s, Some(&run.flight), None, run.link.wall_s)?;
-    write_outputs(&args.out, &s, Some(&run.flight), None, &summary)?;
-    write_json(&args.out.join("pil.json"), &run.link)?;
-    let defmt_log = args.out.join("pil-defmt.log");
-    run.write_defmt_log(&args.out).map_err(io(&defmt_log))?;
-    print!("{}", report::summary_table(&summary));
+    let mut summary = report::summarize(&s, Some(&run.flight), None, run.link.wall_s)?;
+    summary.telecommands_not_sent = dropped;
+    let dir = folder.path();
+    write_outputs(dir, &s, Some(&run.flight), None, &summary)?;
+    write_json(&dir.join("pil.json"), &run.link)?;
+    let defmt_log = dir.join("pil-defmt.log");
+    run.write_defmt_log(dir).map_err(io(&defmt_log))?;
+    let out = folder.commit()?;
+    emit(&report::summary_table(&summary))?;
     let (link, rx) = (&run.link, &run.link.end.health.rx);
-    println!(
+    emit(&format!(
         "pil: {} ticks in {:.1} s ({:.0} ticks/s), {} bad frames injected and rejected, \
-         {} frames accepted, {} records drained at the end",
+         {} frames accepted, {} records drained at the end\n",
         link.ticks,
         link.wall_s,
         link.ticks_per_wall_s,
         link.end.injected,
         rx.accepted,
         link.end.drained_records
-    );
-    println!("report written to {}", args.out.display());
-    Ok(())
+    ))?;
+    emit(&format!("report written to {}\n", out.display()))?;
+    Ok(Finished::of(&summary.outcome))
 }
 
 /// Writes scenario.toml, timeseries.csv, averaged.csv, summary.json, commands.log and
@@ -284,7 +490,6 @@ pub fn write_outputs(
     let toml_path = dir.join("scenario.toml");
     let toml = s.to_toml().map_err(encoding(&toml_path))?;
     write(&toml_path, toml)?;
-    write_json(&dir.join("summary.json"), summary)?;
     if let Some(f) = flight {
         write(&dir.join("commands.log"), &f.log)?;
         write_csv(&dir.join("timeseries.csv"), &f.rows)?;
@@ -299,7 +504,9 @@ pub fn write_outputs(
         }
         write(&dir.join("averaged.csv"), text)?;
     }
-    Ok(figures::of_run(dir, flight, prediction)?)
+    figures::of_run(dir, flight, prediction)?;
+    // Last: a summary on disk means every other file was written.
+    write_json(&dir.join("summary.json"), summary)
 }
 
 fn write_csv(path: &Path, rows: &[Row]) -> Result<(), AppError> {
@@ -311,121 +518,162 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<(), AppError> {
 }
 
 /// `tether-sim log ...`.
-fn log(cmd: &LogCommand) -> Result<(), AppError> {
+fn log(cmd: &LogCommand) -> Result<Finished, AppError> {
     match cmd {
-        LogCommand::Inspect { file } => {
-            print!("{}", logbook::inspect(&Log::read(file)?));
-            Ok(())
-        }
-        LogCommand::Export { file, .. } => {
-            print!("{}", logbook::export_csv(&Log::read(file)?));
-            Ok(())
-        }
+        LogCommand::Inspect { file } => emit(&logbook::inspect(&Log::read(file)?))?,
+        LogCommand::Export { file, .. } => emit(&logbook::export_csv(&Log::read(file)?))?,
         LogCommand::Plot { file, out } => {
             let log = Log::read(file)?;
             std::fs::create_dir_all(out).map_err(io(out))?;
-            Ok(figures::of_log(out, &log)?)
+            figures::of_log(out, &log)?;
         }
         LogCommand::Diff { a, b } => match logbook::diff(&Log::read(a)?, &Log::read(b)?) {
-            None => {
-                println!("identical");
-                Ok(())
-            }
+            None => emit("identical\n")?,
             Some(difference) => {
-                println!("{difference}");
-                Err(AppError::Differ)
+                emit(&format!("{difference}\n"))?;
+                return Ok(Finished::NotNominal);
             }
         },
     }
+    Ok(Finished::Nominal)
 }
 
-/// `tether-sim montecarlo ...` (and `montecarlo merge FILES`).
-fn montecarlo_command(args: &MonteCarloArgs) -> Result<(), AppError> {
-    std::fs::create_dir_all(&args.out).map_err(io(&args.out))?;
-    if args.scenario == "merge" {
-        let mut shards = Vec::new();
-        for path in &args.shards {
-            let text = std::fs::read_to_string(path).map_err(io(path))?;
-            let shard: ShardResult = serde_json::from_str(&text).map_err(|e| AppError::Shard {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
-            shards.push(shard);
-        }
-        let summary = montecarlo::merge(&shards)?;
-        return write_campaign(&args.out, &summary);
+/// `tether-sim montecarlo merge FILES`.
+fn merge_command(shard_files: &[PathBuf], out: &Path) -> Result<Finished, AppError> {
+    let mut shards = Vec::new();
+    for path in shard_files {
+        let text = std::fs::read_to_string(path).map_err(io(path))?;
+        let shard: ShardResult = serde_json::from_str(&text).map_err(|e| AppError::Shard {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
+        shards.push(shard);
     }
-    let base = with_overrides(load(&args.scenario)?, args.duration_s, None)?;
+    let summary = montecarlo::merge(&shards)?;
+    std::fs::create_dir_all(out).map_err(io(out))?;
+    write_campaign(out, &summary)
+}
+
+/// `tether-sim montecarlo ...` (and `montecarlo merge FILES`). Every finished run is
+/// kept in `OUT/runs/` as it finishes; the same command again resumes an interrupted
+/// campaign, flying only the runs not kept yet.
+fn montecarlo_command(args: &MonteCarloArgs) -> Result<Finished, AppError> {
+    if args.scenario == "merge" {
+        return merge_command(&args.shards, &args.out);
+    }
+    let (base, _) = with_overrides(load(&args.scenario)?, args.duration_s, None)?;
     let shard = args
         .shard
         .as_deref()
         .map(Shard::parse)
         .transpose()?
         .unwrap_or(Shard::WHOLE);
+    let text = base.to_toml().map_err(encoding(&args.out))?;
+    let fingerprint = montecarlo::fingerprint(&text);
+    let store = montecarlo::RunStore::open(&args.out, &fingerprint, args.runs, args.seed)?;
     let indices: Vec<u32> = shard.runs(args.runs).collect();
-    let fly = |s: &Scenario| -> Result<Summary, AppError> {
+    let mut results = store.load(&indices)?;
+    let todo: Vec<u32> = indices
+        .iter()
+        .copied()
+        .filter(|i| !results.iter().any(|r| r.run == *i))
+        .collect();
+    if !results.is_empty() {
+        eprintln!(
+            "resuming: {} of {} runs of this shard already kept in {}",
+            results.len(),
+            indices.len(),
+            store.path().display()
+        );
+    }
+    let interrupt = catch_signals();
+    let fly = |s: &Scenario| -> Result<Summary, String> {
+        s.validate()
+            .map_err(|e| format!("dispersed scenario refused: {e}"))?;
         let started = Instant::now();
         let options = RunOptions {
             sample_period_s: s.duration_s,
             progress: None,
+            interrupt: Some(interrupt),
         };
-        let flight = sil::fly(s, &options)?;
-        Ok(report::summarize(
-            s,
-            Some(&flight),
-            None,
-            started.elapsed().as_secs_f64(),
-        )?)
+        let flight = sil::fly(s, &options).map_err(|e| e.to_string())?;
+        report::summarize(s, Some(&flight), None, started.elapsed().as_secs_f64())
+            .map_err(|e| e.to_string())
     };
-    let bar = indicatif::ProgressBar::new(indices.len() as u64);
-    let counted = |s: &Scenario| {
-        let r = fly(s);
+    let bar = indicatif::ProgressBar::new(todo.len() as u64);
+    let keep_failure = std::sync::Mutex::new(None);
+    let done = |r: &montecarlo::RunResult| {
         bar.inc(1);
-        r
+        if r.is_interrupted() {
+            return;
+        }
+        if let Err(e) = store.keep(r)
+            && let Ok(mut first) = keep_failure.lock()
+        {
+            first.get_or_insert(e);
+        }
     };
-    let outcomes = montecarlo::run_parallel(&base, args.seed, &indices, &counted)?;
+    let flown = montecarlo::run_parallel(&base, args.seed, &todo, &fly, &done, interrupt);
     bar.finish_and_clear();
+    if let Some(e) = keep_failure.into_inner().ok().flatten() {
+        return Err(e.into());
+    }
+    let interrupted =
+        flown.iter().any(montecarlo::RunResult::is_interrupted) || flown.len() < todo.len();
+    results.extend(flown.into_iter().filter(|r| !r.is_interrupted()));
+    results.sort_by_key(|r| r.run);
+    if interrupted {
+        emit(&format!(
+            "INTERRUPTED: {} of {} runs of this shard kept in {}; the same command resumes\n",
+            results.len(),
+            indices.len(),
+            store.path().display()
+        ))?;
+        return Ok(Finished::Interrupted);
+    }
     let shard_path = args
         .out
         .join(format!("shard-{}-of-{}.json", shard.index, shard.count));
-    let text = base.to_toml().map_err(encoding(&shard_path))?;
     let result = ShardResult {
         scenario: base.name.clone(),
-        scenario_fingerprint: montecarlo::fingerprint(&text),
+        scenario_fingerprint: fingerprint,
         runs: args.runs,
         seed: args.seed,
         shard,
-        outcomes,
+        outcomes: results,
     };
-    write_json(&shard_path, &result)?;
-    println!("shard result written to {}", shard_path.display());
+    let json = serde_json::to_string_pretty(&result).map_err(encoding(&shard_path))? + "\n";
+    crate::output_folder::write_atomically(&shard_path, json.as_bytes())
+        .map_err(io(&shard_path))?;
+    emit(&format!(
+        "shard result written to {}\n",
+        shard_path.display()
+    ))?;
     if shard == Shard::WHOLE {
         let summary = montecarlo::merge(std::slice::from_ref(&result))?;
-        write_campaign(&args.out, &summary)?;
+        return write_campaign(&args.out, &summary);
     }
-    Ok(())
+    Ok(
+        if result
+            .outcomes
+            .iter()
+            .all(montecarlo::RunResult::is_nominal)
+        {
+            Finished::Nominal
+        } else {
+            Finished::NotNominal
+        },
+    )
 }
 
-fn write_campaign(out: &Path, summary: &montecarlo::CampaignSummary) -> Result<(), AppError> {
+fn write_campaign(out: &Path, summary: &montecarlo::CampaignSummary) -> Result<Finished, AppError> {
     let path = out.join("campaign.json");
     write_json(&path, summary)?;
-    println!(
-        "campaign {} ({} runs, seed {})",
-        summary.scenario, summary.runs, summary.seed
-    );
-    println!(
-        "{:<32}{:>6}{:>14}{:>14}{:>14}",
-        "quantity", "n", "p05", "p50", "p95"
-    );
-    for (name, s) in &summary.spreads {
-        println!(
-            "{name:<32}{:>6}{:>14.4e}{:>14.4e}{:>14.4e}",
-            s.n, s.p05, s.p50, s.p95
-        );
-    }
-    for (ended, n) in &summary.ended {
-        println!("ended {ended}: {n}");
-    }
-    println!("campaign summary written to {}", path.display());
-    Ok(())
+    emit(&montecarlo::campaign_table(summary))?;
+    emit(&format!("campaign summary written to {}\n", path.display()))?;
+    Ok(if summary.all_nominal() {
+        Finished::Nominal
+    } else {
+        Finished::NotNominal
+    })
 }

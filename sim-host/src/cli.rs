@@ -9,12 +9,24 @@ use std::path::PathBuf;
 /// Software-in-the-loop simulator, log inspector and Monte Carlo driver of the tidal-tether
 /// flight controller.
 #[derive(Debug, Parser)]
-#[command(name = "tether-sim", version, about, long_about = None)]
+#[command(name = "tether-sim", version, about, long_about = None, after_help = EXIT_CODES)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
 }
+
+/// The exit codes, as `--help` shows them (the values are `app::exit_code`'s).
+pub const EXIT_CODES: &str = "\
+Exit codes:
+  0    nominal: the command did what was asked; every commanded maneuver flew as commanded
+  1    ran, outcome not nominal: a law refused or stopped, safe mode, the surface reached,
+       an averaged propagation stopped, a campaign with such a run; `log diff`: logs differ
+  2    usage error (the command line could not be parsed)
+  3    invalid input: scenario, log, shard file, option value, a non-empty --out
+  4    I/O failure: a file or the link to the target could not be read or written
+  5    internal error (please report it)
+  130  interrupted by SIGINT or SIGTERM: what was flown is written, marked interrupted";
 
 /// The subcommands.
 #[derive(Debug, Subcommand)]
@@ -67,6 +79,21 @@ pub struct RunArgs {
     /// Which models to run.
     #[arg(long, value_enum, default_value_t = ModelChoice::Both)]
     pub model: ModelChoice,
+    /// One `timeseries.csv` row every this many seconds (0: every tick). Default: the
+    /// finest of every tick, 0.1, 1, 10, 60, 600 or 3 600 s that keeps the file within
+    /// 50 000 rows (every tick for an hour at 10 Hz, 10 s for a day, 60 s for a month).
+    #[arg(long)]
+    pub sample_s: Option<f64>,
+    /// Replace the contents of a non-empty `--out` (refused otherwise).
+    #[arg(long)]
+    pub replace: bool,
+    /// Fly run K of a Monte Carlo campaign bit for bit: the campaign's seed (with
+    /// `--campaign-run`).
+    #[arg(long, requires = "campaign_run", conflicts_with = "seed")]
+    pub campaign_seed: Option<u64>,
+    /// Fly run K (0-based) of the campaign seeded `--campaign-seed`, with its dispersions.
+    #[arg(long, requires = "campaign_seed")]
+    pub campaign_run: Option<u32>,
 }
 
 /// Arguments of `pil`.
@@ -91,6 +118,12 @@ pub struct PilArgs {
     /// frame, garbage burst in turn); the run fails unless the target rejects each.
     #[arg(long)]
     pub corrupt_every: Option<u64>,
+    /// One `timeseries.csv` row every this many seconds (0: every tick); default as `run`.
+    #[arg(long)]
+    pub sample_s: Option<f64>,
+    /// Replace the contents of a non-empty `--out` (refused otherwise).
+    #[arg(long)]
+    pub replace: bool,
 }
 
 /// `log` subcommands.
@@ -145,7 +178,9 @@ pub struct MonteCarloArgs {
     /// Override the scenario's duration, s.
     #[arg(long)]
     pub duration_s: Option<f64>,
-    /// Output folder for the campaign summary (and shard result).
+    /// Output folder for the campaign summary and shard result; finished runs are kept
+    /// in its `runs/` as they finish, and the same command resumes an interrupted
+    /// campaign.
     #[arg(long)]
     pub out: PathBuf,
 }

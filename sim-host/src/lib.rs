@@ -68,6 +68,11 @@ pub mod figures;
 pub mod logbook;
 /// Monte Carlo campaigns over dispersions, sharded for batch systems.
 pub mod montecarlo;
+/// How a run ended (nominal, refused, stopped, safe, surface, interrupted) and the modes
+/// it flew.
+pub mod outcome;
+/// Output folders that are complete or absent: staged, then moved into place.
+pub mod output_folder;
 /// Processor in the loop: the SIL runner with the controller on QEMU behind the link.
 pub mod pil;
 /// SVG plots.

@@ -6,11 +6,10 @@ use std::process::ExitCode;
 fn main() -> ExitCode {
     let cli = tether_sim::cli::Cli::parse();
     match tether_sim::app::execute(&cli.command) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(tether_sim::app::AppError::Differ) => ExitCode::from(1),
+        Ok(finished) => ExitCode::from(finished.exit_code()),
         Err(error) => {
             eprintln!("error: {error}");
-            ExitCode::from(2)
+            ExitCode::from(error.exit_code())
         }
     }
 }

@@ -192,6 +192,28 @@ pub enum MeanElementsError {
     },
 }
 
+impl MeanElementsError {
+    /// The same stop on a clock that started `offset_s` earlier.
+    pub fn delayed_by(self, offset_s: f64) -> Self {
+        match self {
+            Self::PerigeeBelowSurface { t_s, perigee_m } => Self::PerigeeBelowSurface {
+                t_s: t_s + offset_s,
+                perigee_m,
+            },
+            Self::NotElliptic { t_s } => Self::NotElliptic {
+                t_s: t_s + offset_s,
+            },
+        }
+    }
+
+    /// When the propagation stopped, s.
+    pub fn t_s(&self) -> f64 {
+        match *self {
+            Self::PerigeeBelowSurface { t_s, .. } | Self::NotElliptic { t_s } => t_s,
+        }
+    }
+}
+
 /// Propagates mean elements under a schedule with fixed-step Runge–Kutta 4.
 pub struct MeanElementPropagator<'a, S: ?Sized> {
     params: ValidParams,

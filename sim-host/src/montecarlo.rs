@@ -105,15 +105,40 @@ pub fn dispersed(base: &Scenario, seed: u64, run: u32) -> Scenario {
     s
 }
 
-/// What one run of a campaign produced.
+/// What one run of a campaign produced: its summary, or why it could not fly.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-pub struct Outcome {
+pub struct RunResult {
     /// Run index in the campaign, 0-based.
     pub run: u32,
-    /// The run's seed (repeat it with `tether-sim run --seed`).
+    /// The run's seed (its dispersions and sensor noise derive from it; fly the run
+    /// alone with `tether-sim run NAME --campaign-seed S --campaign-run K`).
     pub seed: u64,
-    /// The run's summary.
-    pub summary: Summary,
+    /// The run's summary, when it flew.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub summary: Option<Summary>,
+    /// Why the run could not fly (a dispersed value refused, a plant refused), when it
+    /// did not.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failed: Option<String>,
+}
+
+impl RunResult {
+    /// The outcome kind counted for the campaign (`failed` for a run that did not fly).
+    pub fn kind(&self) -> &'static str {
+        self.summary.as_ref().map_or("failed", |s| s.outcome.kind())
+    }
+
+    /// Whether the run flew as commanded.
+    pub fn is_nominal(&self) -> bool {
+        self.summary
+            .as_ref()
+            .is_some_and(|s| s.outcome.is_nominal())
+    }
+
+    /// Whether a signal stopped the run (it is not kept: a resumed campaign flies it again).
+    pub fn is_interrupted(&self) -> bool {
+        self.kind() == "interrupted"
+    }
 }
 
 /// A shard's results, as written to `shard-K-of-N.json`.
@@ -129,8 +154,134 @@ pub struct ShardResult {
     pub seed: u64,
     /// Which shard this is.
     pub shard: Shard,
-    /// One outcome per run of the shard, in run order.
-    pub outcomes: Vec<Outcome>,
+    /// One result per run of the shard, in run order.
+    pub outcomes: Vec<RunResult>,
+}
+
+/// The campaign a run store belongs to (`runs/campaign.json`).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Eq)]
+struct StoreId {
+    scenario_fingerprint: String,
+    runs: u32,
+    seed: u64,
+}
+
+/// Finished runs of one campaign kept on disk as they finish (`OUT/runs/run-K.json`,
+/// each written atomically), so an interrupted campaign resumes where it stopped.
+#[derive(Debug)]
+pub struct RunStore {
+    dir: std::path::PathBuf,
+}
+
+/// Why a run store could not be used.
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    /// The folder holds runs of another campaign.
+    #[error(
+        "{0}: holds runs of another campaign (scenario, runs or seed differ): use another --out"
+    )]
+    OtherCampaign(std::path::PathBuf),
+    /// A file could not be read, parsed or written.
+    #[error("{path}: {message}")]
+    File {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+impl RunStore {
+    /// Opens (or creates) the store of campaign (`fingerprint`, `runs`, `seed`) in
+    /// `out/runs`.
+    ///
+    /// # Errors
+    /// [`StoreError::OtherCampaign`] when it holds another campaign's runs, or
+    /// [`StoreError::File`].
+    pub fn open(
+        out: &std::path::Path,
+        fingerprint: &str,
+        runs: u32,
+        seed: u64,
+    ) -> Result<Self, StoreError> {
+        let dir = out.join("runs");
+        let file_error = |path: &std::path::Path| {
+            let path = path.to_owned();
+            move |e: std::io::Error| StoreError::File {
+                path,
+                message: e.to_string(),
+            }
+        };
+        std::fs::create_dir_all(&dir).map_err(file_error(&dir))?;
+        let id = StoreId {
+            scenario_fingerprint: fingerprint.to_owned(),
+            runs,
+            seed,
+        };
+        let id_path = dir.join("campaign.json");
+        match std::fs::read_to_string(&id_path) {
+            Ok(text) => {
+                let found: Option<StoreId> = serde_json::from_str(&text).ok();
+                if found.as_ref() != Some(&id) {
+                    return Err(StoreError::OtherCampaign(dir));
+                }
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                let text = serde_json::to_string_pretty(&id).unwrap_or_default();
+                crate::output_folder::write_atomically(&id_path, text.as_bytes())
+                    .map_err(file_error(&id_path))?;
+            }
+            Err(e) => return Err(file_error(&id_path)(e)),
+        }
+        Ok(Self { dir })
+    }
+
+    /// The store's folder.
+    pub fn path(&self) -> &std::path::Path {
+        &self.dir
+    }
+
+    fn file(&self, run: u32) -> std::path::PathBuf {
+        self.dir.join(format!("run-{run:06}.json"))
+    }
+
+    /// The kept results among `indices`.
+    ///
+    /// # Errors
+    /// [`StoreError::File`] for a kept file that does not parse.
+    pub fn load(&self, indices: &[u32]) -> Result<Vec<RunResult>, StoreError> {
+        let mut out = Vec::new();
+        for &run in indices {
+            let path = self.file(run);
+            let Ok(text) = std::fs::read_to_string(&path) else {
+                continue;
+            };
+            let result: RunResult = serde_json::from_str(&text).map_err(|e| StoreError::File {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+            out.push(result);
+        }
+        Ok(out)
+    }
+
+    /// Keeps one finished run.
+    ///
+    /// # Errors
+    /// [`StoreError::File`] when it cannot be written.
+    pub fn keep(&self, result: &RunResult) -> Result<(), StoreError> {
+        let path = self.file(result.run);
+        let text = serde_json::to_string(result).map_err(|e| StoreError::File {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
+        crate::output_folder::write_atomically(&path, text.as_bytes()).map_err(|e| {
+            StoreError::File {
+                path,
+                message: e.to_string(),
+            }
+        })
+    }
 }
 
 /// Percentiles of one outcome quantity over the campaign.
@@ -173,7 +324,19 @@ impl Spread {
     }
 }
 
-/// The campaign summary: percentiles of the outcome rates.
+/// A run that could not fly, named so it can be repeated alone.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct FailedRun {
+    /// Run index, 0-based.
+    pub run: u32,
+    /// Its seed.
+    pub seed: u64,
+    /// Why it could not fly.
+    pub error: String,
+}
+
+/// The campaign summary: runs counted by outcome, and percentiles of the rates per
+/// outcome (a stopped law's rates are not mixed with nominal ones).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct CampaignSummary {
     /// Scenario name.
@@ -182,10 +345,51 @@ pub struct CampaignSummary {
     pub runs: u32,
     /// Campaign seed.
     pub seed: u64,
-    /// Runs that ended before their duration (surface, fault), by end reason.
-    pub ended: std::collections::BTreeMap<String, u32>,
-    /// Percentiles by quantity name (`a_m_per_h`, `e_per_day`, ...).
-    pub spreads: std::collections::BTreeMap<String, Spread>,
+    /// Runs by outcome kind (`nominal`, `law-stopped`, `safe-mode`, …, `failed`).
+    pub outcomes: std::collections::BTreeMap<String, u32>,
+    /// Runs that could not fly, with index and seed.
+    pub failed: Vec<FailedRun>,
+    /// Percentiles by outcome kind, then by quantity name (`a_m_per_h`, `e_per_day`, ...).
+    pub spreads: std::collections::BTreeMap<String, std::collections::BTreeMap<String, Spread>>,
+}
+
+impl CampaignSummary {
+    /// Whether every run flew as commanded.
+    pub fn all_nominal(&self) -> bool {
+        self.outcomes.keys().all(|k| k == "nominal")
+    }
+}
+
+/// The campaign as a table for people: outcome counts first, then percentiles per
+/// outcome, then the runs that failed.
+pub fn campaign_table(summary: &CampaignSummary) -> String {
+    let mut out = format!(
+        "campaign {} ({} runs, seed {})\n",
+        summary.scenario, summary.runs, summary.seed
+    );
+    for (kind, n) in &summary.outcomes {
+        out += &format!("  {kind:<18}{n:>6} runs\n");
+    }
+    for (kind, spreads) in &summary.spreads {
+        out += &format!(
+            "{:<32}{:>6}{:>14}{:>14}{:>14}\n",
+            format!("{kind}: quantity"),
+            "n",
+            "p05",
+            "p50",
+            "p95"
+        );
+        for (name, s) in spreads {
+            out += &format!(
+                "{name:<32}{:>6}{:>14.4e}{:>14.4e}{:>14.4e}\n",
+                s.n, s.p05, s.p50, s.p95
+            );
+        }
+    }
+    for f in &summary.failed {
+        out += &format!("failed: run {} (seed {}): {}\n", f.run, f.seed, f.error);
+    }
+    out
 }
 
 /// FNV-1a 64 of a text, as hex: a cheap fingerprint to match shards of one campaign.
@@ -196,14 +400,18 @@ pub fn fingerprint(text: &str) -> String {
     format!("{hash:016x}")
 }
 
-/// Runs `indices` on every core with `fly`, returning outcomes in run order whatever the
-/// scheduling.
-pub fn run_parallel<E: Send>(
+/// Runs `indices` on every core with `fly`, calling `done` with each result as it
+/// finishes, and returns the results in run order whatever the scheduling. A run whose
+/// `fly` fails is a failed run (named by index and seed); the campaign goes on. Once
+/// `interrupt` is set no new run starts.
+pub fn run_parallel(
     base: &Scenario,
     seed: u64,
     indices: &[u32],
-    fly: &(dyn Fn(&Scenario) -> Result<Summary, E> + Sync),
-) -> Result<Vec<Outcome>, E> {
+    fly: &(dyn Fn(&Scenario) -> Result<Summary, String> + Sync),
+    done: &(dyn Fn(&RunResult) + Sync),
+    interrupt: &std::sync::atomic::AtomicBool,
+) -> Vec<RunResult> {
     use std::sync::Mutex;
     use std::sync::atomic::{AtomicUsize, Ordering};
     let next = AtomicUsize::new(0);
@@ -214,21 +422,29 @@ pub fn run_parallel<E: Send>(
     std::thread::scope(|scope| {
         for _ in 0..workers {
             scope.spawn(|| {
-                while let Some(&run) = indices.get(next.fetch_add(1, Ordering::Relaxed)) {
+                while !interrupt.load(Ordering::Relaxed)
+                    && let Some(&run) = indices.get(next.fetch_add(1, Ordering::Relaxed))
+                {
                     let scenario = dispersed(base, seed, run);
-                    let outcome = fly(&scenario).map(|summary| Outcome {
+                    let (summary, failed) = match fly(&scenario) {
+                        Ok(summary) => (Some(summary), None),
+                        Err(error) => (None, Some(error)),
+                    };
+                    let result = RunResult {
                         run,
                         seed: scenario.seed,
                         summary,
-                    });
-                    results.lock().map(|mut r| r.push((run, outcome))).ok();
+                        failed,
+                    };
+                    done(&result);
+                    results.lock().map(|mut r| r.push(result)).ok();
                 }
             });
         }
     });
     let mut results = results.into_inner().unwrap_or_default();
-    results.sort_by_key(|(run, _)| *run);
-    results.into_iter().map(|(_, outcome)| outcome).collect()
+    results.sort_by_key(|r| r.run);
+    results
 }
 
 /// Joins shard results into one campaign summary, after checking they belong together and
@@ -261,7 +477,7 @@ pub fn merge(shards: &[ShardResult]) -> Result<CampaignSummary, CampaignError> {
             )));
         }
     }
-    let mut outcomes: Vec<&Outcome> = shards.iter().flat_map(|s| s.outcomes.iter()).collect();
+    let mut outcomes: Vec<&RunResult> = shards.iter().flat_map(|s| s.outcomes.iter()).collect();
     outcomes.sort_by_key(|o| o.run);
     for (expected, o) in (0..first.runs).zip(outcomes.iter()) {
         if o.run != expected {
@@ -285,21 +501,13 @@ pub fn merge(shards: &[ShardResult]) -> Result<CampaignSummary, CampaignError> {
     ))
 }
 
-/// Percentiles of the rates over the outcomes.
-pub fn summarize(scenario: &str, runs: u32, seed: u64, outcomes: &[&Outcome]) -> CampaignSummary {
-    let mut ended = std::collections::BTreeMap::new();
-    for o in outcomes {
-        *ended.entry(o.summary.ended.clone()).or_insert(0) += 1;
+/// Outcome counts and, per outcome kind, percentiles of the rates.
+pub fn summarize(scenario: &str, runs: u32, seed: u64, results: &[&RunResult]) -> CampaignSummary {
+    use std::collections::BTreeMap;
+    let mut outcomes = BTreeMap::new();
+    for r in results {
+        *outcomes.entry(r.kind().to_owned()).or_insert(0) += 1;
     }
-    let quantity = |get: fn(&crate::report::Rates) -> Option<f64>| {
-        Spread::of(
-            outcomes
-                .iter()
-                .filter_map(|o| o.summary.rates_full.as_ref().and_then(get))
-                .collect(),
-        )
-    };
-    let mut spreads = std::collections::BTreeMap::new();
     let named: [(&str, crate::report::RateOf); 4] = [
         ("a_m_per_h", |r| r.a_m_per_h),
         ("e_per_day", |r| r.e_per_day),
@@ -308,16 +516,43 @@ pub fn summarize(scenario: &str, runs: u32, seed: u64, outcomes: &[&Outcome]) ->
             r.spin_momentum_per_orbit_m2_s
         }),
     ];
-    for (name, get) in named {
-        if let Some(spread) = quantity(get) {
-            spreads.insert(name.to_owned(), spread);
+    let mut spreads = BTreeMap::new();
+    for kind in outcomes.keys() {
+        let of_kind: Vec<&Summary> = results
+            .iter()
+            .filter(|r| r.kind() == kind)
+            .filter_map(|r| r.summary.as_ref())
+            .collect();
+        let mut by_name = BTreeMap::new();
+        for (name, get) in named {
+            let values = of_kind
+                .iter()
+                .filter_map(|s| s.rates_full.as_ref().and_then(get))
+                .collect();
+            if let Some(spread) = Spread::of(values) {
+                by_name.insert(name.to_owned(), spread);
+            }
+        }
+        if !by_name.is_empty() {
+            spreads.insert(kind.clone(), by_name);
         }
     }
+    let failed = results
+        .iter()
+        .filter_map(|r| {
+            r.failed.as_ref().map(|error| FailedRun {
+                run: r.run,
+                seed: r.seed,
+                error: error.clone(),
+            })
+        })
+        .collect();
     CampaignSummary {
         scenario: scenario.to_owned(),
         runs,
         seed,
-        ended,
+        outcomes,
+        failed,
         spreads,
     }
 }
@@ -365,22 +600,27 @@ mod tests {
         assert!(Spread::of(vec![f64::NAN]).is_none());
     }
 
-    fn outcome(run: u32, a: f64) -> Outcome {
+    fn outcome(run: u32, a: f64) -> RunResult {
         let rates = Rates {
             a_m_per_h: Some(a),
             e_per_day: None,
             omega_deg_per_s: None,
             spin_momentum_per_orbit_m2_s: None,
         };
-        Outcome {
+        RunResult {
             run,
             seed: run_seed(1, run),
-            summary: Summary {
+            failed: None,
+            summary: Some(Summary {
                 scenario: "s".into(),
                 seed: 1,
                 duration_s: 1.0,
                 ticks: 10,
-                ended: "completed".into(),
+                outcome: crate::outcome::Outcome::Nominal,
+                timeline: Vec::new(),
+                telecommands_not_sent: Vec::new(),
+                compared_span_s: None,
+                averaged_schedules: Vec::new(),
                 initial: None,
                 final_: None,
                 rates_full: Some(rates),
@@ -391,7 +631,7 @@ mod tests {
                 faults_injected: 0,
                 conservation: None,
                 wall_time_s: 0.0,
-            },
+            }),
         }
     }
 
@@ -414,7 +654,7 @@ mod tests {
     fn shard_files_round_trip_exactly() {
         let mut s = shard(1, 1, 9, "x");
         for (i, o) in s.outcomes.iter_mut().enumerate() {
-            let rates = o.summary.rates_full.as_mut().unwrap();
+            let rates = o.summary.as_mut().unwrap().rates_full.as_mut().unwrap();
             rates.a_m_per_h = Some(1.2018259528919483e-7 * (1.0 + i as f64 / 7.0));
         }
         let back: ShardResult = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();

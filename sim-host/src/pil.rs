@@ -329,6 +329,7 @@ mod tests {
         RunOptions {
             sample_period_s: 0.0,
             progress: None,
+            interrupt: None,
         }
     }
 

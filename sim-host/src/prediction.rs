@@ -16,10 +16,12 @@
 use crate::mean_elements::{
     LengthSchedule, MeanElementPropagator, MeanElements, MeanElementsError, mean_rates,
 };
-use crate::scenario::{Maneuver, Scenario};
+use crate::outcome::ModeSpan;
+use crate::scenario::{CommandKind, Maneuver, Scenario};
 use crate::sil::Flight;
 use crate::tidal::perturbation_force;
 use crate::{ParamError, ValidParams};
+use serde::Deserialize;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// A bang-bang law's l(f): short on one arc between two switch anomalies, long on the
@@ -175,20 +177,21 @@ fn transition_time_s(delta_m: f64, rate_m_s: f64, accel_m_s2: f64) -> f64 {
     }
 }
 
-/// The schedule of the first orbit law the scenario engages (constant length otherwise).
-/// Bang-bang transitions take the scenario winch's full-swing time, spread over
-/// ḟ(s)·t_tr of true anomaly at each switch s.
-pub fn schedule_of(s: &Scenario, params: ValidParams) -> Schedule {
+/// The schedule of `law` (with its target) as the averaged model sees it, or the
+/// constant `length_m` when no orbit law flies. Bang-bang transitions take the scenario
+/// winch's full-swing time, spread over ḟ(s)·t_tr of true anomaly at each switch s.
+pub fn schedule_for(
+    s: &Scenario,
+    params: ValidParams,
+    law: Option<(Maneuver, f64)>,
+    length_m: f64,
+) -> Schedule {
     let t = &s.tether;
     let range = (t.length_min_m, t.length_max_m);
     let e = s.orbit.eccentricity;
     let p = s.perigee_radius_m() * (1.0 + e);
     let n = (s.body.mu_m3_s2 * (1.0 - e * e).powi(3) / p.powi(3)).sqrt();
-    let t_tr = transition_time_s(
-        range.1 - range.0,
-        s.winch.rate_max_m_s,
-        s.winch.accel_max_m_s2,
-    );
+    let t_tr = full_swing_s(s);
     let f_dot = |f: f64| n * (1.0 + e * f.cos()).powi(2) / (1.0 - e * e).powf(1.5);
     let bang = |switches: [f64; 2], long_between| {
         let ramp = switches.map(|f| f_dot(f) * t_tr);
@@ -202,10 +205,6 @@ pub fn schedule_of(s: &Scenario, params: ValidParams) -> Schedule {
         e,
         range_m: range,
     };
-    let law = s
-        .telecommands
-        .iter()
-        .find_map(|tc| tc.mode.map(|m| (m, tc.target.unwrap_or(0.0))));
     let perigee_arc = [FRAC_PI_2, 3.0 * FRAC_PI_2];
     match law {
         // Table 3 raise: short on (0, π), where sin f > 0 (Eq 27); lower: long there.
@@ -224,7 +223,46 @@ pub fn schedule_of(s: &Scenario, params: ValidParams) -> Schedule {
             | Maneuver::ReelTo,
             _,
         ))
-        | None => Schedule::Constant(t.length_m),
+        | None => Schedule::Constant(length_m),
+    }
+}
+
+/// The time of one full l_min ↔ l_max swing of the scenario's winch, s.
+pub fn full_swing_s(s: &Scenario) -> f64 {
+    transition_time_s(
+        s.tether.length_max_m - s.tether.length_min_m,
+        s.winch.rate_max_m_s,
+        s.winch.accel_max_m_s2,
+    )
+}
+
+/// The schedule of the first orbit law the scenario commands (constant initial length
+/// otherwise), whether or not the controller accepts it.
+pub fn schedule_of(s: &Scenario, params: ValidParams) -> Schedule {
+    let law = s
+        .telecommands
+        .iter()
+        .find_map(|tc| tc.mode.map(|m| (m, tc.target.unwrap_or(0.0))));
+    schedule_for(s, params, law, s.tether.length_m)
+}
+
+/// What schedule the averaged model flies in a span, in words (for the summary).
+fn describe(s: &Scenario, schedule: &Schedule, mode: &str) -> String {
+    let km = |m: f64| m / 1e3;
+    match schedule {
+        Schedule::Constant(l) => format!("{mode}: constant length {:.3} km", km(*l)),
+        Schedule::BangBang(b) => format!(
+            "{mode}: bang-bang {:.3}–{:.3} km with the controller's centred ramps \
+             ({:.1} s per full swing of the winch, not instantaneous switching)",
+            km(b.short_m),
+            km(b.long_m),
+            full_swing_s(s)
+        ),
+        Schedule::Force {
+            target_m_s2, power, ..
+        } => format!(
+            "{mode}: F_r = {target_m_s2:e}·(1 + e cos f)^{power} m/s², length solved at each f"
+        ),
     }
 }
 
@@ -235,8 +273,11 @@ pub struct Prediction {
     pub history: Vec<(f64, MeanElements)>,
     /// Rates at the start: ȧ m/s, ė 1/s, ω̇ rad/s.
     pub initial_rates: (f64, f64, f64),
-    /// Why it stopped early, if it did.
+    /// Why it stopped early, if it did (its time on the run's clock).
     pub stopped: Option<MeanElementsError>,
+    /// The schedule flown in each span, in words: which modes, which tether schedule
+    /// (the controller's ramps or a constant length).
+    pub schedules: Vec<String>,
 }
 
 /// Propagates the averaged model from `start` for `duration_s` under `schedule`, with a
@@ -271,6 +312,7 @@ pub fn predict(
         history,
         initial_rates,
         stopped,
+        schedules: Vec::new(),
     }
 }
 
@@ -305,9 +347,13 @@ pub fn spin_momentum_rate(
     3.0 * mu * red / PI * inv_rho3 * (long * long / wl - short * short / ws) / (1.0 / wl + 1.0 / ws)
 }
 
-/// The averaged model's prediction for a scenario. It starts from the full run's first
-/// orbit mean when there is one (at that window's mid-time), so both curves start
-/// together; otherwise from the scenario's initial osculating elements at t = 0.
+/// The averaged model's prediction for a scenario, span by span over the modes the
+/// controller actually flew (the flight's timeline), or over the modes the telecommands
+/// ask for when there is no flight (`--model averaged`). A refused law therefore gets no
+/// prediction: its span is the idle or hold the controller stayed in. It starts from the
+/// full run's first orbit mean when there is one (at that window's mid-time), so both
+/// curves start together; otherwise from the scenario's initial osculating elements at
+/// t = 0.
 ///
 /// # Errors
 /// [`ParamError`] when the plant refuses the scenario's parameters.
@@ -331,20 +377,113 @@ pub fn of_scenario(s: &Scenario, flight: Option<&Flight>) -> Result<Prediction, 
             },
         ),
     };
-    let a = start.semi_major_axis_m;
-    let period = TAU * (a * a * a / s.body.mu_m3_s2).sqrt();
-    let schedule = schedule_of(s, params);
-    let mut p = predict(
-        params,
-        &schedule,
-        start,
-        (s.duration_s - t0).max(0.0),
-        period,
-    );
-    for (t, _) in &mut p.history {
-        *t += t0;
+    let (spans, end_s) = match flight {
+        Some(f) => (f.timeline.clone(), f.end_s),
+        None => (commanded_timeline(s), s.duration_s),
+    };
+    let mut out = Prediction {
+        history: vec![(t0, start)],
+        initial_rates: (0.0, 0.0, 0.0),
+        stopped: None,
+        schedules: Vec::new(),
+    };
+    let mut first = true;
+    for span in &spans {
+        let (from, to) = (span.from_s.max(t0), span.to_s.min(end_s));
+        if to <= from {
+            continue;
+        }
+        let Some(&(_, el)) = out.history.last() else {
+            break;
+        };
+        let schedule = span_schedule(s, params, span, flight);
+        out.schedules.push(describe(s, &schedule, &span.mode));
+        let a = el.semi_major_axis_m;
+        let period = TAU * (a * a * a / s.body.mu_m3_s2).sqrt();
+        let piece = predict(params, &schedule, el, to - from, period);
+        if first {
+            out.initial_rates = piece.initial_rates;
+            first = false;
+        }
+        out.history
+            .extend(piece.history.iter().skip(1).map(|(t, el)| (t + from, *el)));
+        if let Some(stop) = piece.stopped {
+            out.stopped = Some(stop.delayed_by(from));
+            break;
+        }
     }
-    Ok(p)
+    Ok(out)
+}
+
+/// The modes a scenario's telecommands ask for, as a timeline (no controller decided:
+/// used by `--model averaged`).
+fn commanded_timeline(s: &Scenario) -> Vec<ModeSpan> {
+    let mut spans = vec![ModeSpan {
+        mode: "idle".to_owned(),
+        from_s: 0.0,
+        to_s: s.duration_s,
+        entered_by: "boot".to_owned(),
+    }];
+    for tc in &s.telecommands {
+        let mode = match (tc.command, tc.mode) {
+            (CommandKind::Abort, _) | (CommandKind::Select, None) => "hold".to_owned(),
+            (CommandKind::Select, Some(m)) => maneuver_name(m),
+        };
+        if let Some(last) = spans.last_mut() {
+            last.to_s = tc.at_s;
+        }
+        spans.push(ModeSpan {
+            mode,
+            from_s: tc.at_s,
+            to_s: s.duration_s,
+            entered_by: "telecommand".to_owned(),
+        });
+    }
+    spans.retain(|sp| sp.to_s > sp.from_s);
+    spans
+}
+
+/// The scenario name of a maneuver (`raise-apsides`, …), as the scenario file spells it.
+fn maneuver_name(m: Maneuver) -> String {
+    serde_json::to_value(m)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_owned))
+        .unwrap_or_default()
+}
+
+/// The maneuver a mode name stands for (`None` for idle, hold and safe).
+fn maneuver_of(mode: &str) -> Option<Maneuver> {
+    use serde::de::IntoDeserializer;
+    let de: serde::de::value::StrDeserializer<'_, serde::de::value::Error> =
+        mode.into_deserializer();
+    Maneuver::deserialize(de).ok()
+}
+
+/// The schedule of one span: the law's, with the target of the telecommand that engaged
+/// it; or the length held (the last sampled length of the span).
+fn span_schedule(
+    s: &Scenario,
+    params: ValidParams,
+    span: &ModeSpan,
+    flight: Option<&Flight>,
+) -> Schedule {
+    let law = maneuver_of(&span.mode).map(|m| {
+        let target = s
+            .telecommands
+            .iter()
+            .rfind(|tc| tc.mode == Some(m) && tc.at_s <= span.from_s + 1.0)
+            .and_then(|tc| tc.target)
+            .unwrap_or(0.0);
+        (m, target)
+    });
+    let held = flight
+        .and_then(|f| {
+            f.rows
+                .iter()
+                .rfind(|r| (span.from_s..=span.to_s).contains(&r.t_s))
+        })
+        .map_or(s.tether.length_m, |r| r.length_m);
+    schedule_for(s, params, law, held)
 }
 
 #[cfg(test)]

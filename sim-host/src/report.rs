@@ -7,6 +7,7 @@
 
 use crate::logbook;
 use crate::mean_elements::MeanElements as AveragedElements;
+use crate::outcome::{ModeSpan, Outcome};
 use crate::prediction::Prediction;
 use crate::scenario::{Maneuver, Scenario};
 use crate::sil::{self, Flight};
@@ -106,8 +107,19 @@ pub struct Summary {
     pub duration_s: f64,
     /// Controller ticks run.
     pub ticks: u64,
-    /// How the run ended (`completed`, or the event that stopped it).
-    pub ended: String,
+    /// How the run ended: `nominal` only when every commanded maneuver flew as commanded.
+    pub outcome: Outcome,
+    /// The controller modes actually flown (empty for an averaged-only run).
+    pub timeline: Vec<ModeSpan>,
+    /// Telecommands scheduled after the end of the run, not sent (their times, s).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub telecommands_not_sent: Vec<f64>,
+    /// The span the full and averaged rates are measured over, s: the orbit means whose
+    /// mid-time falls where a law flew (`null` when no law flew).
+    pub compared_span_s: Option<(f64, f64)>,
+    /// The tether schedule behind each averaged figure, span by span.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub averaged_schedules: Vec<String>,
     /// Mean elements over the first orbit (full model).
     pub initial: Option<MeanElements>,
     /// Mean elements over the last whole orbit (full model).
@@ -147,19 +159,31 @@ pub fn slope(points: &[(f64, f64)]) -> Option<f64> {
     (sxx > 0.0).then(|| sxy / sxx)
 }
 
+/// Whether `t_s` falls in a span where a law flew.
+fn in_law(timeline: &[ModeSpan], t_s: f64) -> bool {
+    timeline
+        .iter()
+        .any(|sp| sp.is_maneuver() && (sp.from_s..=sp.to_s).contains(&t_s))
+}
+
 /// Element rates from the orbit means; the spin-momentum rate from every sampled row
-/// (a spin law can finish within one orbit).
+/// (a spin law can finish within one orbit). Where a law flew, only the means and rows
+/// of its spans count.
 fn rates_of(flight: &Flight) -> Rates {
+    let flew = flight.timeline.iter().any(ModeSpan::is_maneuver);
+    let keep = |t: f64| !flew || in_law(&flight.timeline, t);
     let pts = |f: fn(&sil::WindowMean) -> f64| {
         flight
             .means
             .iter()
+            .filter(|m| keep(m.t_s))
             .map(|m| (m.t_s, f(m)))
             .collect::<Vec<_>>()
     };
     let spin: Vec<(f64, f64)> = flight
         .rows
         .iter()
+        .filter(|r| keep(r.t_s))
         .map(|r| (r.t_s, r.spin_momentum_m2_s))
         .collect();
     Rates {
@@ -178,6 +202,7 @@ fn averaged_rates(
     params: &ValidParams,
     p: &Prediction,
     window: Option<(f64, f64)>,
+    law: Option<&str>,
 ) -> Rates {
     let inside: Vec<&(f64, AveragedElements)> = match window {
         Some((t0, t1)) if t1 > t0 => p
@@ -192,9 +217,9 @@ fn averaged_rates(
         slope(&pts)
     };
     let (a0, e0, w0) = p.initial_rates;
-    let sense = match s.telecommands.iter().find_map(|tc| tc.mode) {
-        Some(Maneuver::SpinUp) => 1.0,
-        Some(Maneuver::SpinDown) => -1.0,
+    let sense = match law {
+        Some("spin-up") => 1.0,
+        Some("spin-down") => -1.0,
         _ => 0.0,
     };
     let spin = p.history.first().map(|(_, el)| {
@@ -237,14 +262,61 @@ pub fn summarize(
             *reasons.entry(logbook::reason_name(&r.reason)).or_insert(0) += 1;
         }
     }
-    let window = flight.and_then(|f| Some((f.means.first()?.t_s, f.means.last()?.t_s)));
-    let rates_averaged = prediction.map(|p| averaged_rates(s, &params, p, window));
+    let timeline = match flight {
+        Some(f) => f.timeline.clone(),
+        None => Vec::new(),
+    };
+    let law = match flight {
+        Some(f) => f
+            .timeline
+            .iter()
+            .find(|sp| sp.is_maneuver())
+            .map(|sp| sp.mode.clone()),
+        None => s
+            .telecommands
+            .iter()
+            .find_map(|tc| tc.mode)
+            .filter(|m| !matches!(m, Maneuver::Idle | Maneuver::Hold))
+            .and_then(|m| serde_json::to_value(m).ok())
+            .and_then(|v| v.as_str().map(str::to_owned)),
+    };
+    // The span compared: orbit means inside the law's spans (a flight), or the whole
+    // propagation (averaged only).
+    let window = match flight {
+        Some(f) => {
+            let inside: Vec<f64> = f
+                .means
+                .iter()
+                .map(|m| m.t_s)
+                .filter(|&t| in_law(&f.timeline, t))
+                .collect();
+            inside.first().zip(inside.last()).map(|(a, b)| (*a, *b))
+        }
+        None => prediction.and_then(|p| Some((p.history.first()?.0, p.history.last()?.0))),
+    };
+    let rates_averaged = prediction
+        .filter(|_| law.is_some())
+        .map(|p| averaged_rates(s, &params, p, window, law.as_deref()));
+    let outcome = match (flight, prediction) {
+        (Some(f), _) => f.outcome.clone(),
+        (None, Some(p)) => p
+            .stopped
+            .map_or(Outcome::Nominal, |stop| Outcome::AveragedStopped {
+                reason: stop.to_string(),
+                t_s: stop.t_s(),
+            }),
+        (None, None) => Outcome::Nominal,
+    };
     Ok(Summary {
         scenario: s.name.clone(),
         seed: s.seed,
         duration_s: s.duration_s,
         ticks: flight.map_or(0, |f| f.ticks),
-        ended: flight.map_or_else(|| "averaged model only".to_owned(), |f| f.ended.clone()),
+        outcome,
+        timeline,
+        telecommands_not_sent: flight.map_or_else(Vec::new, |f| f.telecommands_not_sent.clone()),
+        compared_span_s: window.filter(|_| law.is_some()),
+        averaged_schedules: prediction.map_or_else(Vec::new, |p| p.schedules.clone()),
         initial: flight.and_then(|f| f.means.first()).map(mean_row),
         final_: flight.and_then(|f| f.means.last()).map(mean_row),
         rates_full: flight.map(rates_of),
@@ -268,10 +340,36 @@ pub fn summarize(
 
 /// The summary as a small table for stdout.
 pub fn summary_table(s: &Summary) -> String {
-    let mut out = format!(
-        "scenario {}  seed {}  {} ticks  {}\n",
-        s.scenario, s.seed, s.ticks, s.ended
+    let mut out = format!("{}\n", s.outcome);
+    out += &format!(
+        "scenario {}  seed {}  {} ticks\n",
+        s.scenario, s.seed, s.ticks
     );
+    if s.rates_full.is_none() {
+        out += "averaged model only: the controller did not fly (schedule from the telecommands)\n";
+    }
+    for span in s.timeline.iter().filter(|sp| sp.to_s > sp.from_s) {
+        out += &format!(
+            "  {:>12.1} – {:>12.1} s  {:<16} ({})\n",
+            span.from_s, span.to_s, span.mode, span.entered_by
+        );
+    }
+    if !s.telecommands_not_sent.is_empty() {
+        out += &format!(
+            "note: {} telecommand(s) after the end of the run not sent (at {:?} s)\n",
+            s.telecommands_not_sent.len(),
+            s.telecommands_not_sent
+        );
+    }
+    match s.compared_span_s {
+        Some((a, b)) => {
+            out += &format!("rates over the span where the law flew: {a:.1} – {b:.1} s\n");
+        }
+        None => out += "no law flew: no averaged prediction to compare\n",
+    }
+    for line in &s.averaged_schedules {
+        out += &format!("averaged schedule: {line}\n");
+    }
     if let (Some(i), Some(f)) = (s.initial, s.final_) {
         out += &format!(
             "mean a {:.1} → {:.1} m   e {:.6} → {:.6}   ω {:.5} → {:.5} deg\n",

@@ -9,12 +9,14 @@
 //! at its own tick time, and nothing depends on threads, wall time or machine load: the
 //! same scenario and seed give bit-identical outputs.
 
+use crate::outcome::{self, ModeSpan, Outcome};
 use crate::report::Row;
 use crate::scenario::{
     CommandKind as ScenarioCommand, FaultKind, Maneuver as ScenarioManeuver, Scenario,
 };
 use crate::sensor::{SensorFaults, Sensors, Truth};
-use crate::{Plant, PlantParams, State, Winch, WinchLimits};
+use crate::{AdvanceError, Plant, PlantParams, State, Winch, WinchLimits};
+use std::sync::atomic::{AtomicBool, Ordering};
 use tether_controller::log::{Header, Record};
 use tether_controller::{
     Config, Controller, Inputs, Maneuver, Mode, Telecommand, Tick, WinchCommand,
@@ -50,8 +52,14 @@ pub struct Flight {
     pub records: Vec<Record>,
     /// Ticks run.
     pub ticks: u64,
-    /// How the run ended.
-    pub ended: String,
+    /// How the run ended: nominal, or the first thing that departed from the commands.
+    pub outcome: Outcome,
+    /// The controller modes actually flown, from its log.
+    pub timeline: Vec<ModeSpan>,
+    /// Simulated time reached, s (the duration unless the run ended early).
+    pub end_s: f64,
+    /// Telecommands scheduled after the end of the run, not sent (time, s).
+    pub telecommands_not_sent: Vec<f64>,
     /// Faults injected.
     pub faults_injected: u64,
     /// Total angular momentum at the start, m²/s.
@@ -116,6 +124,9 @@ pub struct RunOptions<'a> {
     pub sample_period_s: f64,
     /// Called now and then with the fraction done (for a progress bar).
     pub progress: Option<&'a (dyn Fn(f64) + Sync)>,
+    /// Set (by a signal handler) to stop the run at the next tick: the flight so far is
+    /// returned with the outcome [`Outcome::Interrupted`].
+    pub interrupt: Option<&'a AtomicBool>,
 }
 
 /// The plant's initial state from the scenario's orbit and spin.
@@ -356,6 +367,11 @@ pub fn fly_with<C: FlightComputer>(
         })
         .collect();
     telecommands.sort_by_key(|(tick, _)| *tick);
+    let telecommands_not_sent: Vec<f64> = telecommands
+        .iter()
+        .filter(|(tick, _)| *tick >= ticks)
+        .map(|(tick, _)| *tick as f64 * tick_s)
+        .collect();
     let mut pending = telecommands.into_iter().peekable();
     let faults: Vec<FaultWindow> = s
         .faults
@@ -383,7 +399,10 @@ pub fn fly_with<C: FlightComputer>(
         log: Vec::new(),
         records: Vec::new(),
         ticks: 0,
-        ended: "completed".to_owned(),
+        outcome: Outcome::Nominal,
+        timeline: Vec::new(),
+        end_s: 0.0,
+        telecommands_not_sent,
         faults_injected: faults.len() as u64,
         angular_momentum_start: start.angular_momentum_m2_s,
         angular_momentum_drift: 0.0,
@@ -405,7 +424,17 @@ pub fn fly_with<C: FlightComputer>(
     let mut window = WindowSum::default();
     let mut omega_unwrapped = plant.elements().arg_perigee_rad;
 
+    let mut ended: Option<Outcome> = None;
     for k in 0..ticks {
+        if options
+            .interrupt
+            .is_some_and(|flag| flag.load(Ordering::Relaxed))
+        {
+            ended = Some(Outcome::Interrupted {
+                t_s: k as f64 * tick_s,
+            });
+            break;
+        }
         let now = Tick::new(k);
         let t = k as f64 * tick_s;
         let active = |kind: FaultKind| {
@@ -503,7 +532,7 @@ pub fn fly_with<C: FlightComputer>(
         plant.length_mut().command(t, rate, tick_s);
         flight.ticks = k + 1;
         if let Err(stop) = plant.advance_to(t + tick_s) {
-            flight.ended = stop.to_string();
+            ended = Some(plant_stop(stop, t));
             break;
         }
         if let Some(report) = options
@@ -516,5 +545,28 @@ pub fn fly_with<C: FlightComputer>(
     let end = plant.diagnostics();
     flight.energy = (start.energy_j_kg, end.energy_j_kg, plant.winch_work_j_kg());
     flight.log = log;
+    flight.end_s = plant.time_s();
+    flight.timeline = outcome::timeline(&flight.records, tick_s, flight.end_s);
+    flight.outcome = ended
+        .or_else(|| outcome::first_departure(&flight.records, tick_s))
+        .unwrap_or(Outcome::Nominal);
     Ok(flight)
+}
+
+/// The outcome of a plant that stopped advancing during the tick that started at `t_s`.
+fn plant_stop(stop: AdvanceError, t_s: f64) -> Outcome {
+    match stop {
+        AdvanceError::Surface { t_s, mass } => Outcome::SurfaceReached {
+            mass: format!("end mass {mass:?}"),
+            t_s,
+        },
+        AdvanceError::NonFinite { t_s, .. } => Outcome::PlantStopped {
+            reason: stop.to_string(),
+            t_s,
+        },
+        AdvanceError::Backward { .. } | AdvanceError::Step(_) => Outcome::PlantStopped {
+            reason: stop.to_string(),
+            t_s,
+        },
+    }
 }

@@ -36,6 +36,7 @@ fn fly_scenario(s: &Scenario) -> (Flight, Summary) {
         &RunOptions {
             sample_period_s: 1.0,
             progress: None,
+            interrupt: None,
         },
     )
     .expect("run starts");

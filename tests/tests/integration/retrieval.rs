@@ -15,6 +15,7 @@ fn retrieval(spin_rate_rad_s: f64) -> (scenario::Scenario, Flight) {
         &RunOptions {
             sample_period_s: 1.0,
             progress: None,
+            interrupt: None,
         },
     )
     .expect("run starts");

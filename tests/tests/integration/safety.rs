@@ -20,6 +20,7 @@ fn flown(s: &Scenario) -> Flight {
         &RunOptions {
             sample_period_s: 1.0,
             progress: None,
+            interrupt: None,
         },
     )
     .expect("run starts")
