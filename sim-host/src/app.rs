@@ -510,9 +510,21 @@ pub fn write_outputs(
 }
 
 fn write_csv(path: &Path, rows: &[Row]) -> Result<(), AppError> {
-    let mut writer = csv::Writer::from_path(path).map_err(encoding(path))?;
+    // A CSV error that is an I/O error (a full disk) is reported as one, not as an
+    // encoding failure.
+    let csv_error = |e: csv::Error| match e.into_kind() {
+        csv::ErrorKind::Io(source) => AppError::Io {
+            path: path.to_owned(),
+            source,
+        },
+        other => AppError::Encode {
+            path: path.to_owned(),
+            message: format!("{other:?}"),
+        },
+    };
+    let mut writer = csv::Writer::from_path(path).map_err(csv_error)?;
     for row in rows {
-        writer.serialize(row).map_err(encoding(path))?;
+        writer.serialize(row).map_err(csv_error)?;
     }
     writer.flush().map_err(io(path))
 }

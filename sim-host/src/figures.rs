@@ -45,8 +45,10 @@ pub fn of_run(
         averaged(|el| el.eccentricity),
         averaged(|el| el.arg_perigee_rad.to_degrees()),
     );
+    // A model that did not run gets no legend entry: an averaged-only run claims no
+    // full model.
     fn pair<'a>(full: &'a [(f64, f64)], avg: &'a [(f64, f64)]) -> Vec<Series<'a>> {
-        vec![
+        [
             Series {
                 label: "full model (orbit means)",
                 points: full,
@@ -58,10 +60,18 @@ pub fn of_run(
                 dots: false,
             },
         ]
+        .into_iter()
+        .filter(|s| !s.points.is_empty())
+        .collect()
     }
+    let title = match (flight, prediction) {
+        (Some(_), Some(_)) => "Mean elements: full dynamics in the loop against the averaged model",
+        (Some(_), None) => "Mean elements: full dynamics in the loop",
+        (None, _) => "Mean elements: averaged model only (the controller did not fly)",
+    };
     plot::stacked(
         &dir.join("elements.svg"),
-        "Mean elements: full dynamics in the loop against the averaged model",
+        title,
         "t (h)",
         &[
             Panel {

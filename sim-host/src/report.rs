@@ -340,14 +340,18 @@ pub fn summarize(
 
 /// The summary as a small table for stdout.
 pub fn summary_table(s: &Summary) -> String {
-    let mut out = format!("{}\n", s.outcome);
+    let averaged_only = s.rates_full.is_none() && s.ticks == 0;
+    let mut out = if averaged_only && s.outcome.is_nominal() {
+        "AVERAGED MODEL ONLY: propagated to the end under the commanded schedule \
+         (the controller did not fly: whether it would accept the law is not known)\n"
+            .to_owned()
+    } else {
+        format!("{}\n", s.outcome)
+    };
     out += &format!(
         "scenario {}  seed {}  {} ticks\n",
         s.scenario, s.seed, s.ticks
     );
-    if s.rates_full.is_none() {
-        out += "averaged model only: the controller did not fly (schedule from the telecommands)\n";
-    }
     for span in s.timeline.iter().filter(|sp| sp.to_s > sp.from_s) {
         out += &format!(
             "  {:>12.1} – {:>12.1} s  {:<16} ({})\n",
@@ -362,6 +366,9 @@ pub fn summary_table(s: &Summary) -> String {
         );
     }
     match s.compared_span_s {
+        Some((a, b)) if averaged_only => {
+            out += &format!("rates over the span the law is commanded: {a:.1} – {b:.1} s\n");
+        }
         Some((a, b)) => {
             out += &format!("rates over the span where the law flew: {a:.1} – {b:.1} s\n");
         }
