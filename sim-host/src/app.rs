@@ -689,3 +689,56 @@ fn write_campaign(out: &Path, summary: &montecarlo::CampaignSummary) -> Result<F
         Finished::NotNominal
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The default sampling keeps every run within the row budget and samples as finely
+    /// as that allows: every tick for an hour at 10 Hz, 0.1 s for an hour at 1 kHz (it
+    /// wrote 988 MB of CSV every tick), 10 s for a day, 60 s for a month.
+    #[test]
+    fn default_sampling_keeps_the_row_budget() {
+        let mut s = scenario::builtin("raise-apsides").unwrap();
+        let cases = [
+            (10, 3_600.0, 0.0),
+            (1_000, 3_600.0, 0.1),
+            (10, 86_400.0, 10.0),
+        ];
+        for (hz, duration_s, expected) in cases {
+            s.controller.tick_hz = hz;
+            s.duration_s = duration_s;
+            assert_eq!(
+                sample_period_s(&s, None),
+                expected,
+                "{hz} Hz, {duration_s} s"
+            );
+        }
+        s.controller.tick_hz = 10;
+        s.duration_s = 30.0 * 86_400.0;
+        let p = sample_period_s(&s, None);
+        assert_eq!(p, 60.0);
+        assert!(s.duration_s / p <= DEFAULT_MAX_ROWS);
+        assert_eq!(sample_period_s(&s, Some(2.5)), 2.5);
+    }
+
+    /// A failure's exit code says what kind of failure it is: the input, the file
+    /// system, or the product itself.
+    #[test]
+    fn failures_have_their_exit_codes() {
+        let scenario_error = load("no-such-built-in").unwrap_err();
+        assert_eq!(scenario_error.exit_code(), exit_code::INVALID_INPUT);
+        let io = AppError::Io {
+            path: "x".into(),
+            source: std::io::Error::other("disk"),
+        };
+        assert_eq!(io.exit_code(), exit_code::IO);
+        let encode = AppError::Encode {
+            path: "x".into(),
+            message: "m".into(),
+        };
+        assert_eq!(encode.exit_code(), exit_code::INTERNAL);
+        let not_empty = AppError::Output(OutputError::NotEmpty("x".into()));
+        assert_eq!(not_empty.exit_code(), exit_code::INVALID_INPUT);
+    }
+}

@@ -97,6 +97,16 @@ fn outcomes_carry_their_exit_codes() {
         "nothing written for an invalid scenario"
     );
     assert_eq!(code(&tether_sim(&["run", "--no-such-flag"])), 2);
+    // An --out that cannot be created fails at once with the I/O code, before any
+    // simulation (it was found only after the whole run).
+    let unwritable = tether_sim(&["run", "raise-apsides", "--out", "/dev/null/run"]);
+    assert_eq!(
+        code(&unwritable),
+        4,
+        "{}",
+        String::from_utf8_lossy(&unwritable.stderr)
+    );
+    assert!(unwritable.stdout.is_empty(), "nothing simulated");
 }
 
 /// A law stopped by a fault mid-flight is its own outcome, with the law, the reason and
