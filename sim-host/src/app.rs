@@ -698,6 +698,8 @@ mod tests {
     /// as that allows: every tick for an hour at 10 Hz, 0.1 s for an hour at 1 kHz (it
     /// wrote 988 MB of CSV every tick), 10 s for a day, 60 s for a month.
     #[test]
+    // The periods are exact constants of the ladder, returned as they are.
+    #[allow(clippy::float_cmp)]
     fn default_sampling_keeps_the_row_budget() {
         let mut s = scenario::builtin("raise-apsides").unwrap();
         let cases = [
