@@ -133,20 +133,20 @@ pub enum AppError {
     #[error(transparent)]
     Store(#[from] montecarlo::StoreError),
     /// A shard file is not a shard result.
-    #[error("{path}: not a shard result: {message}")]
+    #[error("{path}: not a shard result: {source}")]
     Shard {
         /// The file.
         path: PathBuf,
-        /// The parser's message.
-        message: String,
+        /// The parser's error.
+        source: serde_json::Error,
     },
     /// A value could not be encoded (TOML, JSON, CSV) for this file.
-    #[error("{path}: cannot encode: {message}")]
+    #[error("{path}: cannot encode: {source}")]
     Encode {
         /// The file.
         path: PathBuf,
-        /// The encoder's message.
-        message: String,
+        /// The encoder's error (TOML, JSON or CSV).
+        source: Box<dyn std::error::Error + Send + Sync>,
     },
     /// A command-line option has a value outside its range.
     #[error("{option} = {value}: allowed {allowed}")]
@@ -209,10 +209,12 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> AppError + '_ {
     }
 }
 
-fn encoding<E: std::fmt::Display>(path: &Path) -> impl FnOnce(E) -> AppError + '_ {
+fn encoding<E: std::error::Error + Send + Sync + 'static>(
+    path: &Path,
+) -> impl FnOnce(E) -> AppError + '_ {
     move |e| AppError::Encode {
         path: path.to_owned(),
-        message: e.to_string(),
+        source: Box::new(e),
     }
 }
 
@@ -519,7 +521,7 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<(), AppError> {
         },
         other => AppError::Encode {
             path: path.to_owned(),
-            message: format!("{other:?}"),
+            source: format!("CSV: {other:?}").into(),
         },
     };
     let mut writer = csv::Writer::from_path(path).map_err(csv_error)?;
@@ -555,9 +557,9 @@ fn merge_command(shard_files: &[PathBuf], out: &Path) -> Result<Finished, AppErr
     let mut shards = Vec::new();
     for path in shard_files {
         let text = std::fs::read_to_string(path).map_err(io(path))?;
-        let shard: ShardResult = serde_json::from_str(&text).map_err(|e| AppError::Shard {
+        let shard: ShardResult = serde_json::from_str(&text).map_err(|source| AppError::Shard {
             path: path.clone(),
-            message: e.to_string(),
+            source,
         })?;
         shards.push(shard);
     }
@@ -737,7 +739,7 @@ mod tests {
         assert_eq!(io.exit_code(), exit_code::IO);
         let encode = AppError::Encode {
             path: "x".into(),
-            message: "m".into(),
+            source: Box::new(std::fmt::Error),
         };
         assert_eq!(encode.exit_code(), exit_code::INTERNAL);
         let not_empty = AppError::Output(OutputError::NotEmpty("x".into()));

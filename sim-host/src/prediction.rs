@@ -266,13 +266,24 @@ fn describe(s: &Scenario, schedule: &Schedule, mode: &str) -> String {
     }
 }
 
+/// Mean-element rates at one instant (Eqs 27–29).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct InitialRates {
+    /// ȧ, m/s.
+    pub a_m_s: f64,
+    /// ė, 1/s.
+    pub e_per_s: f64,
+    /// ω̇, rad/s.
+    pub omega_rad_s: f64,
+}
+
 /// A mean-element history predicted by the averaged model.
 #[derive(Debug, Clone)]
 pub struct Prediction {
     /// (t, elements) samples, the start included.
     pub history: Vec<(f64, MeanElements)>,
-    /// Rates at the start: ȧ m/s, ė 1/s, ω̇ rad/s.
-    pub initial_rates: (f64, f64, f64),
+    /// The mean-element rates at the start.
+    pub initial_rates: InitialRates,
     /// Why it stopped early, if it did (its time on the run's clock).
     pub stopped: Option<MeanElementsError>,
     /// The schedule flown in each span, in words: which modes, which tether schedule
@@ -290,11 +301,11 @@ pub fn predict(
     period_s: f64,
 ) -> Prediction {
     let r = mean_rates(&params, &start, schedule);
-    let initial_rates = (
-        r.semi_major_axis_m_s,
-        r.eccentricity_per_s,
-        r.arg_perigee_rad_s(start.eccentricity),
-    );
+    let initial_rates = InitialRates {
+        a_m_s: r.semi_major_axis_m_s,
+        e_per_s: r.eccentricity_per_s,
+        omega_rad_s: r.arg_perigee_rad_s(start.eccentricity),
+    };
     let step = (0.1 * period_s).clamp(1.0, 21_600.0);
     let propagator = MeanElementPropagator::new(params, schedule, step);
     let mut history = vec![(0.0, start)];
@@ -383,7 +394,7 @@ pub fn of_scenario(s: &Scenario, flight: Option<&Flight>) -> Result<Prediction, 
     };
     let mut out = Prediction {
         history: vec![(t0, start)],
-        initial_rates: (0.0, 0.0, 0.0),
+        initial_rates: InitialRates::default(),
         stopped: None,
         schedules: Vec::new(),
     };

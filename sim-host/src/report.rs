@@ -216,7 +216,11 @@ fn averaged_rates(
         let pts: Vec<(f64, f64)> = inside.iter().map(|(t, el)| (*t, f(el))).collect();
         slope(&pts)
     };
-    let (a0, e0, w0) = p.initial_rates;
+    let (a0, e0, w0) = (
+        p.initial_rates.a_m_s,
+        p.initial_rates.e_per_s,
+        p.initial_rates.omega_rad_s,
+    );
     let sense = match law {
         Some("spin-up") => 1.0,
         Some("spin-down") => -1.0,
@@ -326,7 +330,11 @@ pub fn summarize(
         expected_efficiency: flight.and_then(|f| f.expected_efficiency),
         faults_injected: flight.map_or(0, |f| f.faults_injected),
         conservation: flight.map(|f| {
-            let (e0, e1, work) = f.energy;
+            let (e0, e1, work) = (
+                f.energy.start_j_kg,
+                f.energy.end_j_kg,
+                f.energy.winch_work_j_kg,
+            );
             Conservation {
                 angular_momentum_rel: f.angular_momentum_drift,
                 energy_minus_work_rel: ((e1 - e0 - work) / e0).abs(),

@@ -39,7 +39,7 @@ pub enum RunError {
     FlightComputer(Box<dyn std::error::Error + Send + Sync>),
     /// The sensor model's noise settings are invalid.
     #[error("sensor model: {0}")]
-    Sensor(String),
+    Sensor(#[from] rand_distr::NormalError),
 }
 
 /// Everything one run produced.
@@ -66,8 +66,8 @@ pub struct Flight {
     pub angular_momentum_start: f64,
     /// Largest relative drift of the total angular momentum.
     pub angular_momentum_drift: f64,
-    /// Energy at start and end and the winch's work, J/kg.
-    pub energy: (f64, f64, f64),
+    /// Energy at start and end and the winch's work over the run.
+    pub energy: EnergyBook,
     /// Orbital period at the start, s.
     pub period_s: f64,
     /// Controller tick, s.
@@ -76,6 +76,19 @@ pub struct Flight {
     pub expected_efficiency: Option<f32>,
     /// Mean elements (and spin momentum) over consecutive whole orbits, from every tick.
     pub means: Vec<WindowMean>,
+}
+
+/// The energy account of a run, per unit total mass: E at the start and at the end
+/// (Eq 8 with the ½λ1λ2 l̇² term) and the winch's work −∫T dl (Eqs 16–19), which their
+/// difference must equal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnergyBook {
+    /// Energy at the start, J/kg.
+    pub start_j_kg: f64,
+    /// Energy at the end, J/kg.
+    pub end_j_kg: f64,
+    /// The winch's work over the run, J/kg.
+    pub winch_work_j_kg: f64,
 }
 
 /// Time averages of the osculating elements and the spin momentum over one window.
@@ -352,8 +365,7 @@ pub fn fly_with<C: FlightComputer>(
     let mut plant = Plant::new(params, winch, initial_state(s), 0.0, RUN_RTOL)?;
     let config = controller_config(s);
     config.validate()?;
-    let mut sensors =
-        Sensors::new(s.sensors, s.seed, tick_s).map_err(|e| RunError::Sensor(e.to_string()))?;
+    let mut sensors = Sensors::new(s.sensors, s.seed, tick_s)?;
 
     let at_tick = |t_s: f64| (t_s / tick_s).round() as u64;
     let mut telecommands: Vec<(u64, Telecommand)> = s
@@ -406,7 +418,11 @@ pub fn fly_with<C: FlightComputer>(
         faults_injected: faults.len() as u64,
         angular_momentum_start: start.angular_momentum_m2_s,
         angular_momentum_drift: 0.0,
-        energy: (start.energy_j_kg, start.energy_j_kg, 0.0),
+        energy: EnergyBook {
+            start_j_kg: start.energy_j_kg,
+            end_j_kg: start.energy_j_kg,
+            winch_work_j_kg: 0.0,
+        },
         period_s,
         tick_s,
         expected_efficiency: None,
@@ -543,7 +559,11 @@ pub fn fly_with<C: FlightComputer>(
         }
     }
     let end = plant.diagnostics();
-    flight.energy = (start.energy_j_kg, end.energy_j_kg, plant.winch_work_j_kg());
+    flight.energy = EnergyBook {
+        start_j_kg: start.energy_j_kg,
+        end_j_kg: end.energy_j_kg,
+        winch_work_j_kg: plant.winch_work_j_kg(),
+    };
     flight.log = log;
     flight.end_s = plant.time_s();
     flight.timeline = outcome::timeline(&flight.records, tick_s, flight.end_s);

@@ -41,7 +41,11 @@ fn retrieval_energy_jump_grows_with_spin_and_is_the_winch_work() {
     let mut jumps = Vec::new();
     for spin in [0.011, 0.021, 0.031] {
         let (s, f) = retrieval(spin);
-        let (start, end, work) = f.energy;
+        let (start, end, work) = (
+            f.energy.start_j_kg,
+            f.energy.end_j_kg,
+            f.energy.winch_work_j_kg,
+        );
         let jump = end - start;
         assert!(jump > 0.0, "{spin} rad/s: ΔE = {jump} J/kg");
         assert!(
