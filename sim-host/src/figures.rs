@@ -4,7 +4,7 @@ use crate::logbook::{self, Log};
 use crate::mean_elements::MeanElements;
 use crate::plot::{self, Panel, PlotError, Series};
 use crate::prediction::Prediction;
-use crate::report::Row;
+use crate::sil::Row;
 use crate::sil::{self, Flight};
 use std::path::Path;
 

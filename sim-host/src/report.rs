@@ -15,47 +15,6 @@ use crate::{ParamError, ValidParams};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// One row of `timeseries.csv`: truth, osculating elements, diagnostics and the command.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-pub struct Row {
-    /// Time since the start, s.
-    pub t_s: f64,
-    /// Radius of the mass center ρ, m.
-    pub rho_m: f64,
-    /// Polar angle of the mass center φ, rad, wrapped to [0, 2π).
-    pub phi_rad: f64,
-    /// Tether azimuth α from the outward radial, rad, wrapped to [0, 2π).
-    pub alpha_rad: f64,
-    /// Inertial spin rate φ̇ + α̇, rad/s.
-    pub spin_rate_rad_s: f64,
-    /// Tether length l, m.
-    pub length_m: f64,
-    /// Tether rate l̇, m/s.
-    pub length_rate_m_s: f64,
-    /// Osculating semi-major axis a, m.
-    pub a_m: f64,
-    /// Osculating eccentricity e.
-    pub e: f64,
-    /// Osculating argument of perigee ω, rad.
-    pub omega_rad: f64,
-    /// Osculating true anomaly f, rad.
-    pub f_rad: f64,
-    /// Spin angular momentum h_s = λ1λ2 l²(φ̇ + α̇) per unit total mass, m²/s.
-    pub spin_momentum_m2_s: f64,
-    /// Mechanical energy per unit total mass (Eq 8 with the l̇² term), J/kg.
-    pub energy_j_kg: f64,
-    /// Total angular momentum per unit total mass (Eq 7), m²/s.
-    pub angular_momentum_m2_s: f64,
-    /// Tether tension, N.
-    pub tension_n: f64,
-    /// Controller mode after this tick.
-    pub mode: String,
-    /// Winch command of this tick: hold, deploy or retrieve.
-    pub command: String,
-    /// Commanded reel rate, m/s (+ deploy, − retrieve).
-    pub command_rate_m_s: f64,
-}
-
 /// Mean elements at one instant.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
 pub struct MeanElements {

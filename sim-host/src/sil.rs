@@ -10,17 +10,27 @@
 //! same scenario and seed give bit-identical outputs.
 
 use crate::outcome::{self, ModeSpan, Outcome};
-use crate::report::Row;
-use crate::scenario::{
-    CommandKind as ScenarioCommand, FaultKind, Maneuver as ScenarioManeuver, Scenario,
-};
-use crate::sensor::{SensorFaults, Sensors, Truth};
+use crate::scenario::{CommandKind as ScenarioCommand, Maneuver as ScenarioManeuver, Scenario};
+use crate::sensor::Sensors;
+use crate::winch::Drive;
 use crate::{AdvanceError, Plant, PlantParams, State, Winch, WinchLimits};
 use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Rows, orbit means and the angular-momentum drift of a run.
+mod recorder;
+/// Telecommands and fault windows on the tick clock.
+mod timeline;
+/// The plant's truth as the sensors see it.
+mod truth;
+
+use recorder::Recorder;
+pub use recorder::{Row, WindowMean};
 use tether_controller::log::{Header, Record};
 use tether_controller::{
     Config, Controller, Inputs, Maneuver, Mode, Telecommand, Tick, WinchCommand,
 };
+pub use timeline::{Timeline, WinchFaults};
+pub use truth::{mean_anomaly, truth_of};
 
 /// Relative tolerance of the plant's integrator in a run.
 pub const RUN_RTOL: f64 = 1e-10;
@@ -89,45 +99,6 @@ pub struct EnergyBook {
     pub end_j_kg: f64,
     /// The winch's work over the run, J/kg.
     pub winch_work_j_kg: f64,
-}
-
-/// Time averages of the osculating elements and the spin momentum over one window.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WindowMean {
-    /// Mid-time of the window, s.
-    pub t_s: f64,
-    /// Mean semi-major axis, m.
-    pub a_m: f64,
-    /// Mean eccentricity.
-    pub e: f64,
-    /// Mean argument of perigee, rad (unwrapped: continuous from the start).
-    pub omega_rad: f64,
-    /// Mean spin angular momentum h_s, m²/s.
-    pub spin_momentum_m2_s: f64,
-}
-
-/// Sums the ticks of the current window; every tick has the same weight.
-#[derive(Debug, Default)]
-struct WindowSum {
-    start_s: f64,
-    n: u64,
-    a: f64,
-    e: f64,
-    omega: f64,
-    h: f64,
-}
-
-impl WindowSum {
-    fn mean(&self, tick_s: f64) -> WindowMean {
-        let n = self.n.max(1) as f64;
-        WindowMean {
-            t_s: self.start_s + 0.5 * (self.n as f64 - 1.0) * tick_s,
-            a_m: self.a / n,
-            e: self.e / n,
-            omega_rad: self.omega / n,
-            spin_momentum_m2_s: self.h / n,
-        }
-    }
 }
 
 /// How a run is sampled and observed.
@@ -262,21 +233,6 @@ pub fn command_name(command: WinchCommand) -> &'static str {
     }
 }
 
-/// Mean anomaly of true anomaly `f` at eccentricity `e` (e < 1), rad in [0, 2π).
-pub fn mean_anomaly(f: f64, e: f64) -> f64 {
-    let ecc = 2.0 * (((1.0 - e) / (1.0 + e)).sqrt() * (0.5 * f).tan()).atan();
-    (ecc - e * ecc.sin()).rem_euclid(std::f64::consts::TAU)
-}
-
-/// A fault window on the tick timeline.
-#[derive(Debug, Clone, Copy)]
-struct FaultWindow {
-    kind: FaultKind,
-    from: u64,
-    to: u64,
-    magnitude: f64,
-}
-
 /// What the controller decided in one tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Decision {
@@ -366,81 +322,17 @@ pub fn fly_with<C: FlightComputer>(
     let config = controller_config(s);
     config.validate()?;
     let mut sensors = Sensors::new(s.sensors, s.seed, tick_s)?;
-
-    let at_tick = |t_s: f64| (t_s / tick_s).round() as u64;
-    let mut telecommands: Vec<(u64, Telecommand)> = s
-        .telecommands
-        .iter()
-        .map(|tc| {
-            (
-                at_tick(tc.at_s),
-                telecommand(tc.command, tc.mode, tc.target),
-            )
-        })
-        .collect();
-    telecommands.sort_by_key(|(tick, _)| *tick);
-    let telecommands_not_sent: Vec<f64> = telecommands
-        .iter()
-        .filter(|(tick, _)| *tick >= ticks)
-        .map(|(tick, _)| *tick as f64 * tick_s)
-        .collect();
-    let mut pending = telecommands.into_iter().peekable();
-    let faults: Vec<FaultWindow> = s
-        .faults
-        .iter()
-        .map(|f| FaultWindow {
-            kind: f.kind,
-            from: at_tick(f.at_s),
-            to: if f.kind == FaultKind::OrbitLoss {
-                u64::MAX
-            } else {
-                at_tick(f.at_s + f.duration_s)
-            },
-            magnitude: f.magnitude,
-        })
-        .collect();
-
-    let sample_every = ((options.sample_period_s / tick_s).round() as u64).max(1);
-    let progress_every = (ticks / 200).max(1);
-    let mu = s.body.mu_m3_s2;
+    let mut timeline = Timeline::new(s, tick_s, ticks);
+    let mut drive = Drive::new(s.winch.lag_s, tick_s);
     let start = plant.diagnostics();
-    let period_s = plant.elements().period_s(mu);
+    let period_s = plant.elements().period_s(s.body.mu_m3_s2);
+    let mut recorder = Recorder::new(&plant, tick_s, options.sample_period_s, period_s);
     let mut log = Header::new(&config, 0).encode().to_vec();
-    let mut flight = Flight {
-        rows: Vec::new(),
-        log: Vec::new(),
-        records: Vec::new(),
-        ticks: 0,
-        outcome: Outcome::Nominal,
-        timeline: Vec::new(),
-        end_s: 0.0,
-        telecommands_not_sent,
-        faults_injected: faults.len() as u64,
-        angular_momentum_start: start.angular_momentum_m2_s,
-        angular_momentum_drift: 0.0,
-        energy: EnergyBook {
-            start_j_kg: start.energy_j_kg,
-            end_j_kg: start.energy_j_kg,
-            winch_work_j_kg: 0.0,
-        },
-        period_s,
-        tick_s,
-        expected_efficiency: None,
-        means: Vec::new(),
-    };
-    // The motor follows the command with a first-order lag (exact for a command held over
-    // the tick); the drum may then stall or slip (injected faults).
-    let motor_follow = if s.winch.lag_s > 0.0 {
-        1.0 - (-tick_s / s.winch.lag_s).exp()
-    } else {
-        1.0
-    };
-    let mut motor_rate = 0.0;
-    let window_ticks = ((period_s / tick_s).round() as u64).max(1);
-    let mut window = WindowSum::default();
-    let mut omega_unwrapped = plant.elements().arg_perigee_rad;
-
+    let mut records = Vec::new();
+    let mut expected_efficiency = None;
+    let progress_every = (ticks / 200).max(1);
     let mut ended: Option<Outcome> = None;
+    let mut ran = 0;
     for k in 0..ticks {
         if options
             .interrupt
@@ -451,102 +343,25 @@ pub fn fly_with<C: FlightComputer>(
             });
             break;
         }
-        let now = Tick::new(k);
         let t = k as f64 * tick_s;
-        let active = |kind: FaultKind| {
-            faults
-                .iter()
-                .find(|w| w.kind == kind && (w.from..w.to).contains(&k))
-        };
-        let state = plant.state();
-        let tether = plant.tether();
         let diag = plant.diagnostics();
-        let el = plant.elements();
-        let tension_n = diag.tension_n(s.tether.total_mass_kg);
-        let (sin_phi, cos_phi) = state.phi_rad.sin_cos();
-        let truth = Truth {
-            alpha_rad: state.alpha_rad,
-            length_m: tether.length_m,
-            length_rate_m_s: tether.rate_m_s,
-            tension_n,
-            a_m: el.semi_major_axis_m,
-            e: el.eccentricity,
-            omega_rad: el.arg_perigee_rad,
-            mean_anomaly_rad: mean_anomaly(el.true_anomaly_rad, el.eccentricity),
-            position_m: [state.rho_m * cos_phi, state.rho_m * sin_phi],
-            velocity_m_s: [
-                state.rho_dot_m_s * cos_phi - state.rho_m * state.phi_dot_rad_s * sin_phi,
-                state.rho_dot_m_s * sin_phi + state.rho_m * state.phi_dot_rad_s * cos_phi,
-            ],
-        };
-        let sensor_faults = SensorFaults {
-            alpha_dropout: active(FaultKind::AlphaDropout).is_some(),
-            tension_spike_n: active(FaultKind::TensionSpike).map(|w| w.magnitude),
-            orbit_lost: active(FaultKind::OrbitLoss).is_some(),
-        };
-        let mut inputs = sensors.measure(now, &truth, sensor_faults);
-        if pending.peek().is_some_and(|(tick, _)| *tick <= k) {
-            inputs.telecommand = pending.next().map(|(_, tc)| tc);
-        }
-        let logged = flight.records.len();
+        let truth = truth_of(&plant, &diag, s.tether.total_mass_kg);
+        let mut inputs = sensors.measure(Tick::new(k), &truth, timeline.sensor_faults(k));
+        inputs.telecommand = timeline.telecommand_due(k);
+        let logged = records.len();
         let out = computer
-            .step(now, &inputs, &mut flight.records)
+            .step(Tick::new(k), &inputs, &mut records)
             .map_err(|e| RunError::FlightComputer(Box::new(e)))?;
-        flight.expected_efficiency = out.expected_efficiency.or(flight.expected_efficiency);
-        for record in flight.records.get(logged..).unwrap_or_default() {
+        expected_efficiency = out.expected_efficiency.or(expected_efficiency);
+        for record in records.get(logged..).unwrap_or_default() {
             log.extend_from_slice(&record.encode());
         }
-        let step = (el.arg_perigee_rad - omega_unwrapped + std::f64::consts::PI)
-            .rem_euclid(std::f64::consts::TAU)
-            - std::f64::consts::PI;
-        omega_unwrapped += step;
-        if window.n == 0 {
-            window.start_s = t;
-        }
-        window.n += 1;
-        window.a += el.semi_major_axis_m;
-        window.e += el.eccentricity;
-        window.omega += omega_unwrapped;
-        window.h += diag.spin_angular_momentum_m2_s;
-        if window.n == window_ticks {
-            flight.means.push(window.mean(tick_s));
-            window = WindowSum::default();
-        }
-        let drift = ((diag.angular_momentum_m2_s - start.angular_momentum_m2_s)
-            / start.angular_momentum_m2_s)
-            .abs();
-        flight.angular_momentum_drift = flight.angular_momentum_drift.max(drift);
-        if k % sample_every == 0 {
-            flight.rows.push(Row {
-                t_s: t,
-                rho_m: state.rho_m,
-                phi_rad: state.phi_rad.rem_euclid(std::f64::consts::TAU),
-                alpha_rad: state.alpha_rad.rem_euclid(std::f64::consts::TAU),
-                spin_rate_rad_s: state.spin_rate_rad_s(),
-                length_m: tether.length_m,
-                length_rate_m_s: tether.rate_m_s,
-                a_m: el.semi_major_axis_m,
-                e: el.eccentricity,
-                omega_rad: el.arg_perigee_rad,
-                f_rad: el.true_anomaly_rad,
-                spin_momentum_m2_s: diag.spin_angular_momentum_m2_s,
-                energy_j_kg: diag.energy_j_kg,
-                angular_momentum_m2_s: diag.angular_momentum_m2_s,
-                tension_n,
-                mode: mode_name(out.mode).to_owned(),
-                command: command_name(out.command).to_owned(),
-                command_rate_m_s: f64::from(out.command.signed_rate_m_s()),
-            });
-        }
-        motor_rate += (f64::from(out.command.signed_rate_m_s()) - motor_rate) * motor_follow;
-        let slip = active(FaultKind::WinchSlip).map_or(0.0, |w| w.magnitude.clamp(0.0, 1.0));
-        let rate = if active(FaultKind::WinchStall).is_some() {
-            0.0
-        } else {
-            motor_rate * (1.0 - slip)
-        };
+        recorder.record(k, &plant, &diag, truth.tension_n, out.mode, out.command);
+        let faults = timeline.winch_faults(k);
+        let commanded = f64::from(out.command.signed_rate_m_s());
+        let rate = drive.rate_m_s(commanded, faults.stalled, faults.slip);
         plant.length_mut().command(t, rate, tick_s);
-        flight.ticks = k + 1;
+        ran = k + 1;
         if let Err(stop) = plant.advance_to(t + tick_s) {
             ended = Some(plant_stop(stop, t));
             break;
@@ -558,19 +373,32 @@ pub fn fly_with<C: FlightComputer>(
             report(k as f64 / ticks as f64);
         }
     }
-    let end = plant.diagnostics();
-    flight.energy = EnergyBook {
-        start_j_kg: start.energy_j_kg,
-        end_j_kg: end.energy_j_kg,
-        winch_work_j_kg: plant.winch_work_j_kg(),
-    };
-    flight.log = log;
-    flight.end_s = plant.time_s();
-    flight.timeline = outcome::timeline(&flight.records, tick_s, flight.end_s);
-    flight.outcome = ended
-        .or_else(|| outcome::first_departure(&flight.records, tick_s))
+    let end_s = plant.time_s();
+    let outcome = ended
+        .or_else(|| outcome::first_departure(&records, tick_s))
         .unwrap_or(Outcome::Nominal);
-    Ok(flight)
+    Ok(Flight {
+        timeline: outcome::timeline(&records, tick_s, end_s),
+        outcome,
+        end_s,
+        telecommands_not_sent: timeline.not_sent_s().to_vec(),
+        faults_injected: timeline.fault_count(),
+        angular_momentum_start: start.angular_momentum_m2_s,
+        angular_momentum_drift: recorder.angular_momentum_drift,
+        energy: EnergyBook {
+            start_j_kg: start.energy_j_kg,
+            end_j_kg: plant.diagnostics().energy_j_kg,
+            winch_work_j_kg: plant.winch_work_j_kg(),
+        },
+        period_s,
+        tick_s,
+        expected_efficiency,
+        rows: recorder.rows,
+        means: recorder.means,
+        log,
+        records,
+        ticks: ran,
+    })
 }
 
 /// The outcome of a plant that stopped advancing during the tick that started at `t_s`.

@@ -178,6 +178,44 @@ impl LengthProfile for Winch {
     }
 }
 
+/// The winch's drive between the controller's command and the drum: a motor that
+/// follows the commanded rate with a first-order lag (exact for a command held over the
+/// tick: the rate closes 1 − e^(−Δ/τ) of its gap each tick), and a drum that may stall
+/// (it does not turn) or slip (it loses a fraction of the motor's rate), as injected
+/// faults make it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drive {
+    follow: f64,
+    motor_rate_m_s: f64,
+}
+
+impl Drive {
+    /// A drive with motor time constant `lag_s` (0: the motor follows at once) for ticks
+    /// of `tick_s`, starting at rest.
+    pub fn new(lag_s: f64, tick_s: f64) -> Self {
+        let follow = if lag_s > 0.0 {
+            1.0 - (-tick_s / lag_s).exp()
+        } else {
+            1.0
+        };
+        Self {
+            follow,
+            motor_rate_m_s: 0.0,
+        }
+    }
+
+    /// The reel rate the drum gives this tick, m/s, for the `commanded_m_s` rate, a drum
+    /// that is `stalled` or slips by the fraction `slip` (in [0, 1]).
+    pub fn rate_m_s(&mut self, commanded_m_s: f64, stalled: bool, slip: f64) -> f64 {
+        self.motor_rate_m_s += (commanded_m_s - self.motor_rate_m_s) * self.follow;
+        if stalled {
+            0.0
+        } else {
+            self.motor_rate_m_s * (1.0 - slip)
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -259,5 +297,24 @@ mod tests {
         assert_eq!(e.field, Field::LengthMin);
         let e = Winch::new(limits(), 50e3, 0.0).unwrap_err();
         assert_eq!(e.field, Field::Length);
+    }
+
+    /// The motor closes 1 − e^(−Δ/τ) of its gap each tick, reaches the command in the
+    /// limit, gives nothing while stalled and loses the slip fraction.
+    #[test]
+    // A stalled drum gives exactly 0 and an instant motor exactly the command.
+    #[allow(clippy::float_cmp)]
+    fn drive_lags_stalls_and_slips() {
+        let mut d = Drive::new(1.0, 0.1);
+        let first = d.rate_m_s(2.0, false, 0.0);
+        assert!((first - 2.0 * (1.0 - (-0.1_f64).exp())).abs() < 1e-15);
+        for _ in 0..200 {
+            d.rate_m_s(2.0, false, 0.0);
+        }
+        assert!((d.rate_m_s(2.0, false, 0.0) - 2.0).abs() < 1e-6);
+        assert_eq!(d.rate_m_s(2.0, true, 0.0), 0.0);
+        assert!((d.rate_m_s(2.0, false, 0.25) - 1.5).abs() < 1e-6);
+        let mut instant = Drive::new(0.0, 0.1);
+        assert_eq!(instant.rate_m_s(-3.0, false, 0.0), -3.0);
     }
 }

@@ -252,7 +252,7 @@ fn same_scenario_and_seed_give_identical_outputs() {
     assert_eq!(a.log, b.log);
     assert_eq!(a.rows.len(), b.rows.len());
     for (x, y) in a.rows.iter().zip(&b.rows) {
-        let bits = |r: &tether_sim::report::Row| {
+        let bits = |r: &tether_sim::sil::Row| {
             [
                 r.t_s,
                 r.rho_m,
