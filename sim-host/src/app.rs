@@ -568,6 +568,57 @@ fn merge_command(shard_files: &[PathBuf], out: &Path) -> Result<Finished, AppErr
     write_campaign(out, &summary)
 }
 
+/// One campaign run, as a Monte Carlo worker flies it: the drawn scenario validated like
+/// a scenario file, then flown with the full model; any refusal is the run's failure.
+fn fly_campaign_run(s: &Scenario, interrupt: &AtomicBool) -> Result<Summary, String> {
+    s.validate()
+        .map_err(|e| format!("dispersed scenario refused: {e}"))?;
+    let started = Instant::now();
+    let options = RunOptions {
+        sample_period_s: s.duration_s,
+        progress: None,
+        interrupt: Some(interrupt),
+    };
+    let flight = sil::fly(s, &options).map_err(|e| e.to_string())?;
+    report::summarize(s, Some(&flight), None, started.elapsed().as_secs_f64())
+        .map_err(|e| e.to_string())
+}
+
+/// Flies `todo` on every core, keeping each finished run in `store` as it finishes;
+/// returns the runs flown to their end (an interrupted run is neither kept nor returned)
+/// and whether a signal stopped the campaign.
+fn fly_and_keep(
+    base: &Scenario,
+    seed: u64,
+    todo: &[u32],
+    store: &montecarlo::RunStore,
+) -> Result<(Vec<montecarlo::RunResult>, bool), AppError> {
+    let interrupt = catch_signals();
+    let fly = |s: &Scenario| fly_campaign_run(s, interrupt);
+    let bar = indicatif::ProgressBar::new(todo.len() as u64);
+    let keep_failure = std::sync::Mutex::new(None);
+    let done = |r: &montecarlo::RunResult| {
+        bar.inc(1);
+        if r.is_interrupted() {
+            return;
+        }
+        if let Err(e) = store.keep(r)
+            && let Ok(mut first) = keep_failure.lock()
+        {
+            first.get_or_insert(e);
+        }
+    };
+    let flown = montecarlo::run_parallel(base, seed, todo, &fly, &done, interrupt);
+    bar.finish_and_clear();
+    if let Some(e) = keep_failure.into_inner().ok().flatten() {
+        return Err(e.into());
+    }
+    let interrupted =
+        flown.iter().any(montecarlo::RunResult::is_interrupted) || flown.len() < todo.len();
+    let complete = flown.into_iter().filter(|r| !r.is_interrupted()).collect();
+    Ok((complete, interrupted))
+}
+
 /// `tether-sim montecarlo ...` (and `montecarlo merge FILES`). Every finished run is
 /// kept in `OUT/runs/` as it finishes; the same command again resumes an interrupted
 /// campaign, flying only the runs not kept yet.
@@ -582,8 +633,7 @@ fn montecarlo_command(args: &MonteCarloArgs) -> Result<Finished, AppError> {
         .map(Shard::parse)
         .transpose()?
         .unwrap_or(Shard::WHOLE);
-    let text = base.to_toml().map_err(encoding(&args.out))?;
-    let fingerprint = montecarlo::fingerprint(&text);
+    let fingerprint = montecarlo::fingerprint(&base.to_toml().map_err(encoding(&args.out))?);
     let store = montecarlo::RunStore::open(&args.out, &fingerprint, args.runs, args.seed)?;
     let indices: Vec<u32> = shard.runs(args.runs).collect();
     let mut results = store.load(&indices)?;
@@ -600,41 +650,8 @@ fn montecarlo_command(args: &MonteCarloArgs) -> Result<Finished, AppError> {
             store.path().display()
         );
     }
-    let interrupt = catch_signals();
-    let fly = |s: &Scenario| -> Result<Summary, String> {
-        s.validate()
-            .map_err(|e| format!("dispersed scenario refused: {e}"))?;
-        let started = Instant::now();
-        let options = RunOptions {
-            sample_period_s: s.duration_s,
-            progress: None,
-            interrupt: Some(interrupt),
-        };
-        let flight = sil::fly(s, &options).map_err(|e| e.to_string())?;
-        report::summarize(s, Some(&flight), None, started.elapsed().as_secs_f64())
-            .map_err(|e| e.to_string())
-    };
-    let bar = indicatif::ProgressBar::new(todo.len() as u64);
-    let keep_failure = std::sync::Mutex::new(None);
-    let done = |r: &montecarlo::RunResult| {
-        bar.inc(1);
-        if r.is_interrupted() {
-            return;
-        }
-        if let Err(e) = store.keep(r)
-            && let Ok(mut first) = keep_failure.lock()
-        {
-            first.get_or_insert(e);
-        }
-    };
-    let flown = montecarlo::run_parallel(&base, args.seed, &todo, &fly, &done, interrupt);
-    bar.finish_and_clear();
-    if let Some(e) = keep_failure.into_inner().ok().flatten() {
-        return Err(e.into());
-    }
-    let interrupted =
-        flown.iter().any(montecarlo::RunResult::is_interrupted) || flown.len() < todo.len();
-    results.extend(flown.into_iter().filter(|r| !r.is_interrupted()));
+    let (flown, interrupted) = fly_and_keep(&base, args.seed, &todo, &store)?;
+    results.extend(flown);
     results.sort_by_key(|r| r.run);
     if interrupted {
         emit(&format!(
@@ -645,9 +662,6 @@ fn montecarlo_command(args: &MonteCarloArgs) -> Result<Finished, AppError> {
         ))?;
         return Ok(Finished::Interrupted);
     }
-    let shard_path = args
-        .out
-        .join(format!("shard-{}-of-{}.json", shard.index, shard.count));
     let result = ShardResult {
         scenario: base.name.clone(),
         scenario_fingerprint: fingerprint,
@@ -656,28 +670,29 @@ fn montecarlo_command(args: &MonteCarloArgs) -> Result<Finished, AppError> {
         shard,
         outcomes: results,
     };
-    let json = serde_json::to_string_pretty(&result).map_err(encoding(&shard_path))? + "\n";
-    crate::output_folder::write_atomically(&shard_path, json.as_bytes())
-        .map_err(io(&shard_path))?;
-    emit(&format!(
-        "shard result written to {}\n",
-        shard_path.display()
-    ))?;
+    write_shard(&args.out, &result)
+}
+
+/// Writes `shard-K-of-N.json` (atomically); a whole campaign also gets its summary.
+fn write_shard(out: &Path, result: &ShardResult) -> Result<Finished, AppError> {
+    let shard = result.shard;
+    let path = out.join(format!("shard-{}-of-{}.json", shard.index, shard.count));
+    let json = serde_json::to_string_pretty(result).map_err(encoding(&path))? + "\n";
+    crate::output_folder::write_atomically(&path, json.as_bytes()).map_err(io(&path))?;
+    emit(&format!("shard result written to {}\n", path.display()))?;
     if shard == Shard::WHOLE {
-        let summary = montecarlo::merge(std::slice::from_ref(&result))?;
-        return write_campaign(&args.out, &summary);
+        let summary = montecarlo::merge(std::slice::from_ref(result))?;
+        return write_campaign(out, &summary);
     }
-    Ok(
-        if result
-            .outcomes
-            .iter()
-            .all(montecarlo::RunResult::is_nominal)
-        {
-            Finished::Nominal
-        } else {
-            Finished::NotNominal
-        },
-    )
+    let nominal = result
+        .outcomes
+        .iter()
+        .all(montecarlo::RunResult::is_nominal);
+    Ok(if nominal {
+        Finished::Nominal
+    } else {
+        Finished::NotNominal
+    })
 }
 
 fn write_campaign(out: &Path, summary: &montecarlo::CampaignSummary) -> Result<Finished, AppError> {

@@ -19,7 +19,35 @@ pub fn of_run(
     flight: Option<&Flight>,
     prediction: Option<&Prediction>,
 ) -> Result<(), PlotError> {
-    let hours = |t: f64| t / 3_600.0;
+    elements_figure(dir, flight, prediction)?;
+    if let Some(fl) = flight {
+        tether_figure(dir, fl)?;
+        switching_figure(dir, fl)?;
+    }
+    Ok(())
+}
+
+fn hours(t_s: f64) -> f64 {
+    t_s / 3_600.0
+}
+
+/// One line series.
+fn line<'a>(label: &'static str, points: &'a [(f64, f64)]) -> Series<'a> {
+    Series {
+        label,
+        points,
+        dots: false,
+    }
+}
+
+/// `elements.svg`: mean a, e, ω of the full model (orbit means) and of the averaged
+/// model. A model that did not run gets no legend entry: an averaged-only run claims no
+/// full model.
+fn elements_figure(
+    dir: &Path,
+    flight: Option<&Flight>,
+    prediction: Option<&Prediction>,
+) -> Result<(), PlotError> {
     let means = |f: fn(&sil::WindowMean) -> f64| -> Vec<(f64, f64)> {
         flight
             .map(|fl| fl.means.iter().map(|m| (hours(m.t_s), f(m))).collect())
@@ -30,35 +58,21 @@ pub fn of_run(
             .map(|p| p.history.iter().map(|(t, el)| (hours(*t), f(el))).collect())
             .unwrap_or_default()
     };
-    let rows = |f: fn(&Row) -> f64| -> Vec<(f64, f64)> {
-        flight
-            .map(|fl| fl.rows.iter().map(|r| (hours(r.t_s), f(r))).collect())
-            .unwrap_or_default()
-    };
-    let (a_full, e_full, w_full) = (
+    let a = (
         means(|m| m.a_m / 1e3),
-        means(|m| m.e),
-        means(|m| m.omega_rad.to_degrees()),
-    );
-    let (a_avg, e_avg, w_avg) = (
         averaged(|el| el.semi_major_axis_m / 1e3),
-        averaged(|el| el.eccentricity),
+    );
+    let e = (means(|m| m.e), averaged(|el| el.eccentricity));
+    let w = (
+        means(|m| m.omega_rad.to_degrees()),
         averaged(|el| el.arg_perigee_rad.to_degrees()),
     );
-    // A model that did not run gets no legend entry: an averaged-only run claims no
-    // full model.
-    fn pair<'a>(full: &'a [(f64, f64)], avg: &'a [(f64, f64)]) -> Vec<Series<'a>> {
+    type Curves = (Vec<(f64, f64)>, Vec<(f64, f64)>);
+    fn pair(curves: &Curves) -> Vec<Series<'_>> {
+        let (full, avg) = curves;
         [
-            Series {
-                label: "full model (orbit means)",
-                points: full,
-                dots: false,
-            },
-            Series {
-                label: "averaged model",
-                points: avg,
-                dots: false,
-            },
+            line("full model (orbit means)", full),
+            line("averaged model", avg),
         ]
         .into_iter()
         .filter(|s| !s.points.is_empty())
@@ -69,67 +83,50 @@ pub fn of_run(
         (Some(_), None) => "Mean elements: full dynamics in the loop",
         (None, _) => "Mean elements: averaged model only (the controller did not fly)",
     };
-    plot::stacked(
-        &dir.join("elements.svg"),
-        title,
-        "t (h)",
-        &[
-            Panel {
-                y_label: "a (km)",
-                series: pair(&a_full, &a_avg),
-            },
-            Panel {
-                y_label: "e",
-                series: pair(&e_full, &e_avg),
-            },
-            Panel {
-                y_label: "ω (deg)",
-                series: pair(&w_full, &w_avg),
-            },
-        ],
-    )?;
-    let Some(fl) = flight else { return Ok(()) };
+    let panels = [
+        Panel {
+            y_label: "a (km)",
+            series: pair(&a),
+        },
+        Panel {
+            y_label: "e",
+            series: pair(&e),
+        },
+        Panel {
+            y_label: "ω (deg)",
+            series: pair(&w),
+        },
+    ];
+    plot::stacked(&dir.join("elements.svg"), title, "t (h)", &panels)
+}
+
+/// `tether.svg`: length, reel rate, spin rate and spin angular momentum.
+fn tether_figure(dir: &Path, fl: &Flight) -> Result<(), PlotError> {
+    let rows = |f: fn(&Row) -> f64| -> Vec<(f64, f64)> {
+        fl.rows.iter().map(|r| (hours(r.t_s), f(r))).collect()
+    };
     let (length, rate) = (rows(|r| r.length_m / 1e3), rows(|r| r.length_rate_m_s));
     let (spin, h) = (rows(|r| r.spin_rate_rad_s), rows(|r| r.spin_momentum_m2_s));
+    let panel = |y_label, label, points| Panel {
+        y_label,
+        series: vec![line(label, points)],
+    };
     plot::stacked(
         &dir.join("tether.svg"),
         "Tether length, reel rate, spin rate and spin angular momentum",
         "t (h)",
         &[
-            Panel {
-                y_label: "l (km)",
-                series: vec![Series {
-                    label: "length",
-                    points: &length,
-                    dots: false,
-                }],
-            },
-            Panel {
-                y_label: "dl/dt (m/s)",
-                series: vec![Series {
-                    label: "reel rate",
-                    points: &rate,
-                    dots: false,
-                }],
-            },
-            Panel {
-                y_label: "φ̇+α̇ (rad/s)",
-                series: vec![Series {
-                    label: "spin rate",
-                    points: &spin,
-                    dots: false,
-                }],
-            },
-            Panel {
-                y_label: "h_s (m²/s)",
-                series: vec![Series {
-                    label: "spin momentum",
-                    points: &h,
-                    dots: false,
-                }],
-            },
+            panel("l (km)", "length", &length),
+            panel("dl/dt (m/s)", "reel rate", &rate),
+            panel("φ̇+α̇ (rad/s)", "spin rate", &spin),
+            panel("h_s (m²/s)", "spin momentum", &h),
         ],
-    )?;
+    )
+}
+
+/// `switching.svg`: the phase of every length transition's midpoint and its error
+/// against the ideal switching point.
+fn switching_figure(dir: &Path, fl: &Flight) -> Result<(), PlotError> {
     type Points = Vec<(f64, f64)>;
     let (mids, errors): (Points, Points) = logbook::switches(&fl.records)
         .iter()
@@ -138,6 +135,11 @@ pub fn of_run(
             ((t, sw.mid_rad.to_degrees()), (t, sw.error_rad.to_degrees()))
         })
         .unzip();
+    let dots = |label, points| Series {
+        label,
+        points,
+        dots: true,
+    };
     plot::stacked(
         &dir.join("switching.svg"),
         "Switching phases of the length transitions (midpoint against the ideal point)",
@@ -145,23 +147,14 @@ pub fn of_run(
         &[
             Panel {
                 y_label: "midpoint phase (deg)",
-                series: vec![Series {
-                    label: "f or α at mid-transition",
-                    points: &mids,
-                    dots: true,
-                }],
+                series: vec![dots("f or α at mid-transition", &mids)],
             },
             Panel {
                 y_label: "error (deg)",
-                series: vec![Series {
-                    label: "midpoint − ideal",
-                    points: &errors,
-                    dots: true,
-                }],
+                series: vec![dots("midpoint − ideal", &errors)],
             },
         ],
-    )?;
-    Ok(())
+    )
 }
 
 /// The figure of a command log, `log.svg`: commanded rates, lengths acted on, modes and

@@ -201,6 +201,84 @@ fn averaged_rates(
     }
 }
 
+/// Records by winch command kind and by reason.
+type Counts = (BTreeMap<String, u64>, BTreeMap<String, u64>);
+
+fn counts(flight: Option<&Flight>) -> Counts {
+    let (mut commands, mut reasons) = (BTreeMap::new(), BTreeMap::new());
+    for r in flight.map_or(&[][..], |f| &f.records[..]) {
+        *commands
+            .entry(sil::command_name(r.command).to_owned())
+            .or_insert(0) += 1;
+        *reasons.entry(logbook::reason_name(&r.reason)).or_insert(0) += 1;
+    }
+    (commands, reasons)
+}
+
+/// The law compared: the first one that flew, or (averaged only) the first one the
+/// telecommands ask for.
+fn compared_law(s: &Scenario, flight: Option<&Flight>) -> Option<String> {
+    match flight {
+        Some(f) => f
+            .timeline
+            .iter()
+            .find(|sp| sp.is_maneuver())
+            .map(|sp| sp.mode.clone()),
+        None => s
+            .telecommands
+            .iter()
+            .find_map(|tc| tc.mode)
+            .filter(|m| !matches!(m, Maneuver::Idle | Maneuver::Hold))
+            .and_then(|m| serde_json::to_value(m).ok())
+            .and_then(|v| v.as_str().map(str::to_owned)),
+    }
+}
+
+/// The span compared: the orbit means inside the law's spans (a flight), or the whole
+/// propagation (averaged only).
+fn compared_window(flight: Option<&Flight>, prediction: Option<&Prediction>) -> Option<(f64, f64)> {
+    match flight {
+        Some(f) => {
+            let inside: Vec<f64> = f
+                .means
+                .iter()
+                .map(|m| m.t_s)
+                .filter(|&t| in_law(&f.timeline, t))
+                .collect();
+            inside.first().zip(inside.last()).map(|(a, b)| (*a, *b))
+        }
+        None => prediction.and_then(|p| Some((p.history.first()?.0, p.history.last()?.0))),
+    }
+}
+
+/// The flight's outcome, or the averaged propagation's when there is no flight.
+fn outcome_of(flight: Option<&Flight>, prediction: Option<&Prediction>) -> Outcome {
+    match (flight, prediction) {
+        (Some(f), _) => f.outcome.clone(),
+        (None, Some(p)) => p
+            .stopped
+            .map_or(Outcome::Nominal, |stop| Outcome::AveragedStopped {
+                reason: stop.to_string(),
+                t_s: stop.t_s(),
+            }),
+        (None, None) => Outcome::Nominal,
+    }
+}
+
+fn conservation_of(f: &Flight) -> Conservation {
+    let (e0, e1, work) = (
+        f.energy.start_j_kg,
+        f.energy.end_j_kg,
+        f.energy.winch_work_j_kg,
+    );
+    Conservation {
+        angular_momentum_rel: f.angular_momentum_drift,
+        energy_minus_work_rel: ((e1 - e0 - work) / e0).abs(),
+        energy_change_j_kg: e1 - e0,
+        winch_work_j_kg: work,
+    }
+}
+
 /// The summary of a run (either model may be absent).
 pub fn summarize(
     s: &Scenario,
@@ -215,68 +293,19 @@ pub fn summarize(
         e: m.e,
         omega_deg: m.omega_rad.to_degrees(),
     };
-    let mut commands = BTreeMap::new();
-    let mut reasons = BTreeMap::new();
-    if let Some(f) = flight {
-        for r in &f.records {
-            *commands
-                .entry(sil::command_name(r.command).to_owned())
-                .or_insert(0) += 1;
-            *reasons.entry(logbook::reason_name(&r.reason)).or_insert(0) += 1;
-        }
-    }
-    let timeline = match flight {
-        Some(f) => f.timeline.clone(),
-        None => Vec::new(),
-    };
-    let law = match flight {
-        Some(f) => f
-            .timeline
-            .iter()
-            .find(|sp| sp.is_maneuver())
-            .map(|sp| sp.mode.clone()),
-        None => s
-            .telecommands
-            .iter()
-            .find_map(|tc| tc.mode)
-            .filter(|m| !matches!(m, Maneuver::Idle | Maneuver::Hold))
-            .and_then(|m| serde_json::to_value(m).ok())
-            .and_then(|v| v.as_str().map(str::to_owned)),
-    };
-    // The span compared: orbit means inside the law's spans (a flight), or the whole
-    // propagation (averaged only).
-    let window = match flight {
-        Some(f) => {
-            let inside: Vec<f64> = f
-                .means
-                .iter()
-                .map(|m| m.t_s)
-                .filter(|&t| in_law(&f.timeline, t))
-                .collect();
-            inside.first().zip(inside.last()).map(|(a, b)| (*a, *b))
-        }
-        None => prediction.and_then(|p| Some((p.history.first()?.0, p.history.last()?.0))),
-    };
+    let (commands, reasons) = counts(flight);
+    let law = compared_law(s, flight);
+    let window = compared_window(flight, prediction);
     let rates_averaged = prediction
         .filter(|_| law.is_some())
         .map(|p| averaged_rates(s, &params, p, window, law.as_deref()));
-    let outcome = match (flight, prediction) {
-        (Some(f), _) => f.outcome.clone(),
-        (None, Some(p)) => p
-            .stopped
-            .map_or(Outcome::Nominal, |stop| Outcome::AveragedStopped {
-                reason: stop.to_string(),
-                t_s: stop.t_s(),
-            }),
-        (None, None) => Outcome::Nominal,
-    };
     Ok(Summary {
         scenario: s.name.clone(),
         seed: s.seed,
         duration_s: s.duration_s,
         ticks: flight.map_or(0, |f| f.ticks),
-        outcome,
-        timeline,
+        outcome: outcome_of(flight, prediction),
+        timeline: flight.map_or_else(Vec::new, |f| f.timeline.clone()),
         telecommands_not_sent: flight.map_or_else(Vec::new, |f| f.telecommands_not_sent.clone()),
         compared_span_s: window.filter(|_| law.is_some()),
         averaged_schedules: prediction.map_or_else(Vec::new, |p| p.schedules.clone()),
@@ -288,25 +317,14 @@ pub fn summarize(
         reasons,
         expected_efficiency: flight.and_then(|f| f.expected_efficiency),
         faults_injected: flight.map_or(0, |f| f.faults_injected),
-        conservation: flight.map(|f| {
-            let (e0, e1, work) = (
-                f.energy.start_j_kg,
-                f.energy.end_j_kg,
-                f.energy.winch_work_j_kg,
-            );
-            Conservation {
-                angular_momentum_rel: f.angular_momentum_drift,
-                energy_minus_work_rel: ((e1 - e0 - work) / e0).abs(),
-                energy_change_j_kg: e1 - e0,
-                winch_work_j_kg: work,
-            }
-        }),
+        conservation: flight.map(conservation_of),
         wall_time_s: wall_s,
     })
 }
 
-/// The summary as a small table for stdout.
-pub fn summary_table(s: &Summary) -> String {
+/// The opening of the summary table: the outcome, the modes flown, notes and what the
+/// averaged figures stand for.
+fn summary_head(s: &Summary) -> String {
     let averaged_only = s.rates_full.is_none() && s.ticks == 0;
     let mut out = if averaged_only && s.outcome.is_nominal() {
         "AVERAGED MODEL ONLY: propagated to the end under the commanded schedule \
@@ -344,6 +362,12 @@ pub fn summary_table(s: &Summary) -> String {
     for line in &s.averaged_schedules {
         out += &format!("averaged schedule: {line}\n");
     }
+    out
+}
+
+/// The summary as a small table for stdout: the outcome first.
+pub fn summary_table(s: &Summary) -> String {
+    let mut out = summary_head(s);
     if let (Some(i), Some(f)) = (s.initial, s.final_) {
         out += &format!(
             "mean a {:.1} → {:.1} m   e {:.6} → {:.6}   ω {:.5} → {:.5} deg\n",

@@ -310,15 +310,7 @@ pub fn fly_with<C: FlightComputer>(
     let s = scenario;
     let tick_s = 1.0 / f64::from(s.controller.tick_hz);
     let ticks = (s.duration_s / tick_s).round() as u64;
-    let params = plant_params(s)?;
-    let limits = WinchLimits {
-        length_min_m: s.tether.length_min_m,
-        length_max_m: s.tether.length_max_m,
-        rate_max_m_s: s.winch.rate_max_m_s,
-        accel_max_m_s2: s.winch.accel_max_m_s2,
-    };
-    let winch = Winch::new(limits, s.tether.length_m, 0.0)?;
-    let mut plant = Plant::new(params, winch, initial_state(s), 0.0, RUN_RTOL)?;
+    let mut plant = plant_of(s)?;
     let config = controller_config(s);
     config.validate()?;
     let mut sensors = Sensors::new(s.sensors, s.seed, tick_s)?;
@@ -333,11 +325,13 @@ pub fn fly_with<C: FlightComputer>(
     let progress_every = (ticks / 200).max(1);
     let mut ended: Option<Outcome> = None;
     let mut ran = 0;
-    for k in 0..ticks {
-        if options
+    let interrupted = || {
+        options
             .interrupt
             .is_some_and(|flag| flag.load(Ordering::Relaxed))
-        {
+    };
+    for k in 0..ticks {
+        if interrupted() {
             ended = Some(Outcome::Interrupted {
                 t_s: k as f64 * tick_s,
             });
@@ -399,6 +393,25 @@ pub fn fly_with<C: FlightComputer>(
         records,
         ticks: ran,
     })
+}
+
+/// The plant a scenario flies: its parameters, its winch at the initial length, its
+/// initial state, at the runner's tolerance.
+fn plant_of(s: &Scenario) -> Result<Plant<Winch>, RunError> {
+    let limits = WinchLimits {
+        length_min_m: s.tether.length_min_m,
+        length_max_m: s.tether.length_max_m,
+        rate_max_m_s: s.winch.rate_max_m_s,
+        accel_max_m_s2: s.winch.accel_max_m_s2,
+    };
+    let winch = Winch::new(limits, s.tether.length_m, 0.0)?;
+    Ok(Plant::new(
+        plant_params(s)?,
+        winch,
+        initial_state(s),
+        0.0,
+        RUN_RTOL,
+    )?)
 }
 
 /// The outcome of a plant that stopped advancing during the tick that started at `t_s`.
