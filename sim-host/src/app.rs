@@ -11,6 +11,7 @@ use crate::prediction::{self, Prediction};
 use crate::report::{self, Summary};
 use crate::scenario::{self, Scenario};
 use crate::sil::{self, Flight, Row, RunOptions};
+use crate::ulog;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -88,8 +89,13 @@ fn catch_signals() -> &'static AtomicBool {
 
 /// Writes `text` to stdout; a reader that went away (`| head`) ends the output quietly.
 fn emit(text: &str) -> Result<(), AppError> {
+    emit_bytes(text.as_bytes())
+}
+
+/// Writes `bytes` to stdout, as [`emit`].
+fn emit_bytes(bytes: &[u8]) -> Result<(), AppError> {
     let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+    match out.write_all(bytes).and_then(|()| out.flush()) {
         Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(AppError::Io {
             path: PathBuf::from("<stdout>"),
             source: e,
@@ -495,6 +501,17 @@ pub fn write_outputs(
     if let Some(f) = flight {
         write(&dir.join("commands.log"), &f.log)?;
         write_csv(&dir.join("timeseries.csv"), &f.rows)?;
+        let log = Log::parse(&f.log).map_err(|error| logbook::LogError::Header {
+            path: "commands.log".into(),
+            error,
+        })?;
+        let outcome = summary.outcome.to_string();
+        let about = ulog::About {
+            scenario: &s.name,
+            outcome: &outcome,
+        };
+        let bytes = ulog::encode(about, &log.header, &log.records, &f.rows, f.tick_s);
+        write(&dir.join("run.ulg"), bytes)?;
     }
     if let Some(p) = prediction {
         let mut text = String::from("t_s,a_m,e,omega_rad\n");
@@ -535,7 +552,23 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<(), AppError> {
 fn log(cmd: &LogCommand) -> Result<Finished, AppError> {
     match cmd {
         LogCommand::Inspect { file } => emit(&logbook::inspect(&Log::read(file)?))?,
-        LogCommand::Export { file, .. } => emit(&logbook::export_csv(&Log::read(file)?))?,
+        LogCommand::Export {
+            file, ulog: false, ..
+        } => {
+            emit(&logbook::export_csv(&Log::read(file)?))?;
+        }
+        LogCommand::Export {
+            file, ulog: true, ..
+        } => {
+            let log = Log::read(file)?;
+            let name = file.display().to_string();
+            let about = ulog::About {
+                scenario: &name,
+                outcome: "command log only (no run outcome)",
+            };
+            let bytes = ulog::encode(about, &log.header, &log.records, &[], log.tick_s());
+            emit_bytes(&bytes)?;
+        }
         LogCommand::Plot { file, out } => {
             let log = Log::read(file)?;
             std::fs::create_dir_all(out).map_err(io(out))?;

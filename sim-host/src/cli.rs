@@ -134,13 +134,19 @@ pub enum LogCommand {
         /// The command log file.
         file: PathBuf,
     },
-    /// Every record as CSV on stdout.
+    /// Every record on stdout: as CSV, or as a ULog file (pyulog, PlotJuggler, Flight
+    /// Review).
+    #[command(group = clap::ArgGroup::new("format").required(true).args(["csv", "ulog"]))]
     Export {
         /// The command log file.
         file: PathBuf,
-        /// Write CSV (the only format so far; the flag keeps scripts explicit).
-        #[arg(long, required = true)]
+        /// Write CSV, one line per record.
+        #[arg(long)]
         csv: bool,
+        /// Write ULog (binary): every record as a `winch_command` message, the
+        /// configuration as parameters, every decision as a logged string.
+        #[arg(long)]
+        ulog: bool,
     },
     /// SVG plots of the commands, modes and switching phases.
     Plot {

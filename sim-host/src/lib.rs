@@ -87,6 +87,8 @@ pub mod scenario;
 pub mod sensor;
 /// The lockstep SIL runner: plant → sensors → controller → winch, tick by tick.
 pub mod sil;
+/// A run or a command log as a ULog file (PX4's log format: pyulog, PlotJuggler).
+pub mod ulog;
 
 pub use diagnostics::Diagnostics;
 pub use elements::Elements;
