@@ -38,7 +38,7 @@
 //! [`HostLink::exchange`]: tether_hil::host::HostLink::exchange
 //! [`Loopback`]: tether_hil::host::loopback::Loopback
 //! [`fly_on_qemu`]: crate::pil::fly_on_qemu
-//! [`controller_config`]: crate::sil::controller_config
+//! [`controller_config`]: crate::scenario::controller_config
 //! [`sil::fly_with`]: crate::sil::fly_with
 //! [`HostError::WrongTick`]: tether_hil::host::HostError::WrongTick
 
@@ -145,7 +145,7 @@ pub struct TargetComputer<S> {
 }
 
 impl<S: Read + Write> TargetComputer<S> {
-    /// Configures the target on `stream` for `scenario` ([`sil::controller_config`] and
+    /// Configures the target on `stream` for `scenario` ([`controller_config`](crate::scenario::controller_config) and
     /// its initial tether length); with `corrupt_every_ticks` = N, a bad frame goes before
     /// every N-th tick's frame.
     ///
@@ -157,7 +157,7 @@ impl<S: Read + Write> TargetComputer<S> {
         corrupt_every_ticks: Option<u64>,
     ) -> Result<Self, PilError> {
         let mut link = HostLink::new(stream);
-        let config = sil::controller_config(scenario);
+        let config = crate::scenario::controller_config(scenario);
         link.configure(&config, scenario.tether.length_m as f32)?;
         Ok(Self {
             link,

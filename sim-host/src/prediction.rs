@@ -312,7 +312,7 @@ pub fn spin_momentum_rate(
 /// # Errors
 /// [`ParamError`] when the plant refuses the scenario's parameters.
 pub fn of_scenario(s: &Scenario, flight: Option<&Flight>) -> Result<Prediction, ParamError> {
-    let params = crate::sil::plant_params(s)?;
+    let params = crate::scenario::plant_params(s)?;
     let (t0, start) = match flight.and_then(|f| f.means.first()) {
         Some(m) => (
             m.t_s,

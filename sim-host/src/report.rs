@@ -220,7 +220,7 @@ pub fn summarize(
     prediction: Option<&Prediction>,
     wall_s: f64,
 ) -> Result<Summary, ParamError> {
-    let params = sil::plant_params(s)?;
+    let params = crate::scenario::plant_params(s)?;
     let mean_row = |m: &sil::WindowMean| MeanElements {
         t_s: m.t_s,
         a_m: m.a_m,

@@ -11,14 +11,12 @@
 
 use crate::report::Row;
 use crate::scenario::{
-    CommandKind as ScenarioCommand, FaultKind, Maneuver as ScenarioManeuver, Scenario,
+    FaultKind, Scenario, controller_config, initial_state, plant_params, telecommand,
 };
 use crate::sensor::{SensorFaults, Sensors, Truth};
-use crate::{Plant, PlantParams, State, Winch, WinchLimits};
+use crate::{Plant, Winch, WinchLimits};
 use tether_controller::log::{Header, Record};
-use tether_controller::{
-    Config, Controller, Inputs, Maneuver, Mode, Telecommand, Tick, WinchCommand,
-};
+use tether_controller::{Controller, Inputs, Maneuver, Mode, Telecommand, Tick, WinchCommand};
 
 /// Relative tolerance of the plant's integrator in a run.
 pub const RUN_RTOL: f64 = 1e-10;
@@ -116,97 +114,6 @@ pub struct RunOptions<'a> {
     pub sample_period_s: f64,
     /// Called now and then with the fraction done (for a progress bar).
     pub progress: Option<&'a (dyn Fn(f64) + Sync)>,
-}
-
-/// The plant's initial state from the scenario's orbit and spin.
-pub fn initial_state(s: &Scenario) -> State {
-    let mu = s.body.mu_m3_s2;
-    let (e, f) = (s.orbit.eccentricity, s.orbit.true_anomaly_rad);
-    let p = s.perigee_radius_m() * (1.0 + e);
-    let rho = p / (1.0 + e * f.cos());
-    let phi_dot = (mu * p).sqrt() / (rho * rho);
-    State {
-        rho_m: rho,
-        rho_dot_m_s: (mu / p).sqrt() * e * f.sin(),
-        phi_rad: s.orbit.argument_of_perigee_rad + f,
-        phi_dot_rad_s: phi_dot,
-        alpha_rad: s.tether.spin_angle_rad,
-        alpha_dot_rad_s: s.tether.spin_rate_rad_s - phi_dot,
-    }
-}
-
-/// The plant parameters of a scenario (mass split, central body).
-///
-/// # Errors
-/// [`ParamError`](crate::ParamError) when the plant refuses them.
-pub fn plant_params(s: &Scenario) -> Result<crate::ValidParams, crate::ParamError> {
-    PlantParams {
-        lambda1: s.tether.lambda1,
-        mu_m3_s2: s.body.mu_m3_s2,
-        body_radius_m: s.body.radius_m,
-        ..PlantParams::default()
-    }
-    .validate()
-}
-
-/// The flight configuration a scenario flies with (fields it does not set keep the
-/// controller's defaults).
-pub fn controller_config(s: &Scenario) -> Config {
-    let t = &s.tether;
-    let k = &s.controller;
-    Config {
-        lambda1: t.lambda1 as f32,
-        tether_min_m: t.length_min_m as f32,
-        tether_max_m: t.length_max_m as f32,
-        winch_rate_max_m_s: s.winch.rate_max_m_s as f32,
-        winch_accel_max_m_s2: s.winch.accel_max_m_s2 as f32,
-        tick_period_us: 1_000_000 / k.tick_hz,
-        mu_m3_s2: s.body.mu_m3_s2,
-        body_radius_m: s.body.radius_m as f32,
-        perigee_floor_altitude_m: k.perigee_floor_altitude_m as f32,
-        spin_rate_max_rad_s: k.spin_rate_max_rad_s as f32,
-        tension_max_n: k.tension_max_n as f32,
-        transition_fraction_max: k.transition_fraction_max as f32,
-        efficiency_min: k.efficiency_min as f32,
-        averaging_ratio_min: k.averaging_ratio_min as f32,
-        alpha_timeout_ticks: (k.alpha_timeout_s * f64::from(k.tick_hz)).round() as u32,
-        orbit_timeout_ticks: (k.orbit_timeout_s * f64::from(k.tick_hz)).round() as u32,
-        winch_tracking_tolerance_m_s: k.winch_tracking_tolerance_m_s as f32,
-        winch_tracking_ticks: k.winch_tracking_ticks,
-        ..Config::default()
-    }
-}
-
-/// The controller's telecommand for a scenario telecommand.
-pub fn telecommand(
-    command: ScenarioCommand,
-    mode: Option<ScenarioManeuver>,
-    target: Option<f64>,
-) -> Telecommand {
-    let target = target.unwrap_or(0.0) as f32;
-    match (command, mode) {
-        (ScenarioCommand::Abort, _) => Telecommand::Abort,
-        (ScenarioCommand::Select, None | Some(ScenarioManeuver::Hold)) => Telecommand::Hold,
-        (ScenarioCommand::Select, Some(ScenarioManeuver::Idle)) => Telecommand::Idle,
-        (ScenarioCommand::Select, Some(m)) => Telecommand::Engage(match m {
-            ScenarioManeuver::SpinUp => Maneuver::SpinUp {
-                target_rate_rad_s: target,
-            },
-            ScenarioManeuver::SpinDown => Maneuver::SpinDown {
-                target_rate_rad_s: target,
-            },
-            ScenarioManeuver::RaiseApsides => Maneuver::RaiseApsides,
-            ScenarioManeuver::LowerApsides => Maneuver::LowerApsides,
-            ScenarioManeuver::AdvancePerigee => Maneuver::AdvancePerigee,
-            ScenarioManeuver::RegressPerigee => Maneuver::RegressPerigee,
-            ScenarioManeuver::HoldApsides => Maneuver::KeepForce { force_m_s2: target },
-            ScenarioManeuver::FrozenOrbit => Maneuver::Freeze {
-                amplitude_m_s2: target,
-            },
-            ScenarioManeuver::ReelTo => Maneuver::ReelTo { length_m: target },
-            ScenarioManeuver::Idle | ScenarioManeuver::Hold => return Telecommand::Hold,
-        }),
-    }
 }
 
 /// Short stable name of a mode, for the CSV and the summary.
@@ -318,7 +225,7 @@ pub fn fly(scenario: &Scenario, options: &RunOptions<'_>) -> Result<Flight, RunE
 }
 
 /// Flies `scenario` closed-loop with the flight code on `computer` (configured by the
-/// caller with [`controller_config`] and the scenario's initial length).
+/// caller with [`controller_config`](crate::scenario::controller_config) and the scenario's initial length).
 ///
 /// # Errors
 /// As [`fly`], and [`RunError::FlightComputer`] when a step fails.
@@ -328,7 +235,7 @@ pub fn fly_with<C: FlightComputer>(
     computer: &mut C,
 ) -> Result<Flight, RunError> {
     let s = scenario;
-    let tick_s = 1.0 / f64::from(s.controller.tick_hz);
+    let tick_s = s.tick_s();
     let ticks = (s.duration_s / tick_s).round() as u64;
     let params = plant_params(s)?;
     let limits = WinchLimits {

@@ -1,9 +1,15 @@
-//! Parsing and validation: every field against its allowed range, errors with the field's
-//! dotted path, its line in the file and the range.
+//! Parsing and validation: every value against its allowed range, all errors at once,
+//! each with the key's dotted path, its line in the file, the value and the range.
+//!
+//! Three sources of ranges, one list of errors: the controller's own ranges for the
+//! twenty-four numeric `Config` fields (`Config::range`, applied to the value the
+//! controller gets, in `f32`), the plant's and the orbit's conditions, and the ranges of
+//! the keys only the simulator reads (sensors, timeline, dispersions).
 
-use super::{CommandKind, FaultKind, Maneuver, Scenario};
+use super::{CommandKind, FaultKind, Maneuver, Scenario, mapping};
+use crate::Elements;
 use std::fmt;
-use std::ops::RangeInclusive;
+use tether_controller::config::{Field, Range};
 
 /// Why a scenario was refused.
 #[derive(Debug, Clone, PartialEq)]
@@ -15,19 +21,40 @@ pub enum ScenarioError {
         /// The parser's message.
         message: String,
     },
-    /// A value is outside its allowed range.
-    Invalid {
-        /// Dotted path of the field, e.g. `tether.length_max_m` or `telecommand[1].at_s`.
-        field: String,
-        /// 1-based line of the value in the file, when it came from a file.
-        line: Option<usize>,
-        /// The value found.
-        value: String,
-        /// What is allowed.
-        allowed: String,
-    },
+    /// Values outside their allowed ranges or missing: every one found, in file order.
+    Invalid(Vec<InvalidValue>),
     /// No built-in scenario has this name.
     UnknownBuiltin(String),
+}
+
+/// One value outside its allowed range, or missing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InvalidValue {
+    /// Dotted path of the key, e.g. `tether.length_max_m` or `telecommand[1].target`.
+    pub field: String,
+    /// 1-based line of the value in the file (of its table when it is missing), when it
+    /// came from a file.
+    pub line: Option<usize>,
+    /// The value found; `None` when it is missing.
+    pub value: Option<String>,
+    /// What is allowed.
+    pub allowed: String,
+}
+
+impl fmt::Display for InvalidValue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(line) = self.line {
+            write!(f, "line {line}: ")?;
+        }
+        match &self.value {
+            Some(value) => write!(
+                f,
+                "`{}` = {value} is out of range: allowed {}",
+                self.field, self.allowed
+            ),
+            None => write!(f, "`{}` is missing: needs {}", self.field, self.allowed),
+        }
+    }
 }
 
 impl fmt::Display for ScenarioError {
@@ -41,17 +68,16 @@ impl fmt::Display for ScenarioError {
                 line: None,
                 message,
             } => f.write_str(message),
-            Self::Invalid {
-                field,
-                line,
-                value,
-                allowed,
-            } => {
-                if let Some(line) = line {
-                    write!(f, "line {line}: ")?;
+            Self::Invalid(found) => match found.as_slice() {
+                [one] => write!(f, "{one}"),
+                all => {
+                    write!(f, "{} values are invalid:", all.len())?;
+                    for one in all {
+                        write!(f, "\n  {one}")?;
+                    }
+                    Ok(())
                 }
-                write!(f, "`{field}` = {value} is out of range: allowed {allowed}")
-            }
+            },
             Self::UnknownBuiltin(name) => write!(
                 f,
                 "no built-in scenario named `{name}` (`tether-sim scenarios` lists them)"
@@ -62,112 +88,49 @@ impl fmt::Display for ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
-/// An allowed interval of a numeric field.
-#[derive(Debug, Clone, Copy)]
-struct Allowed {
-    min: f64,
-    max: f64,
-    min_open: bool,
-    max_open: bool,
-}
-
-impl Allowed {
-    const fn closed(min: f64, max: f64) -> Self {
-        Self {
-            min,
-            max,
-            min_open: false,
-            max_open: false,
-        }
-    }
-    const fn open(min: f64, max: f64) -> Self {
-        Self {
-            min,
-            max,
-            min_open: true,
-            max_open: true,
-        }
-    }
-    const fn above(min: f64) -> Self {
-        Self {
-            min,
-            max: f64::INFINITY,
-            min_open: true,
-            max_open: true,
-        }
-    }
-    const fn at_least(min: f64) -> Self {
-        Self {
-            min,
-            max: f64::INFINITY,
-            min_open: false,
-            max_open: true,
-        }
-    }
-    const fn left_open(min: f64, max: f64) -> Self {
-        Self {
-            min,
-            max,
-            min_open: true,
-            max_open: false,
-        }
-    }
-
-    fn contains(&self, x: f64) -> bool {
-        // NaN fails every comparison, so it is never contained.
-        let above_min = if self.min_open {
-            x > self.min
-        } else {
-            x >= self.min
-        };
-        let below_max = if self.max_open {
-            x < self.max
-        } else {
-            x <= self.max
-        };
-        above_min && below_max
+/// A value briefly: in exponent form when very large or very small.
+fn brief(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e7).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        x.to_string()
     }
 }
 
-impl fmt::Display for Allowed {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let open = if self.min_open { '(' } else { '[' };
-        let close = if self.max_open { ')' } else { ']' };
-        if self.max.is_infinite() {
-            write!(f, "{open}{}, ∞)", self.min)
-        } else {
-            write!(f, "{open}{}, {}{close}", self.min, self.max)
-        }
-    }
-}
+/// One problem found: key, value (`None`: missing), what is allowed.
+type Found = (String, Option<String>, String);
 
-/// Collects range violations with their field paths.
+/// Collects every problem with its key.
 #[derive(Default)]
 struct Checks {
-    found: Vec<(String, String, String)>,
+    found: Vec<Found>,
 }
 
 impl Checks {
-    fn num(&mut self, field: impl Into<String>, value: f64, allowed: Allowed) {
+    fn num(&mut self, field: impl Into<String>, value: f64, allowed: Range) {
         if !allowed.contains(value) {
             self.found
-                .push((field.into(), value.to_string(), allowed.to_string()));
+                .push((field.into(), Some(brief(value)), allowed.to_string()));
         }
     }
 
-    fn int(&mut self, field: &str, value: u64, allowed: RangeInclusive<u64>) {
-        if !allowed.contains(&value) {
-            let range = format!("[{}, {}]", allowed.start(), allowed.end());
+    fn int(&mut self, field: &str, value: u32, min: u32, max: u32) {
+        if !(min..=max).contains(&value) {
+            let range = format!("[{min}, {max}]");
             self.found
-                .push((field.to_owned(), value.to_string(), range));
+                .push((field.to_owned(), Some(value.to_string()), range));
         }
     }
 
     fn rule(&mut self, field: &str, value: f64, ok: bool, allowed: String) {
         if !ok {
             self.found
-                .push((field.to_owned(), value.to_string(), allowed));
+                .push((field.to_owned(), Some(brief(value)), allowed));
         }
+    }
+
+    fn missing(&mut self, field: String, needs: String) {
+        self.found.push((field, None, needs));
     }
 }
 
@@ -175,12 +138,19 @@ impl Checks {
 /// assume l ≪ ρ.
 pub const MAX_LENGTH_FRACTION: f64 = 0.1;
 
+/// Largest apogee radius, in body radii. The plant integrates a two-body problem (the
+/// body alone), which holds inside the body's sphere of influence: for Earth against the
+/// Sun that is a·(m/M)^(2/5) = 9.2e8 m, 145 Earth radii; geostationary orbit is 6.6 and
+/// the Moon 60. An orbit reaching farther is outside the model, and one of 1e120 m
+/// would make every force vanish in `f64` and the integrator never finish.
+pub const MAX_APOGEE_BODY_RADII: f64 = 100.0;
+
 impl Scenario {
     /// Parses and validates a scenario file.
     ///
     /// # Errors
     /// [`ScenarioError::Parse`] for malformed TOML, a wrong type or an unknown key;
-    /// [`ScenarioError::Invalid`] for the first value outside its range, with its line.
+    /// [`ScenarioError::Invalid`] with every value outside its range, each with its line.
     pub fn from_toml(text: &str) -> Result<Self, ScenarioError> {
         let scenario: Self = toml::from_str(text).map_err(|err| ScenarioError::Parse {
             line: err.span().map(|span| line_of(text, span.start)),
@@ -202,7 +172,7 @@ impl Scenario {
     /// Checks every range; for a scenario built in code rather than read from a file.
     ///
     /// # Errors
-    /// [`ScenarioError::Invalid`] for the first value outside its range.
+    /// [`ScenarioError::Invalid`] with every value outside its range.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         self.validate_with_lines(None)
     }
@@ -215,111 +185,48 @@ impl Scenario {
     fn validate_with_lines(&self, text: Option<&str>) -> Result<(), ScenarioError> {
         let mut c = Checks::default();
         self.check(&mut c);
-        match c.found.into_iter().next() {
-            None => Ok(()),
-            Some((field, value, allowed)) => Err(ScenarioError::Invalid {
-                line: text.and_then(|text| line_of_field(text, &field)),
+        if c.found.is_empty() {
+            return Ok(());
+        }
+        let mut found: Vec<InvalidValue> = c
+            .found
+            .into_iter()
+            .map(|(field, value, allowed)| InvalidValue {
+                line: text.and_then(|text| {
+                    line_of_field(text, &field).or_else(|| {
+                        // A missing key: the line of its table.
+                        value
+                            .is_none()
+                            .then(|| field.rsplit_once('.'))
+                            .flatten()
+                            .and_then(|(table, _)| line_of_field(text, table))
+                    })
+                }),
                 field,
                 value,
                 allowed,
-            }),
-        }
+            })
+            .collect();
+        // File order; values the file does not write (defaults) last.
+        found.sort_by_key(|v| v.line.unwrap_or(usize::MAX));
+        Err(ScenarioError::Invalid(found))
     }
 
     fn check(&self, c: &mut Checks) {
-        let angle = Allowed::closed(-std::f64::consts::TAU, std::f64::consts::TAU);
-        c.num(
-            "duration_s",
-            self.duration_s,
-            Allowed::left_open(0.0, 1.0e8),
-        );
-        c.num("body.mu_m3_s2", self.body.mu_m3_s2, Allowed::above(0.0));
-        c.num("body.radius_m", self.body.radius_m, Allowed::above(0.0));
-        let o = &self.orbit;
-        c.num(
-            "orbit.perigee_altitude_m",
-            o.perigee_altitude_m,
-            Allowed::above(0.0),
-        );
-        c.num(
-            "orbit.eccentricity",
-            o.eccentricity,
-            Allowed::closed(0.0, 0.9),
-        );
-        c.num(
-            "orbit.argument_of_perigee_rad",
-            o.argument_of_perigee_rad,
-            angle,
-        );
-        c.num("orbit.true_anomaly_rad", o.true_anomaly_rad, angle);
+        c.num("duration_s", self.duration_s, Range::left_open(0.0, 1.0e8));
+        self.check_controller(c);
+        self.check_orbit(c);
         self.check_tether(c);
-        let w = &self.winch;
-        c.num(
-            "winch.rate_max_m_s",
-            w.rate_max_m_s,
-            Allowed::left_open(0.0, 1.0e4),
-        );
-        c.num(
-            "winch.accel_max_m_s2",
-            w.accel_max_m_s2,
-            Allowed::left_open(0.0, 1.0e4),
-        );
-        c.num("winch.lag_s", w.lag_s, Allowed::closed(0.0, 100.0));
-        let k = &self.controller;
-        c.int("controller.tick_hz", u64::from(k.tick_hz), 1..=1000);
-        let floor = Allowed::at_least(0.0);
-        c.num(
-            "controller.perigee_floor_altitude_m",
-            k.perigee_floor_altitude_m,
-            floor,
-        );
-        c.num(
-            "controller.tension_max_n",
-            k.tension_max_n,
-            Allowed::above(0.0),
-        );
-        c.num(
-            "controller.spin_rate_max_rad_s",
-            k.spin_rate_max_rad_s,
-            Allowed::above(0.0),
-        );
-        let fraction = Allowed::left_open(0.0, 1.0);
-        c.num(
-            "controller.transition_fraction_max",
-            k.transition_fraction_max,
-            fraction,
-        );
-        c.num("controller.efficiency_min", k.efficiency_min, fraction);
-        c.num(
-            "controller.averaging_ratio_min",
-            k.averaging_ratio_min,
-            Allowed::at_least(1.0),
-        );
-        let tick = 1.0 / f64::from(k.tick_hz.max(1));
-        c.num(
-            "controller.alpha_timeout_s",
-            k.alpha_timeout_s,
-            Allowed::closed(tick, 3_600.0),
-        );
-        c.num(
-            "controller.orbit_timeout_s",
-            k.orbit_timeout_s,
-            Allowed::closed(tick, 3.0e7),
-        );
-        let tolerance = k.winch_tracking_tolerance_m_s;
-        let band = Allowed::left_open(0.0, 1.0e3);
-        c.num("controller.winch_tracking_tolerance_m_s", tolerance, band);
-        let strikes = u64::from(k.winch_tracking_ticks);
-        c.int("controller.winch_tracking_ticks", strikes, 1..=10_000);
+        c.num("winch.lag_s", self.winch.lag_s, Range::closed(0.0, 100.0));
         self.check_sensors(c);
         self.check_timeline(c);
         let d = &self.dispersions;
-        let sigma = Allowed::at_least(0.0);
+        let sigma = Range::at_least(0.0);
         c.num("dispersions.spin_rate_rad_s", d.spin_rate_rad_s, sigma);
         c.num("dispersions.spin_angle_rad", d.spin_angle_rad, sigma);
         c.num("dispersions.true_anomaly_rad", d.true_anomaly_rad, sigma);
         c.num("dispersions.alpha_noise_rad", d.alpha_noise_rad, sigma);
-        let fraction = Allowed::closed(0.0, 0.5);
+        let fraction = Range::closed(0.0, 0.5);
         c.num(
             "dispersions.winch_rate_fraction",
             d.winch_rate_fraction,
@@ -327,21 +234,102 @@ impl Scenario {
         );
     }
 
+    /// Every numeric field of the controller's configuration against the controller's
+    /// own range, as the controller checks it (the value in `f32`); the error names the
+    /// scenario key that sets it and shows the value as written.
+    fn check_controller(&self, c: &mut Checks) {
+        let config = mapping::controller_config(self);
+        for field in Field::ALL {
+            if config.check(field).is_ok() {
+                continue;
+            }
+            let (key, written) = mapping::source(self, field);
+            let range = config.range(field);
+            let flown = config.value(field);
+            let value = if range.contains(written) || written.is_finite() != flown.is_finite() {
+                // In range as written, out of range in the controller's f32.
+                format!(
+                    "{} ({} in the controller's f32)",
+                    brief(written),
+                    brief(flown)
+                )
+            } else {
+                brief(written)
+            };
+            c.found
+                .push((key.to_owned(), Some(value), range.to_string()));
+        }
+    }
+
+    /// The orbit: bound (e < 1), above the surface with the tether's reach, inside the
+    /// two-body domain ([`MAX_APOGEE_BODY_RADII`]).
+    fn check_orbit(&self, c: &mut Checks) {
+        let angle = Range::closed(-std::f64::consts::TAU, std::f64::consts::TAU);
+        let o = &self.orbit;
+        let t = &self.tether;
+        c.num(
+            "orbit.eccentricity",
+            o.eccentricity,
+            Range::closed(0.0, 0.9),
+        );
+        // The lower end mass at perigee, the tether radial at its longest, stays above
+        // the surface: h_p > max(λ1, λ2)·l_max.
+        let reach = (t.lambda1.max(1.0 - t.lambda1) * t.length_max_m).max(0.0);
+        let radius = self.body.radius_m;
+        let e = o.eccentricity.clamp(0.0, 0.9);
+        let highest = MAX_APOGEE_BODY_RADII * radius * (1.0 - e) / (1.0 + e) - radius;
+        let (reach, highest) = if reach.is_finite() && highest.is_finite() {
+            (reach, highest)
+        } else {
+            (0.0, f64::INFINITY)
+        };
+        c.rule(
+            "orbit.perigee_altitude_m",
+            o.perigee_altitude_m,
+            Range::left_open(reach, highest).contains(o.perigee_altitude_m),
+            format!(
+                "{} (the lower end mass above the surface at perigee with the tether at \
+                 `tether.length_max_m`; the apogee within {MAX_APOGEE_BODY_RADII} body radii)",
+                Range::left_open(reach, highest)
+            ),
+        );
+        c.num(
+            "orbit.argument_of_perigee_rad",
+            o.argument_of_perigee_rad,
+            angle,
+        );
+        c.num("orbit.true_anomaly_rad", o.true_anomaly_rad, angle);
+    }
+
+    /// The plant's conditions on the tether (the controller's are in
+    /// [`Self::check_controller`]): l_max small against the initial perigee radius as the
+    /// plant computes it, the initial length within the range, the spin and the mass.
     fn check_tether(&self, c: &mut Checks) {
         let t = &self.tether;
-        c.num("tether.lambda1", t.lambda1, Allowed::open(0.0, 1.0));
-        c.num("tether.total_mass_kg", t.total_mass_kg, Allowed::above(0.0));
-        c.num("tether.length_min_m", t.length_min_m, Allowed::above(0.0));
-        let longest = MAX_LENGTH_FRACTION * self.perigee_radius_m();
-        c.num(
-            "tether.length_max_m",
-            t.length_max_m,
-            Allowed::closed(t.length_min_m.max(0.0), longest),
-        );
+        c.num("tether.total_mass_kg", t.total_mass_kg, Range::above(0.0));
+        let from_state =
+            Elements::from_state(self.body.mu_m3_s2, &mapping::initial_state(self)).perigee_m;
+        let perigee = if from_state.is_finite() {
+            from_state
+        } else {
+            self.perigee_radius_m()
+        };
+        let longest = MAX_LENGTH_FRACTION * perigee;
+        if longest.is_finite() && longest > 0.0 {
+            c.rule(
+                "tether.length_max_m",
+                t.length_max_m,
+                t.length_max_m <= longest,
+                format!(
+                    "at most {} (a tenth of the initial perigee radius: the models assume l ≪ ρ)",
+                    brief(longest)
+                ),
+            );
+        }
         c.num(
             "tether.length_m",
             t.length_m,
-            Allowed::closed(t.length_min_m, t.length_max_m),
+            Range::closed(t.length_min_m, t.length_max_m),
         );
         let spin = t.spin_rate_rad_s;
         c.rule(
@@ -353,7 +341,7 @@ impl Scenario {
         c.num(
             "tether.spin_angle_rad",
             t.spin_angle_rad,
-            Allowed::closed(-7.0, 7.0),
+            Range::closed(-7.0, 7.0),
         );
     }
 
@@ -363,71 +351,74 @@ impl Scenario {
         c.num(
             "sensors.alpha_noise_rad",
             s.alpha_noise_rad,
-            Allowed::closed(0.0, pi),
+            Range::closed(0.0, pi),
         );
         c.num(
             "sensors.alpha_bias_rad",
             s.alpha_bias_rad,
-            Allowed::closed(-pi, pi),
+            Range::closed(-pi, pi),
         );
-        c.int(
-            "sensors.alpha_latency_ticks",
-            u64::from(s.alpha_latency_ticks),
-            0..=100,
-        );
+        c.int("sensors.alpha_latency_ticks", s.alpha_latency_ticks, 0, 100);
         let p = s.alpha_dropout_probability;
         c.num(
             "sensors.alpha_dropout_probability",
             p,
-            Allowed::closed(0.0, 0.99),
+            Range::closed(0.0, 0.99),
         );
         c.num(
             "sensors.encoder_quantum_m",
             s.encoder_quantum_m,
-            Allowed::closed(0.0, 100.0),
+            Range::closed(0.0, 100.0),
         );
         let period = s.orbit_update_period_s;
         c.num(
             "sensors.orbit_update_period_s",
             period,
-            Allowed::closed(0.0, 1.0e7),
+            Range::closed(0.0, 1.0e7),
         );
         let error = s.orbit_position_error_m;
         c.num(
             "sensors.orbit_position_error_m",
             error,
-            Allowed::closed(0.0, 1.0e5),
+            Range::closed(0.0, 1.0e5),
         );
         let error = s.orbit_velocity_error_m_s;
-        let allowed = Allowed::closed(0.0, 100.0);
+        let allowed = Range::closed(0.0, 100.0);
         c.num("sensors.orbit_velocity_error_m_s", error, allowed);
     }
 
     fn check_timeline(&self, c: &mut Checks) {
-        let within_run = Allowed::closed(0.0, self.duration_s);
+        let within_run = Range::closed(0.0, self.duration_s);
         for (i, tc) in self.telecommands.iter().enumerate() {
             c.num(format!("telecommand[{i}].at_s"), tc.at_s, within_run);
             if tc.command == CommandKind::Select && tc.mode.is_none() {
-                c.found.push((
+                c.missing(
                     format!("telecommand[{i}].mode"),
-                    "missing".to_owned(),
                     "a mode name for `select`".to_owned(),
-                ));
+                );
             }
-            if let Some(target) = tc.target {
-                let field = format!("telecommand[{i}].target");
-                let allowed = if tc.mode == Some(Maneuver::ReelTo) {
-                    Allowed::closed(self.tether.length_min_m, self.tether.length_max_m)
-                } else {
-                    Allowed::closed(-100.0, 100.0)
-                };
-                c.num(field, target, allowed);
-            } else if tc.mode == Some(Maneuver::ReelTo) {
-                c.found.push((
-                    format!("telecommand[{i}].target"),
-                    "missing".to_owned(),
-                    "a length in m for `reel-to`".to_owned(),
-                ));
+            let field = format!("telecommand[{i}].target");
+            let select = |m| tc.command == CommandKind::Select && tc.mode == Some(m);
+            match (
+                target_of(tc.mode).filter(|_| tc.command == CommandKind::Select),
+                tc.target,
+            ) {
+                (Some(needs), None) => c.missing(field, needs.to_owned()),
+                (Some(_), Some(target)) => {
+                    let allowed = if select(Maneuver::ReelTo) {
+                        Range::closed(self.tether.length_min_m, self.tether.length_max_m)
+                    } else {
+                        Range::closed(-100.0, 100.0)
+                    };
+                    c.num(field, target, allowed);
+                }
+                (None, Some(target)) => c.rule(
+                    &field,
+                    target,
+                    false,
+                    "no target: this telecommand takes none".to_owned(),
+                ),
+                (None, None) => {}
             }
         }
         for (i, fault) in self.faults.iter().enumerate() {
@@ -435,14 +426,32 @@ impl Scenario {
             c.num(
                 format!("fault[{i}].duration_s"),
                 fault.duration_s,
-                Allowed::at_least(0.0),
+                Range::at_least(0.0),
             );
             let magnitude = match fault.kind {
-                FaultKind::WinchSlip => Allowed::closed(0.0, 1.0),
-                _ => Allowed::at_least(0.0),
+                FaultKind::WinchSlip => Range::closed(0.0, 1.0),
+                _ => Range::at_least(0.0),
             };
             c.num(format!("fault[{i}].magnitude"), fault.magnitude, magnitude);
         }
+    }
+}
+
+/// What the target of a mode is, for the modes that take one.
+fn target_of(mode: Option<Maneuver>) -> Option<&'static str> {
+    match mode? {
+        Maneuver::SpinUp | Maneuver::SpinDown => {
+            Some("a target spin rate (referred to l_max), rad/s, in [-100, 100]")
+        }
+        Maneuver::HoldApsides => Some("a target F_r, m/s², in [-100, 100]"),
+        Maneuver::FrozenOrbit => Some("a target amplitude A, m/s², in [-100, 100]"),
+        Maneuver::ReelTo => Some("a target length, m, within the tether's range"),
+        Maneuver::Idle
+        | Maneuver::Hold
+        | Maneuver::RaiseApsides
+        | Maneuver::LowerApsides
+        | Maneuver::AdvancePerigee
+        | Maneuver::RegressPerigee => None,
     }
 }
 

@@ -1,21 +1,39 @@
 //! Scenarios: what a run flies, as a TOML file a user can copy and edit.
 //!
 //! A [`Scenario`](crate::scenario::Scenario) holds everything a run needs: the central body, the initial orbit of
-//! the mass center, the tether and its winch, the controller's tick and limits, the
-//! sensor errors, the telecommands and faults on a timeline, and the Monte Carlo
-//! dispersions. [`Scenario::from_toml`](crate::scenario::Scenario::from_toml) parses and validates in one go: a value of the
-//! wrong type, an unknown key or a value outside its allowed range is refused with an
-//! error that names the field, its line in the file and the allowed range
-//! ([`ScenarioError`](crate::scenario::ScenarioError)). Built-in scenarios live in `sim-host/scenarios/*.toml` and are
-//! compiled in ([`builtin`](crate::scenario::builtin)).
+//! the mass center, the tether and its winch, the controller's settings, the sensor
+//! errors, the telecommands and faults on a timeline, and the Monte Carlo dispersions.
+//! [`Scenario::from_toml`](crate::scenario::Scenario::from_toml) parses and validates in one go: a value of the wrong type
+//! or an unknown key is refused with its line; then every value is checked and every
+//! value outside its allowed range is reported at once, each with its key, its line in
+//! the file, the value and the allowed range ([`ScenarioError`](crate::scenario::ScenarioError)).
+//!
+//! The flight code's configuration comes from the scenario one to one ([`mapping`](crate::scenario::mapping)):
+//! each field of `tether_controller::Config` is set by exactly one key. Seven come from
+//! the tables that describe the hardware and the body, so that nothing is set twice:
+//! `lambda1`, `tether_min_m` and `tether_max_m` from `[tether]` (`lambda1`,
+//! `length_min_m`, `length_max_m`), `winch_rate_max_m_s` and `winch_accel_max_m_s2` from
+//! `[winch]` (`rate_max_m_s`, `accel_max_m_s2`), `mu_m3_s2` and `body_radius_m` from
+//! `[body]` (`mu_m3_s2`, `radius_m`). The other eighteen are the `[controller]` table,
+//! under the same names, with `Config::default()` as their defaults. Every one of them is
+//! checked against the controller's own range (`Config::range`, on the value in `f32` as
+//! the controller gets it), so a scenario that validates configures the controller, and
+//! one the controller would refuse does not validate. The plant's own conditions and the
+//! orbit's (bound, above the surface with the tether's reach, inside the two-body
+//! domain) are checked beside them. Built-in scenarios live in `sim-host/scenarios/*.toml`
+//! and are compiled in ([`builtin`](crate::scenario::builtin)).
 
 /// The built-in scenarios of the paper's maneuvers.
 mod builtin;
 /// Parsing, validation with field, line and range, and the resolved TOML.
 mod check;
+/// From a scenario to the models: the controller's configuration, the plant's
+/// parameters and initial state, the telecommands.
+pub mod mapping;
 
 pub use builtin::{BUILTIN, builtin, builtin_text};
-pub use check::{MAX_LENGTH_FRACTION, ScenarioError};
+pub use check::{InvalidValue, MAX_APOGEE_BODY_RADII, MAX_LENGTH_FRACTION, ScenarioError};
+pub use mapping::{controller_config, initial_state, plant_params, telecommand};
 
 use serde::{Deserialize, Serialize};
 
@@ -40,7 +58,7 @@ pub struct Scenario {
     pub tether: Tether,
     /// Winch hardware.
     pub winch: Winch,
-    /// Controller tick and safety limits.
+    /// The controller's tick, limits, timeouts, gains and law bounds.
     #[serde(default)]
     pub controller: ControllerSettings,
     /// Sensor errors.
@@ -57,21 +75,24 @@ pub struct Scenario {
     pub dispersions: Dispersions,
 }
 
-/// Central body.
+/// Central body, for the plant and the controller alike (a key left out: Earth's value).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct Body {
-    /// Gravitational parameter μ, m³/s². Default Earth, 3.986 004 418e14.
+    /// Gravitational parameter μ, m³/s² (the controller's `mu_m3_s2`). Default Earth,
+    /// [`EARTH_MU_M3_S2`](crate::params::EARTH_MU_M3_S2).
     pub mu_m3_s2: f64,
-    /// Radius, m. Default Earth's equatorial radius, 6 378 137.
+    /// Radius, m (the controller's `body_radius_m`): an end mass at or below it has hit
+    /// the surface. Default Earth's equatorial radius,
+    /// [`EARTH_RADIUS_M`](crate::params::EARTH_RADIUS_M).
     pub radius_m: f64,
 }
 
 impl Default for Body {
     fn default() -> Self {
         Self {
-            mu_m3_s2: 3.986_004_418e14,
-            radius_m: 6_378_137.0,
+            mu_m3_s2: crate::params::EARTH_MU_M3_S2,
+            radius_m: crate::params::EARTH_RADIUS_M,
         }
     }
 }
@@ -96,15 +117,15 @@ pub struct Orbit {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Tether {
-    /// Normalized mass λ1 of end body 1 (λ2 = 1 − λ1).
+    /// Normalized mass λ1 of end body 1 (λ2 = 1 − λ1); the controller's `lambda1`.
     pub lambda1: f64,
     /// Total mass of the pair, kg (turns specific tension into newtons).
     pub total_mass_kg: f64,
     /// Initial length, m.
     pub length_m: f64,
-    /// Shortest length the winch may reach, m.
+    /// Shortest length the winch may reach, m; the controller's `tether_min_m`.
     pub length_min_m: f64,
-    /// Longest length the winch may reach, m.
+    /// Longest length the winch may reach, m; the controller's `tether_max_m`.
     pub length_max_m: f64,
     /// Initial inertial spin rate φ̇ + α̇, rad/s (positive: same sense as the orbit).
     pub spin_rate_rad_s: f64,
@@ -117,9 +138,9 @@ pub struct Tether {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Winch {
-    /// Largest reel rate, m/s.
+    /// Largest reel rate, m/s; the controller's `winch_rate_max_m_s`.
     pub rate_max_m_s: f64,
-    /// Largest reel acceleration, m/s².
+    /// Largest reel acceleration, m/s²; the controller's `winch_accel_max_m_s2`.
     pub accel_max_m_s2: f64,
     /// Time constant of the motor's first-order lag behind the commanded rate, s
     /// (0: none).
@@ -127,52 +148,66 @@ pub struct Winch {
     pub lag_s: f64,
 }
 
-/// Controller tick and limits (the rest of its configuration keeps its defaults).
+/// The controller's settings that no other table gives: the fields of
+/// `tether_controller::Config` under their own names, units and ranges (see that type
+/// for each field's meaning and range). A key left out takes `Config::default()`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ControllerSettings {
-    /// Tick rate, Hz.
-    pub tick_hz: u32,
-    /// Lowest perigee altitude a law may fly to, m.
+    /// Tick period, µs.
+    pub tick_period_us: u32,
+    /// Lowest perigee altitude a law may fly to, m above the body's radius.
     pub perigee_floor_altitude_m: f64,
-    /// Largest tolerated tether tension, N.
-    pub tension_max_n: f64,
-    /// Largest tolerated spin rate, rad/s.
+    /// Largest tolerated spin rate |α̇|, rad/s (above it: safe mode).
     pub spin_rate_max_rad_s: f64,
+    /// Largest tolerated tether tension, N (above it: safe mode).
+    pub tension_max_n: f64,
+    /// What safe mode does.
+    pub safe_reaction: SafeReaction,
+    /// Ticks without an α measurement before α is stale.
+    pub alpha_timeout_ticks: u32,
+    /// Ticks without a tether length reading before it is stale.
+    pub length_timeout_ticks: u32,
+    /// Ticks without a tension reading before it is ignored.
+    pub tension_timeout_ticks: u32,
+    /// Ticks after the last orbit update before the orbit is stale.
+    pub orbit_timeout_ticks: u32,
+    /// α–β spin tracker position gain.
+    pub alpha_gain: f64,
+    /// α–β spin tracker rate gain.
+    pub rate_gain: f64,
+    /// Smallest |α̇|/|ḟ| for which the orbit laws trust the averaged model.
+    pub averaging_ratio_min: f64,
     /// Largest length-transition time of the spin law as a fraction of a quarter spin.
     pub transition_fraction_max: f64,
     /// Smallest expected efficiency against instantaneous switching that a law flies.
     pub efficiency_min: f64,
-    /// Smallest |α̇|/|ḟ| for which the orbit laws trust the averaged model.
-    pub averaging_ratio_min: f64,
-    /// Time without an α measurement before α is stale, s.
-    pub alpha_timeout_s: f64,
-    /// Time after the last orbit update before the orbit is stale, s.
-    pub orbit_timeout_s: f64,
-    /// Largest departure of the measured reel rate from the planned one before a reading
-    /// counts against the winch, m/s.
+    /// Eccentricity below which the perigee laws and lowering the apsides are refused.
+    pub eccentricity_min: f64,
+    /// Largest departure of the measured reel rate from the planned one beyond one tick
+    /// of acceleration before a reading counts against the winch, m/s.
     pub winch_tracking_tolerance_m_s: f64,
     /// Readings off the planned rate in a row before the winch is declared stalled or
     /// slipping (safe mode).
     pub winch_tracking_ticks: u32,
+    /// Distance from its target within which a `reel-to` has arrived, m.
+    pub reel_tolerance_m: f64,
 }
 
 impl Default for ControllerSettings {
     fn default() -> Self {
-        Self {
-            tick_hz: 10,
-            perigee_floor_altitude_m: 200_000.0,
-            tension_max_n: 1.0e6,
-            spin_rate_max_rad_s: 10.0,
-            transition_fraction_max: 0.25,
-            efficiency_min: 0.5,
-            averaging_ratio_min: 20.0,
-            alpha_timeout_s: 2.0,
-            orbit_timeout_s: 259_200.0,
-            winch_tracking_tolerance_m_s: 0.5,
-            winch_tracking_ticks: 5,
-        }
+        mapping::settings_of(&tether_controller::Config::default())
     }
+}
+
+/// What the controller does in safe mode (the controller's `SafeReaction`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SafeReaction {
+    /// Stop the winch and keep the length.
+    HoldLength,
+    /// Deploy to the longest length, where spin rate and tension are lowest.
+    DeployToMax,
 }
 
 /// Sensor errors. All default to a perfect sensor.
@@ -260,9 +295,10 @@ pub struct TimedTelecommand {
     /// The mode selected (for `select`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mode: Option<Maneuver>,
-    /// The mode's target, where it takes one: the spin rate of `spin-up` and `spin-down`,
-    /// rad/s; the constant F_r of `hold-apsides` or the amplitude A of `frozen-orbit`,
-    /// m/s²; the tether length of `reel-to`, m, within the tether's range.
+    /// The mode's target, required by the modes that take one and refused by the others:
+    /// the spin rate of `spin-up` and `spin-down`, rad/s; the constant F_r of
+    /// `hold-apsides` or the amplitude A of `frozen-orbit`, m/s²; the tether length of
+    /// `reel-to`, m, within the tether's range.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub target: Option<f64>,
 }

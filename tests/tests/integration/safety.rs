@@ -94,7 +94,7 @@ fn raise_stale_alpha_holds_the_tether() {
 #[test]
 fn raise_stale_orbit_holds_the_tether() {
     let mut s = raise(1_800.0);
-    s.controller.orbit_timeout_s = 600.0;
+    s.controller.orbit_timeout_ticks = 6_000;
     s.faults.push(fault(FaultKind::OrbitLoss, 1.0, 0.0, 0.0));
     let f = flown(&s);
     let at = first(&f, Reason::Stop(StopReason::StaleOrbit)).expect("stale orbit logged");
