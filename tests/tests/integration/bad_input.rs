@@ -1,5 +1,6 @@
 //! Parameters that make no physical sense are refused with the field and the value; a
-//! trajectory that reaches the surface ends with a clear event, not a NaN.
+//! trajectory that reaches the surface ends with a clear event, not a NaN; a scenario the
+//! run would refuse is refused before the run, with its key, line, value and range.
 
 use tether_sim::params::{Field, Problem};
 use tether_sim::{AdvanceError, ConstantLength, Plant, SmoothChange, State, Winch, WinchLimits};
@@ -119,4 +120,106 @@ fn reaching_the_surface_ends_with_an_event() {
         "lowest {lowest}"
     );
     assert_eq!(p.advance_to(7000.0), Err(err));
+}
+
+/// The values a run used to refuse only once it started (the controller's "outside its
+/// documented range" with no value, line or range, or the plant's "state.rho_m … must
+/// be above the body's radius") are refused by the scenario before anything runs, each
+/// with the key as written in the file, the value, its line and the controller's or the
+/// plant's range; the run itself would still refuse them. A perigee of 1e120 m, which
+/// hung the run, is refused the same way.
+#[test]
+fn scenario_refuses_before_the_run_what_the_run_refused() {
+    use tether_sim::scenario::{Scenario, ScenarioError, builtin_text};
+    use tether_sim::sil::{RunOptions, fly};
+    let text = builtin_text("raise-apsides").expect("built-in");
+    let cases = [
+        (
+            "rate_max_m_s = 400.0",
+            "rate_max_m_s = 2.0e4",
+            "winch.rate_max_m_s",
+            "20000",
+            "(0, 10000]",
+        ),
+        (
+            "lambda1 = 0.5",
+            "lambda1 = 1.0e-300",
+            "tether.lambda1",
+            "1e-300 (0 in the controller's f32)",
+            "(0, 1)",
+        ),
+        (
+            "seed = 1",
+            "seed = 1\n[body]\nmu_m3_s2 = 1.0e300",
+            "body.mu_m3_s2",
+            "1e300",
+            "(0, 1e25)",
+        ),
+        (
+            "length_min_m = 20_000.0",
+            "length_min_m = 180_000.0",
+            "tether.length_max_m",
+            "180000",
+            "(180000, 667813.7]",
+        ),
+        (
+            "tension_max_n = 1.0e9",
+            "averaging_ratio_min = 1.0e308",
+            "controller.averaging_ratio_min",
+            "1e308 (inf in the controller's f32)",
+            "[1, 3.4028235e38]",
+        ),
+        (
+            "perigee_altitude_m = 453_863.0",
+            "perigee_altitude_m = 10_000.0",
+            "orbit.perigee_altitude_m",
+            "10000",
+            "(90000, ",
+        ),
+        (
+            "perigee_altitude_m = 453_863.0",
+            "perigee_altitude_m = 1.0e120",
+            "orbit.perigee_altitude_m",
+            "1e120",
+            "(90000, ",
+        ),
+    ];
+    for (from, to, key, value, allowed) in cases {
+        assert!(text.contains(from), "{from}");
+        let edited = text.replacen(from, to, 1);
+        let err = Scenario::from_toml(&edited).expect_err(key);
+        let ScenarioError::Invalid(found) = &err else {
+            panic!("{key}: {err}");
+        };
+        let hit = found
+            .iter()
+            .find(|v| v.field == key)
+            .unwrap_or_else(|| panic!("{key} not named: {err}"));
+        let name = key.rsplit('.').next().unwrap_or(key);
+        let line = edited
+            .lines()
+            .position(|l| l.starts_with(&format!("{name} =")));
+        assert_eq!(hit.line, line.map(|l| l + 1), "{err}");
+        assert_eq!(hit.value.as_deref(), Some(value), "{err}");
+        assert!(hit.allowed.starts_with(allowed), "{key}: {}", hit.allowed);
+        if value != "1e120" {
+            // What the run made of it, from the same values set in code.
+            let mut s = tether_sim::scenario::builtin("raise-apsides").expect("built-in");
+            s.duration_s = 1.0;
+            match key {
+                "winch.rate_max_m_s" => s.winch.rate_max_m_s = 2.0e4,
+                "tether.lambda1" => s.tether.lambda1 = 1.0e-300,
+                "body.mu_m3_s2" => s.body.mu_m3_s2 = 1.0e300,
+                "tether.length_max_m" => s.tether.length_min_m = 180_000.0,
+                "controller.averaging_ratio_min" => s.controller.averaging_ratio_min = 1.0e308,
+                _ => s.orbit.perigee_altitude_m = 10_000.0,
+            }
+            assert!(s.validate().is_err(), "{key}");
+            let options = RunOptions {
+                sample_period_s: 1.0,
+                progress: None,
+            };
+            assert!(fly(&s, &options).is_err(), "{key}: the run accepts it");
+        }
+    }
 }

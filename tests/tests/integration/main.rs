@@ -22,3 +22,6 @@ mod safety;
 mod table3;
 /// The averaged force against the spin average of the exact force.
 mod tidal;
+/// The scenario refuses exactly what the controller or the plant refuses; the winch
+/// range flies Table 2.
+mod validation;
