@@ -283,10 +283,13 @@ impl Scenario {
         } else {
             (0.0, f64::INFINITY)
         };
+        // Compared as radii, as the plant compares them: an altitude that vanishes
+        // against a huge radius leaves the mass center on the surface.
+        let above = self.perigee_radius_m() - reach > radius;
         c.rule(
             "orbit.perigee_altitude_m",
             o.perigee_altitude_m,
-            Range::left_open(reach, highest).contains(o.perigee_altitude_m),
+            above && o.perigee_altitude_m <= highest,
             format!(
                 "{} (the lower end mass above the surface at perigee with the tether at \
                  `tether.length_max_m`; the apogee within {MAX_APOGEE_BODY_RADII} body radii)",

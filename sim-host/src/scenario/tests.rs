@@ -287,3 +287,15 @@ fn unphysical_orbits_are_refused() {
     assert_eq!(keys(&err), ["orbit.perigee_altitude_m"], "{err}");
     assert!(raise_with(perigee, "perigee_altitude_m = 6.0e8").is_ok());
 }
+
+/// The perigee is compared with the surface as radii, as the plant compares them: with a
+/// body radius of 3.4e38 m (the largest `f32`) an altitude of 454 km vanishes in the sum
+/// and the mass center would start on the surface (found by the parity property test).
+#[test]
+fn perigee_lost_against_a_huge_radius_is_refused() {
+    let err = raise_with("seed = 1", "seed = 1\n[body]\nradius_m = 3.4e38").unwrap_err();
+    assert!(
+        keys(&err).contains(&"orbit.perigee_altitude_m".to_owned()),
+        "{err}"
+    );
+}
