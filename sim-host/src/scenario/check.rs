@@ -401,14 +401,13 @@ impl Scenario {
                 );
             }
             let field = format!("telecommand[{i}].target");
-            let select = |m| tc.command == CommandKind::Select && tc.mode == Some(m);
-            match (
-                target_of(tc.mode).filter(|_| tc.command == CommandKind::Select),
-                tc.target,
-            ) {
+            let selected = (tc.command == CommandKind::Select)
+                .then_some(tc.mode)
+                .flatten();
+            match (target_of(selected), tc.target) {
                 (Some(needs), None) => c.missing(field, needs.to_owned()),
                 (Some(_), Some(target)) => {
-                    let allowed = if select(Maneuver::ReelTo) {
+                    let allowed = if selected == Some(Maneuver::ReelTo) {
                         Range::closed(self.tether.length_min_m, self.tether.length_max_m)
                     } else {
                         Range::closed(-100.0, 100.0)
@@ -440,7 +439,8 @@ impl Scenario {
     }
 }
 
-/// What the target of a mode is, for the modes that take one.
+/// What the target of a selected mode is, for the modes that take one (`None` for the
+/// others and for no mode at all).
 fn target_of(mode: Option<Maneuver>) -> Option<&'static str> {
     match mode? {
         Maneuver::SpinUp | Maneuver::SpinDown => {
