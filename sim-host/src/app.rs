@@ -331,7 +331,7 @@ pub fn sample_period_s(s: &Scenario, asked: Option<f64>) -> f64 {
     if let Some(p) = asked {
         return p;
     }
-    let tick_s = 1.0 / f64::from(s.controller.tick_hz);
+    let tick_s = s.tick_s();
     SAMPLE_LADDER_S
         .into_iter()
         .find(|&p| s.duration_s / p.max(tick_s) <= DEFAULT_MAX_ROWS)
@@ -758,7 +758,7 @@ mod tests {
             (10, 86_400.0, 10.0),
         ];
         for (hz, duration_s, expected) in cases {
-            s.controller.tick_hz = hz;
+            s.controller.tick_period_us = 1_000_000 / hz;
             s.duration_s = duration_s;
             assert_eq!(
                 sample_period_s(&s, None),
@@ -766,7 +766,7 @@ mod tests {
                 "{hz} Hz, {duration_s} s"
             );
         }
-        s.controller.tick_hz = 10;
+        s.controller.tick_period_us = 100_000;
         s.duration_s = 30.0 * 86_400.0;
         let p = sample_period_s(&s, None);
         assert_eq!(p, 60.0);

@@ -42,7 +42,7 @@ impl Timeline {
             .map(|tc| {
                 (
                     at_tick(tc.at_s),
-                    super::telecommand(tc.command, tc.mode, tc.target),
+                    crate::scenario::telecommand(tc.command, tc.mode, tc.target),
                 )
             })
             .collect();
