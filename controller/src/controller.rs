@@ -15,17 +15,20 @@
 use crate::config::{SafeReaction, ValidConfig};
 use crate::estimator::{Freshness, SpinEstimate, SpinTracker, TetherEstimate, TetherTracker};
 use crate::fmt::info;
-use crate::input::{Inputs, OrbitUpdate, Telecommand};
+use crate::input::{Inputs, OrbitUpdate, Reading, Telecommand};
 use crate::kepler::{Orbit, OrbitState};
 use crate::law::{self, LawInputs, LawOutput, LawResult, Sense};
 use crate::log::{CommandKind, CommandLog, Reason, Record, Verdict};
-use crate::mode::{Event, Limit, Maneuver, Mode, Rejection, StopReason, next_mode};
+use crate::mode::{Event, Maneuver, Mode, Rejection, StopReason, next_mode};
 use crate::output::{Output, WinchCommand};
-use crate::safety::{self, Faults, SafetyInputs};
+use crate::safety::{self, Effect, Faults, SafetyInputs};
 use crate::tidal::TidalModel;
 use crate::time::Tick;
 use crate::tracking::WinchMonitor;
 use crate::winch::WinchLimiter;
+
+/// The reference length of the averaging condition for each law.
+mod averaging;
 
 /// The flight controller state.
 #[derive(Clone, Debug)]
@@ -53,68 +56,17 @@ struct Snapshot {
     faults: Faults,
 }
 
-fn command_kind(tc: &Telecommand) -> CommandKind {
-    match tc {
-        Telecommand::Idle => CommandKind::Idle,
-        Telecommand::Hold => CommandKind::Hold,
-        Telecommand::Engage(m) => CommandKind::Engage(m.code()),
-        Telecommand::Abort => CommandKind::Abort,
-        Telecommand::ClearSafe => CommandKind::ClearSafe,
-    }
-}
-
 fn same_direction(a: WinchCommand, b: WinchCommand) -> bool {
     core::mem::discriminant(&a) == core::mem::discriminant(&b)
 }
 
-/// The first fault (in priority order) that stops `maneuver`, if any.
-fn stopping_fault(maneuver: &Maneuver, faults: Faults) -> Option<StopReason> {
-    let checks = [
-        (Faults::NON_FINITE, StopReason::NonFinite),
-        (Faults::STALE_ALPHA, StopReason::StaleAlpha),
-        (Faults::STALE_LENGTH, StopReason::StaleLength),
-        (Faults::STALE_ORBIT, StopReason::StaleOrbit),
-    ];
-    let generic = checks
-        .iter()
-        .find(|(bit, _)| faults.contains(*bit))
-        .map(|&(_, r)| r);
-    let averaging = (maneuver.is_orbit_law() && faults.contains(Faults::SPIN_TOO_SLOW))
-        .then_some(StopReason::SpinTooSlow);
-    generic.or(averaging)
-}
-
-/// The over-limit condition among `faults`, if any.
-fn over_limit(faults: Faults) -> Option<Limit> {
-    if faults.contains(Faults::TENSION) {
-        Some(Limit::Tension)
-    } else if faults.contains(Faults::SPIN_RATE) {
-        Some(Limit::SpinRate)
-    } else if faults.contains(Faults::WINCH_TRACKING) {
-        Some(Limit::WinchTracking)
-    } else {
-        None
-    }
-}
-
-/// The stop reason reported for a newly raised fault bit while no law flies.
+/// The record reason for newly raised fault bits while no law stops on them: the first
+/// of `safety::PRIORITY` among them.
 fn reason_for(bits: Faults) -> Option<Reason> {
-    let table = [
-        (Faults::TENSION, Reason::OverLimit(Limit::Tension)),
-        (Faults::SPIN_RATE, Reason::OverLimit(Limit::SpinRate)),
-        (
-            Faults::WINCH_TRACKING,
-            Reason::OverLimit(Limit::WinchTracking),
-        ),
-        (Faults::NON_FINITE, Reason::Stop(StopReason::NonFinite)),
-        (Faults::STALE_ALPHA, Reason::Stop(StopReason::StaleAlpha)),
-        (Faults::STALE_LENGTH, Reason::Stop(StopReason::StaleLength)),
-        (Faults::STALE_ORBIT, Reason::Stop(StopReason::StaleOrbit)),
-    ];
-    table
-        .iter()
-        .find(|(bit, _)| bits.contains(*bit))
-        .map(|&(_, r)| r)
+    bits.first_effect().map(|effect| match effect {
+        Effect::OverLimit(l) => Reason::OverLimit(l),
+        Effect::Stop(r) => Reason::Stop(r),
+    })
 }
 
 /// Whether a maneuver's target is a finite number.
@@ -175,22 +127,32 @@ impl Controller {
         let tether = self.tether.estimate(now, &self.cfg);
         let length_rate = match tether.freshness {
             Freshness::Fresh => tether.rate_m_s,
-            Freshness::Stale => self.winch.rate_m_s(),
+            Freshness::Settling | Freshness::Stale => self.winch.rate_m_s(),
         };
         let relative_rate = length_rate / self.winch.length_m().max(self.cfg.config().tether_min_m);
         self.spin
             .update(now, inputs.alpha_rad, relative_rate, &self.cfg);
-        let mut snap = self.snapshot(now, inputs);
-        if let Some(update) = inputs.orbit {
-            self.take_orbit(&update, &mut snap, inputs);
+        // The orbit update is taken before the one fault check of the step, so the check
+        // sees the new orbit; its record follows, with the faults of that check.
+        let orbit_verdict = inputs.orbit.map(|update| self.take_orbit(&update, now));
+        let snap = self.snapshot(now, inputs);
+        if let Some(verdict) = orbit_verdict {
+            self.record(&snap, self.last_command, Reason::OrbitUpdate(verdict));
         }
-        if let Some(tc) = inputs.telecommand {
-            self.telecommand(tc, &snap);
-        }
+        let admitted = inputs
+            .telecommand
+            .and_then(|tc| self.telecommand(tc, &snap));
         self.fault_events(&snap);
-        let (target, efficiency) = self.active_target(&snap);
-        let measured = (snap.tether.freshness == Freshness::Fresh).then_some(snap.tether.length_m);
-        let command = self.winch.command(measured, target, &self.cfg);
+        let (target, efficiency) = self.active_target(&snap, admitted);
+        let timeout = self.cfg.config().length_timeout_ticks;
+        let reading = inputs
+            .tether
+            .filter(|r| r.age_ticks < timeout)
+            .map(|r| Reading {
+                value: r.value.length_m,
+                age_ticks: r.age_ticks,
+            });
+        let (command, limited) = self.winch.step(reading, target, &self.cfg);
         self.monitor.planned(now, self.winch.rate_m_s());
         if !same_direction(command, self.last_command) {
             self.record(&snap, command, Reason::Law);
@@ -205,6 +167,7 @@ impl Controller {
             expected_efficiency: efficiency,
             spin: snap.spin,
             orbit: snap.orbit,
+            limited,
             log_dropped: self.log.dropped(),
         }
     }
@@ -213,7 +176,7 @@ impl Controller {
         let timeout = u64::from(self.cfg.config().orbit_timeout_ticks);
         let orbit = self
             .orbit
-            .filter(|(_, at)| now.saturating_since(*at) < timeout)
+            .filter(|(_, at)| now.since(*at).is_some_and(|age| age < timeout))
             .map(|(o, _)| o.state_at(now));
         let mut snap = Snapshot {
             now,
@@ -222,43 +185,48 @@ impl Controller {
             orbit,
             faults: Faults::default(),
         };
-        snap.faults = self.check(&snap, inputs);
-        snap
-    }
-
-    fn check(&self, snap: &Snapshot, inputs: &Inputs) -> Faults {
+        let longest_length_m = match self.mode {
+            Mode::Maneuver(m) if m.is_orbit_law() => self.longest_length_m(&m, &snap),
+            Mode::Maneuver(_) | Mode::Idle | Mode::Hold | Mode::Safe => {
+                self.cfg.config().tether_max_m
+            }
+        };
         let s = SafetyInputs {
             inputs,
             spin: snap.spin,
             tether: snap.tether,
             orbit: snap.orbit,
             winch_off_plan: self.monitor.off_plan(&self.cfg),
+            longest_length_m,
         };
-        safety::check(&s, &self.cfg)
+        snap.faults = safety::check(&s, &self.cfg);
+        snap
     }
 
-    fn take_orbit(&mut self, update: &OrbitUpdate, snap: &mut Snapshot, inputs: &Inputs) {
+    fn longest_length_m(&self, maneuver: &Maneuver, snap: &Snapshot) -> f32 {
+        averaging::longest_length_m(maneuver, snap.orbit, &self.tidal, &self.cfg)
+    }
+
+    /// Takes an orbit update (the orbit is kept from `now` when it converts).
+    fn take_orbit(&mut self, update: &OrbitUpdate, now: Tick) -> Verdict {
         let (mu, dt) = (self.cfg.config().mu_m3_s2, self.cfg.tick_s_f64());
         let orbit = match update {
             OrbitUpdate::Elements(e) => Orbit::from_elements(e, mu, dt),
             OrbitUpdate::Fix(f) => Orbit::from_fix(f, mu, dt),
         };
-        let verdict = match orbit {
+        match orbit {
             Ok(o) => {
-                self.orbit = Some((o, snap.now));
-                snap.orbit = Some(o.state_at(snap.now));
-                snap.faults = self.check(snap, inputs);
+                self.orbit = Some((o, now));
                 Verdict::Accepted
             }
             Err(_) => Verdict::Rejected(Rejection::BadOrbit),
-        };
-        self.record(snap, self.last_command, Reason::OrbitUpdate(verdict));
+        }
     }
 
     fn law_inputs(&self, snap: &Snapshot) -> Option<LawInputs<'_>> {
         let length_m = match snap.tether.freshness {
             Freshness::Fresh => snap.tether.length_m,
-            Freshness::Stale => self.winch.length_m(),
+            Freshness::Settling | Freshness::Stale => self.winch.length_m(),
         };
         let orbit_age_s = self.orbit.map_or(0.0, |(o, _)| {
             snap.now.saturating_since(o.epoch()) as f32 * self.cfg.tick_s()
@@ -273,9 +241,23 @@ impl Controller {
         })
     }
 
-    /// The law of `maneuver` this tick, after the generic fault checks.
+    /// The first fault that stops (or refuses) `maneuver` (`safety::stopping_fault`, with
+    /// the averaging condition referred to this law's longest length).
+    fn fault_stop(&self, maneuver: &Maneuver, snap: &Snapshot) -> Option<StopReason> {
+        let averaging = maneuver.is_orbit_law()
+            && safety::spin_fast_enough(
+                snap.spin,
+                snap.tether.length_m,
+                self.longest_length_m(maneuver, snap),
+                snap.orbit,
+                &self.cfg,
+            );
+        safety::stopping_fault(maneuver, snap.faults, snap.spin.freshness, averaging)
+    }
+
+    /// The law of `maneuver` this tick, after the fault checks.
     fn fly(&self, maneuver: &Maneuver, snap: &Snapshot) -> LawResult {
-        if let Some(r) = stopping_fault(maneuver, snap.faults) {
+        if let Some(r) = self.fault_stop(maneuver, snap) {
             return Err(r);
         }
         let inputs = self.law_inputs(snap).ok_or(StopReason::StaleOrbit)?;
@@ -314,26 +296,32 @@ impl Controller {
         }
     }
 
-    fn telecommand(&mut self, tc: Telecommand, snap: &Snapshot) {
-        let kind = command_kind(&tc);
+    /// Decides a telecommand; returns the law's output of this tick when an engage was
+    /// admitted (so the law is not flown a second time in the same step).
+    fn telecommand(&mut self, tc: Telecommand, snap: &Snapshot) -> Option<LawOutput> {
+        let kind = CommandKind::of(&tc);
         let admitted = match tc {
             Telecommand::Engage(m) if !target_is_finite(&m) => {
                 Err(Rejection::LawRefused(StopReason::NonFinite))
             }
-            Telecommand::Engage(m) if self.mode != Mode::Safe => self
-                .fly(&m, snap)
-                .map(|_| ())
-                .map_err(Rejection::LawRefused),
-            Telecommand::ClearSafe => {
-                over_limit(snap.faults).map_or(Ok(()), |l| Err(Rejection::LimitActive(l)))
+            Telecommand::Engage(m) if self.mode != Mode::Safe => {
+                self.fly(&m, snap).map(Some).map_err(Rejection::LawRefused)
             }
+            Telecommand::ClearSafe => snap
+                .faults
+                .over_limit()
+                .map_or(Ok(None), |l| Err(Rejection::LimitActive(l))),
             Telecommand::Engage(_) | Telecommand::Idle | Telecommand::Hold | Telecommand::Abort => {
-                Ok(())
+                Ok(None)
             }
         };
-        let outcome = admitted.and_then(|()| next_mode(self.mode, Event::Command(tc)));
+        let outcome =
+            admitted.and_then(|law| next_mode(self.mode, Event::Command(tc)).map(|m| (m, law)));
         match outcome {
-            Ok(mode) => self.set_mode(snap, mode, Reason::Telecommand(kind, Verdict::Accepted)),
+            Ok((mode, law)) => {
+                self.set_mode(snap, mode, Reason::Telecommand(kind, Verdict::Accepted));
+                law
+            }
             Err(r) => {
                 info!("telecommand rejected: {}", r);
                 self.record(
@@ -341,6 +329,7 @@ impl Controller {
                     self.last_command,
                     Reason::Telecommand(kind, Verdict::Rejected(r)),
                 );
+                None
             }
         }
     }
@@ -357,10 +346,10 @@ impl Controller {
 
     fn fault_events(&mut self, snap: &Snapshot) {
         let before = self.mode;
-        if let Some(limit) = over_limit(snap.faults) {
+        if let Some(limit) = snap.faults.over_limit() {
             self.apply(snap, Event::OverLimit(limit), Reason::OverLimit(limit));
         } else if let Mode::Maneuver(m) = self.mode
-            && let Some(r) = stopping_fault(&m, snap.faults)
+            && let Some(r) = self.fault_stop(&m, snap)
         {
             self.apply(snap, Event::Stop(r), Reason::Stop(r));
         }
@@ -371,8 +360,13 @@ impl Controller {
     }
 
     /// The target length and efficiency of the active mode (a maneuver that cannot fly
-    /// or reached its target is stopped here).
-    fn active_target(&mut self, snap: &Snapshot) -> (Option<f32>, Option<f32>) {
+    /// or reached its target is stopped here). `admitted` is the output of a law engaged
+    /// this step, already flown on this snapshot.
+    fn active_target(
+        &mut self,
+        snap: &Snapshot,
+        admitted: Option<LawOutput>,
+    ) -> (Option<f32>, Option<f32>) {
         match self.mode {
             Mode::Idle | Mode::Hold => (None, None),
             Mode::Safe => match self.cfg.config().safe_reaction {
@@ -384,7 +378,7 @@ impl Controller {
                     self.apply(snap, Event::TargetReached, Reason::TargetReached);
                     return (None, None);
                 }
-                match self.fly(&m, snap) {
+                match admitted.map_or_else(|| self.fly(&m, snap), Ok) {
                     Ok(LawOutput {
                         target_length_m,
                         efficiency,

@@ -14,8 +14,11 @@
 //! the residual r = wrap_[−π,π)(z − α⁻) updates α = α⁻ + g_α·r and α̇ = α̇ + g_β·r/Δt.
 //! Without a measurement it coasts on α̇. The gains (g_α, g_β) are the configuration's
 //! `alpha_gain`, `rate_gain` (stable for 0 < g_α < 1, 0 < g_β < 4 − 2g_α). The first
-//! two measurements initialise α and a finite-difference α̇; the estimate counts as fresh
-//! after [`SETTLE_MEASUREMENTS`](crate::estimator::SETTLE_MEASUREMENTS).
+//! two measurements initialise α and a finite-difference α̇; until
+//! [`SETTLE_MEASUREMENTS`](crate::estimator::SETTLE_MEASUREMENTS) have been taken the
+//! estimate is [`Freshness::Settling`](crate::estimator::Freshness::Settling) (measured,
+//! not yet converged: not a fault, but no law that uses α or α̇ flies on it), then
+//! fresh.
 //!
 //! Assumptions and limitations: between length changes α̇ is nearly constant over a few
 //! ticks (the gravity-gradient torque modulates it at 2α by a relative ~3(ḟ/α̇)²); the
@@ -45,6 +48,10 @@ const ALPHA_UNITS: f32 = 4_294_967_296.0;
 pub enum Freshness {
     /// Updated within its timeout.
     Fresh,
+    /// Updated within its timeout, but the filter has not converged yet (the α tracker's
+    /// first [`SETTLE_MEASUREMENTS`] measurements after boot or after a gap): the sensor
+    /// works, the value is not yet fit to act on. Only the spin estimate settles.
+    Settling,
     /// Not updated within its timeout (or never).
     Stale,
 }
@@ -61,7 +68,8 @@ pub struct SpinEstimate {
     pub freshness: Freshness,
 }
 
-/// The tether estimate.
+/// The tether estimate (what the encoder last said; the winch limiter acts on its own
+/// length, the reading of the tick brought forward, `winch.rs`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct TetherEstimate {
@@ -137,9 +145,10 @@ impl SpinTracker {
         };
         // After a gap longer than the timeout the coasted state is not trusted: restart.
         let timeout = u64::from(c.alpha_timeout_ticks);
+        // A clock that went backwards makes the gap unknown: restart too.
         if self
             .last_seen
-            .is_some_and(|t| now.saturating_since(t) >= timeout)
+            .is_some_and(|t| now.since(t).is_none_or(|gap| gap >= timeout))
         {
             self.measurements = 0;
             self.rate_rad_s = 0.0;
@@ -175,18 +184,19 @@ impl SpinTracker {
 
     /// The current estimate.
     pub fn estimate(&self, now: Tick, cfg: &ValidConfig) -> SpinEstimate {
-        let fresh = self.measurements >= SETTLE_MEASUREMENTS
-            && self.last_seen.is_some_and(|t| {
-                now.saturating_since(t) < u64::from(cfg.config().alpha_timeout_ticks)
-            });
+        let timeout = u64::from(cfg.config().alpha_timeout_ticks);
+        let measured = self
+            .last_seen
+            .is_some_and(|t| now.since(t).is_some_and(|age| age < timeout));
+        let freshness = match (measured, self.measurements >= SETTLE_MEASUREMENTS) {
+            (false, _) => Freshness::Stale,
+            (true, false) => Freshness::Settling,
+            (true, true) => Freshness::Fresh,
+        };
         SpinEstimate {
             alpha_rad: to_rad(self.phase),
             rate_rad_s: self.rate_rad_s,
-            freshness: if fresh {
-                Freshness::Fresh
-            } else {
-                Freshness::Stale
-            },
+            freshness,
         }
     }
 }
@@ -232,9 +242,10 @@ impl TetherTracker {
     /// The current estimate.
     pub fn estimate(&self, now: Tick, cfg: &ValidConfig) -> TetherEstimate {
         let timeout = u64::from(cfg.config().length_timeout_ticks);
+        // A reading stamped after `now` (the clock went backwards) is not fresh.
         let fresh = self
             .last_seen
-            .is_some_and(|t| now.saturating_since(t) < timeout);
+            .is_some_and(|t| now.since(t).is_some_and(|age| age < timeout));
         TetherEstimate {
             length_m: self.length_m,
             rate_m_s: self.rate_m_s,
@@ -389,7 +400,8 @@ mod tests {
         });
         tr.update(Tick::new(70), nan, 0.0, &c);
         assert_eq!(tr.estimate(Tick::new(70), &c).freshness, Freshness::Stale);
-        // Measurements resume: the tracker restarts and is fresh again only once settled.
+        // Measurements resume: the tracker restarts, settling (measured, not a stale
+        // sensor), and is fresh again only once settled.
         for k in 71..(70 + u64::from(SETTLE_MEASUREMENTS)) {
             let z = Some(Reading {
                 value: 0.01 * k as f32,
@@ -398,7 +410,7 @@ mod tests {
             tr.update(Tick::new(k), z, 0.0, &c);
             assert_eq!(
                 tr.estimate(Tick::new(k), &c).freshness,
-                Freshness::Stale,
+                Freshness::Settling,
                 "tick {k}"
             );
         }
@@ -415,5 +427,33 @@ mod tests {
         let est = tr.estimate(Tick::new(k), &c);
         assert_eq!(est.freshness, Freshness::Fresh);
         assert!((est.rate_rad_s - 0.1).abs() < 1e-3, "{}", est.rate_rad_s);
+    }
+
+    /// The first finite measurement makes the estimate `Settling`, never `Stale`: a
+    /// working sensor is not a fault while the filter converges (before this state the
+    /// tracker reported `Stale` at tick 0 and the controller logged a stale-α stop on
+    /// every boot). Fresh exactly at the `SETTLE_MEASUREMENTS`-th measurement.
+    #[test]
+    fn first_measurement_settles_not_stale() {
+        let c = cfg();
+        let mut tr = SpinTracker::new();
+        assert_eq!(tr.estimate(Tick::new(0), &c).freshness, Freshness::Stale);
+        for k in 0..u64::from(SETTLE_MEASUREMENTS) {
+            let z = Some(Reading {
+                value: 0.01 * k as f32,
+                age_ticks: 0,
+            });
+            tr.update(Tick::new(k), z, 0.0, &c);
+            let expected = if k + 1 < u64::from(SETTLE_MEASUREMENTS) {
+                Freshness::Settling
+            } else {
+                Freshness::Fresh
+            };
+            assert_eq!(
+                tr.estimate(Tick::new(k), &c).freshness,
+                expected,
+                "tick {k}"
+            );
+        }
     }
 }

@@ -41,7 +41,7 @@
 //! | 12 | 1 | mode code (0 idle, 1 hold, 2–9 maneuver, 10 safe, 11 reel to length; `Mode::code`) |
 //! | 13 | 1 | command (0 hold, 1 deploy, 2 retrieve) |
 //! | 14 | 1 | reason kind (0 law, 1 telecommand, 2 stop fault, 3 over limit, 4 target reached, 5 orbit update) |
-//! | 15 | 1 | reason code (telecommand 0 idle, 1 hold, 2 engage, 3 abort, 4 clear safe; stop reason 0–8; limit 0–2) |
+//! | 15 | 1 | reason code (telecommand 0 idle, 1 hold, 2 engage, 3 abort, 4 clear safe; stop reason 0–9, `StopReason::code`; limit 0–2, `Limit::code`) |
 //! | 16 | 1 | verdict (0 none, 1 accepted, 2 rejected) |
 //! | 17 | 1 | rejection (0 in safe, 1 not in safe, 2 law refused, 3 limit active, 4 bad orbit; 0 if none) |
 //! | 18 | 1 | rejection detail (stop reason or limit code) |
@@ -64,7 +64,8 @@ use crc::{CRC_32_ISO_HDLC, Crc};
 use heapless::Deque;
 
 use crate::config::Config;
-use crate::mode::{Limit, Rejection, StopReason};
+use crate::input::Telecommand;
+use crate::mode::{Limit, ModeKind, Rejection, StopReason};
 
 pub use header::{Header, RecordReader};
 
@@ -134,6 +135,67 @@ pub enum CommandKind {
     ClearSafe,
 }
 
+impl CommandKind {
+    /// The kind of `tc` (an engage with its maneuver's code).
+    pub const fn of(tc: &Telecommand) -> Self {
+        match tc {
+            Telecommand::Idle => Self::Idle,
+            Telecommand::Hold => Self::Hold,
+            Telecommand::Engage(m) => Self::Engage(m.code()),
+            Telecommand::Abort => Self::Abort,
+            Telecommand::ClearSafe => Self::ClearSafe,
+        }
+    }
+
+    /// Stable one-byte code used in the command log.
+    pub const fn code(self) -> u8 {
+        match self {
+            Self::Idle => 0,
+            Self::Hold => 1,
+            Self::Engage(_) => 2,
+            Self::Abort => 3,
+            Self::ClearSafe => 4,
+        }
+    }
+
+    /// The maneuver code a record carries: an engage's, 0 for the others.
+    pub const fn maneuver_code(self) -> u8 {
+        match self {
+            Self::Engage(m) => m,
+            Self::Idle | Self::Hold | Self::Abort | Self::ClearSafe => 0,
+        }
+    }
+
+    /// The kind of a telecommand code and maneuver byte, `None` unless a writer produces
+    /// them: an engage names a maneuver ([`ModeKind::is_maneuver`]), the others carry 0.
+    pub fn from_code(code: u8, maneuver: u8) -> Option<Self> {
+        let kinds = [
+            Self::Idle,
+            Self::Hold,
+            Self::Engage(maneuver),
+            Self::Abort,
+            Self::ClearSafe,
+        ];
+        let kind = kinds.into_iter().find(|k| k.code() == code)?;
+        let valid = match kind {
+            Self::Engage(m) => ModeKind::from_code(m).is_some_and(ModeKind::is_maneuver),
+            Self::Idle | Self::Hold | Self::Abort | Self::ClearSafe => maneuver == 0,
+        };
+        valid.then_some(kind)
+    }
+
+    /// Stable name, as the log tool prints it (an engage without its maneuver).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Idle => "idle",
+            Self::Hold => "hold",
+            Self::Engage(_) => "engage",
+            Self::Abort => "abort",
+            Self::ClearSafe => "clear-safe",
+        }
+    }
+}
+
 /// Why a record was written.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -188,7 +250,9 @@ pub enum DecodeError {
     UnsupportedVersion,
     /// The checksum does not match.
     BadChecksum,
-    /// A field holds a code that no version-1 writer produces.
+    /// A field holds a value that no version-1 writer produces: an unknown code, a
+    /// rate that is not finite or does not match the command, an undefined fault bit,
+    /// a non-zero reserved or unused byte, a length or α that is not finite.
     BadField,
 }
 

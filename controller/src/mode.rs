@@ -60,27 +60,167 @@ pub enum Maneuver {
 }
 
 impl Maneuver {
-    /// Stable one-byte code used in the command log.
-    pub const fn code(&self) -> u8 {
+    /// The mode kind of this maneuver (its name and log code).
+    pub const fn kind(&self) -> ModeKind {
         match self {
-            Self::SpinUp { .. } => 2,
-            Self::SpinDown { .. } => 3,
-            Self::RaiseApsides => 4,
-            Self::LowerApsides => 5,
-            Self::AdvancePerigee => 6,
-            Self::RegressPerigee => 7,
-            Self::KeepForce { .. } => 8,
-            Self::Freeze { .. } => 9,
-            Self::ReelTo { .. } => 11,
+            Self::SpinUp { .. } => ModeKind::SpinUp,
+            Self::SpinDown { .. } => ModeKind::SpinDown,
+            Self::RaiseApsides => ModeKind::RaiseApsides,
+            Self::LowerApsides => ModeKind::LowerApsides,
+            Self::AdvancePerigee => ModeKind::AdvancePerigee,
+            Self::RegressPerigee => ModeKind::RegressPerigee,
+            Self::KeepForce { .. } => ModeKind::KeepForce,
+            Self::Freeze { .. } => ModeKind::Freeze,
+            Self::ReelTo { .. } => ModeKind::ReelTo,
         }
+    }
+
+    /// Stable one-byte code used in the command log ([`ModeKind::code`]).
+    pub const fn code(&self) -> u8 {
+        self.kind().code()
+    }
+
+    /// Stable name, as the CSV, the summary and the log tool print it ([`ModeKind::name`]).
+    pub const fn name(&self) -> &'static str {
+        self.kind().name()
     }
 
     /// Whether this is an orbit law (needs the averaged model: |α̇| ≫ |ḟ|).
     pub const fn is_orbit_law(&self) -> bool {
-        !matches!(
-            self,
-            Self::SpinUp { .. } | Self::SpinDown { .. } | Self::ReelTo { .. }
-        )
+        match self {
+            Self::SpinUp { .. } | Self::SpinDown { .. } | Self::ReelTo { .. } => false,
+            Self::RaiseApsides
+            | Self::LowerApsides
+            | Self::AdvancePerigee
+            | Self::RegressPerigee
+            | Self::KeepForce { .. }
+            | Self::Freeze { .. } => true,
+        }
+    }
+
+    /// Whether the law reads the spin estimate (α for Table 2's quadrants, α̇ for the
+    /// averaging condition of the orbit laws): such a law does not fly while the α tracker
+    /// settles. A reel-to only moves the length.
+    pub const fn uses_spin_estimate(&self) -> bool {
+        match self {
+            Self::ReelTo { .. } => false,
+            Self::SpinUp { .. }
+            | Self::SpinDown { .. }
+            | Self::RaiseApsides
+            | Self::LowerApsides
+            | Self::AdvancePerigee
+            | Self::RegressPerigee
+            | Self::KeepForce { .. }
+            | Self::Freeze { .. } => true,
+        }
+    }
+}
+
+/// A mode without its parameters: what a log record's mode code names. The one place
+/// the names and codes of the modes are spelled; every other crate reads them here.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum ModeKind {
+    /// [`Mode::Idle`].
+    Idle,
+    /// [`Mode::Hold`].
+    Hold,
+    /// [`Maneuver::SpinUp`].
+    SpinUp,
+    /// [`Maneuver::SpinDown`].
+    SpinDown,
+    /// [`Maneuver::RaiseApsides`].
+    RaiseApsides,
+    /// [`Maneuver::LowerApsides`].
+    LowerApsides,
+    /// [`Maneuver::AdvancePerigee`].
+    AdvancePerigee,
+    /// [`Maneuver::RegressPerigee`].
+    RegressPerigee,
+    /// [`Maneuver::KeepForce`].
+    KeepForce,
+    /// [`Maneuver::Freeze`].
+    Freeze,
+    /// [`Mode::Safe`].
+    Safe,
+    /// [`Maneuver::ReelTo`].
+    ReelTo,
+}
+
+impl ModeKind {
+    /// Every kind, in code order (a test checks it against [`ModeKind::code`]).
+    pub const ALL: [Self; 12] = [
+        Self::Idle,
+        Self::Hold,
+        Self::SpinUp,
+        Self::SpinDown,
+        Self::RaiseApsides,
+        Self::LowerApsides,
+        Self::AdvancePerigee,
+        Self::RegressPerigee,
+        Self::KeepForce,
+        Self::Freeze,
+        Self::Safe,
+        Self::ReelTo,
+    ];
+
+    /// Stable one-byte code used in the command log (0 idle, 1 hold, 2–9 maneuvers,
+    /// 10 safe, 11 reel to length).
+    pub const fn code(self) -> u8 {
+        match self {
+            Self::Idle => 0,
+            Self::Hold => 1,
+            Self::SpinUp => 2,
+            Self::SpinDown => 3,
+            Self::RaiseApsides => 4,
+            Self::LowerApsides => 5,
+            Self::AdvancePerigee => 6,
+            Self::RegressPerigee => 7,
+            Self::KeepForce => 8,
+            Self::Freeze => 9,
+            Self::Safe => 10,
+            Self::ReelTo => 11,
+        }
+    }
+
+    /// The kind of a log code, `None` for a code no writer produces.
+    pub fn from_code(code: u8) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.code() == code)
+    }
+
+    /// Stable kebab-case name, as the CSV, the summary and the log tool print it (the
+    /// keeping laws by the scenario names `hold-apsides` and `frozen-orbit`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Idle => "idle",
+            Self::Hold => "hold",
+            Self::SpinUp => "spin-up",
+            Self::SpinDown => "spin-down",
+            Self::RaiseApsides => "raise-apsides",
+            Self::LowerApsides => "lower-apsides",
+            Self::AdvancePerigee => "advance-perigee",
+            Self::RegressPerigee => "regress-perigee",
+            Self::KeepForce => "hold-apsides",
+            Self::Freeze => "frozen-orbit",
+            Self::Safe => "safe",
+            Self::ReelTo => "reel-to",
+        }
+    }
+
+    /// Whether this kind is a maneuver (the only kinds an engage telecommand names).
+    pub const fn is_maneuver(self) -> bool {
+        match self {
+            Self::Idle | Self::Hold | Self::Safe => false,
+            Self::SpinUp
+            | Self::SpinDown
+            | Self::RaiseApsides
+            | Self::LowerApsides
+            | Self::AdvancePerigee
+            | Self::RegressPerigee
+            | Self::KeepForce
+            | Self::Freeze
+            | Self::ReelTo => true,
+        }
     }
 }
 
@@ -99,18 +239,24 @@ pub enum Mode {
 }
 
 impl Mode {
-    /// The largest code [`Mode::code`] returns: a log reader refuses anything above.
-    pub const CODE_MAX: u8 = 11;
-
-    /// Stable one-byte code used in the command log (0 idle, 1 hold, 2–9 maneuvers,
-    /// 10 safe, 11 reel to length).
-    pub const fn code(&self) -> u8 {
+    /// The kind of this mode (its name and log code).
+    pub const fn kind(&self) -> ModeKind {
         match self {
-            Self::Idle => 0,
-            Self::Hold => 1,
-            Self::Maneuver(m) => m.code(),
-            Self::Safe => 10,
+            Self::Idle => ModeKind::Idle,
+            Self::Hold => ModeKind::Hold,
+            Self::Maneuver(m) => m.kind(),
+            Self::Safe => ModeKind::Safe,
         }
+    }
+
+    /// Stable one-byte code used in the command log ([`ModeKind::code`]).
+    pub const fn code(&self) -> u8 {
+        self.kind().code()
+    }
+
+    /// Stable name, as the CSV, the summary and the log tool print it ([`ModeKind::name`]).
+    pub const fn name(&self) -> &'static str {
+        self.kind().name()
     }
 }
 
@@ -136,6 +282,64 @@ pub enum StopReason {
     NonFinite,
     /// The reel-to length is outside \[`tether_min_m`, `tether_max_m`\].
     LengthOutOfRange,
+    /// The α tracker has measured but not yet converged (its first
+    /// [`SETTLE_MEASUREMENTS`](crate::estimator::SETTLE_MEASUREMENTS) measurements after
+    /// boot or a gap, 2 s at 10 Hz): a law that uses α or α̇ is refused with this reason
+    /// (not queued); the ground sends it again once the estimate has converged.
+    NotConverged,
+}
+
+impl StopReason {
+    /// Every reason, in code order (a test checks it against [`StopReason::code`]).
+    pub const ALL: [Self; 10] = [
+        Self::StaleAlpha,
+        Self::StaleOrbit,
+        Self::StaleLength,
+        Self::PerigeeFloor,
+        Self::SpinTooSlow,
+        Self::WinchTooSlow,
+        Self::ForceOutOfRange,
+        Self::NonFinite,
+        Self::LengthOutOfRange,
+        Self::NotConverged,
+    ];
+
+    /// Stable one-byte code used in the command log (new reasons are appended).
+    pub const fn code(self) -> u8 {
+        match self {
+            Self::StaleAlpha => 0,
+            Self::StaleOrbit => 1,
+            Self::StaleLength => 2,
+            Self::PerigeeFloor => 3,
+            Self::SpinTooSlow => 4,
+            Self::WinchTooSlow => 5,
+            Self::ForceOutOfRange => 6,
+            Self::NonFinite => 7,
+            Self::LengthOutOfRange => 8,
+            Self::NotConverged => 9,
+        }
+    }
+
+    /// The reason of a log code, `None` for a code no writer produces.
+    pub fn from_code(code: u8) -> Option<Self> {
+        Self::ALL.into_iter().find(|r| r.code() == code)
+    }
+
+    /// Stable name, as the log tool and the summary print it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::StaleAlpha => "StaleAlpha",
+            Self::StaleOrbit => "StaleOrbit",
+            Self::StaleLength => "StaleLength",
+            Self::PerigeeFloor => "PerigeeFloor",
+            Self::SpinTooSlow => "SpinTooSlow",
+            Self::WinchTooSlow => "WinchTooSlow",
+            Self::ForceOutOfRange => "ForceOutOfRange",
+            Self::NonFinite => "NonFinite",
+            Self::LengthOutOfRange => "LengthOutOfRange",
+            Self::NotConverged => "NotConverged",
+        }
+    }
 }
 
 /// An over-limit condition (the mode goes to safe).
@@ -149,6 +353,34 @@ pub enum Limit {
     /// The winch does not follow its commands (stalled or slipping drum): the measured
     /// reel rate stayed off the planned one for more than `winch_tracking_ticks`.
     WinchTracking,
+}
+
+impl Limit {
+    /// Every limit, in code order (a test checks it against [`Limit::code`]).
+    pub const ALL: [Self; 3] = [Self::Tension, Self::SpinRate, Self::WinchTracking];
+
+    /// Stable one-byte code used in the command log.
+    pub const fn code(self) -> u8 {
+        match self {
+            Self::Tension => 0,
+            Self::SpinRate => 1,
+            Self::WinchTracking => 2,
+        }
+    }
+
+    /// The limit of a log code, `None` for a code no writer produces.
+    pub fn from_code(code: u8) -> Option<Self> {
+        Self::ALL.into_iter().find(|l| l.code() == code)
+    }
+
+    /// Stable name, as the log tool and the summary print it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Tension => "Tension",
+            Self::SpinRate => "SpinRate",
+            Self::WinchTracking => "WinchTracking",
+        }
+    }
 }
 
 /// What can change the mode.
@@ -179,6 +411,20 @@ pub enum Rejection {
     LimitActive(Limit),
     /// The orbit update could not be used.
     BadOrbit,
+}
+
+impl Rejection {
+    /// Stable name of the kind of rejection (without its detail), as the log tool prints
+    /// it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::InSafe => "InSafe",
+            Self::NotInSafe => "NotInSafe",
+            Self::LawRefused(_) => "LawRefused",
+            Self::LimitActive(_) => "LimitActive",
+            Self::BadOrbit => "BadOrbit",
+        }
+    }
 }
 
 /// The mode after `event` in `mode`, or why the event is rejected.
@@ -355,9 +601,55 @@ mod tests {
             Mode::Maneuver(Maneuver::ReelTo { length_m: 0.0 }),
         ];
         let mut codes: Vec<u8> = modes.iter().map(Mode::code).collect();
-        assert!(codes.iter().all(|&c| c <= Mode::CODE_MAX), "{codes:?}");
+        assert!(
+            codes.iter().all(|&c| ModeKind::from_code(c).is_some()),
+            "{codes:?}"
+        );
         codes.sort_unstable();
         codes.dedup();
         assert_eq!(codes.len(), modes.len());
+        assert_eq!(codes.len(), ModeKind::ALL.len());
+    }
+
+    /// Each `ALL` table lists every variant once, in code order, and `from_code` reads
+    /// back exactly the codes written: a variant added to an enum but not to its `ALL`
+    /// fails here (its `code` and `name` arms are compile errors already). Codes no
+    /// writer produces read as `None`.
+    #[test]
+    fn all_tables_round_trip_their_codes() {
+        for (i, k) in ModeKind::ALL.into_iter().enumerate() {
+            assert_eq!(usize::from(k.code()), i);
+            assert_eq!(ModeKind::from_code(k.code()), Some(k));
+        }
+        for (i, r) in StopReason::ALL.into_iter().enumerate() {
+            assert_eq!(usize::from(r.code()), i);
+            assert_eq!(StopReason::from_code(r.code()), Some(r));
+        }
+        for (i, l) in Limit::ALL.into_iter().enumerate() {
+            assert_eq!(usize::from(l.code()), i);
+            assert_eq!(Limit::from_code(l.code()), Some(l));
+        }
+        assert_eq!(ModeKind::from_code(12), None);
+        assert_eq!(ModeKind::from_code(200), None);
+        assert_eq!(StopReason::from_code(10), None);
+        assert_eq!(Limit::from_code(3), None);
+        let names: Vec<&str> = ModeKind::ALL.iter().map(|k| k.name()).collect();
+        assert_eq!(
+            names,
+            [
+                "idle",
+                "hold",
+                "spin-up",
+                "spin-down",
+                "raise-apsides",
+                "lower-apsides",
+                "advance-perigee",
+                "regress-perigee",
+                "hold-apsides",
+                "frozen-orbit",
+                "safe",
+                "reel-to"
+            ]
+        );
     }
 }

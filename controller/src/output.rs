@@ -10,6 +10,7 @@ use crate::estimator::SpinEstimate;
 use crate::kepler::OrbitState;
 use crate::mode::Mode;
 use crate::safety::Faults;
+use crate::winch::Limited;
 
 /// What the winch is told to do this tick (rates are magnitudes, m/s, finite, ≥ 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,6 +40,45 @@ impl WinchCommand {
             Self::Retrieve { rate_m_s } => -rate_m_s,
         }
     }
+
+    /// Stable name of the direction, as the CSV, the log tool and the PIL log print it.
+    pub const fn name(&self) -> &'static str {
+        match self {
+            Self::Hold => "hold",
+            Self::Deploy { .. } => "deploy",
+            Self::Retrieve { .. } => "retrieve",
+        }
+    }
+
+    /// Stable one-byte code of the direction used in the command log.
+    pub const fn code(&self) -> u8 {
+        match self {
+            Self::Hold => 0,
+            Self::Deploy { .. } => 1,
+            Self::Retrieve { .. } => 2,
+        }
+    }
+
+    /// The command of a direction code and a signed rate, `None` unless a controller
+    /// writes them: the rate finite, zero for hold, positive for deploy, negative for
+    /// retrieve.
+    pub fn from_code(code: u8, signed_rate_m_s: f32) -> Option<Self> {
+        let v = signed_rate_m_s;
+        let command = [
+            Self::Hold,
+            Self::Deploy { rate_m_s: v },
+            Self::Retrieve { rate_m_s: -v },
+        ]
+        .into_iter()
+        .find(|c| c.code() == code)?;
+        let valid = v.is_finite()
+            && match command {
+                Self::Hold => v == 0.0,
+                Self::Deploy { .. } => v > 0.0,
+                Self::Retrieve { .. } => v < 0.0,
+            };
+        valid.then_some(command)
+    }
 }
 
 /// Everything one step produces.
@@ -59,6 +99,9 @@ pub struct Output {
     pub spin: SpinEstimate,
     /// Orbit state acted on (`None` when stale or never received).
     pub orbit: Option<OrbitState>,
+    /// What the winch limiter acted on: the length it applied the limits to and whether
+    /// the length limits overrode the acceleration limit (`winch.rs`).
+    pub limited: Limited,
     /// Log records dropped so far because the ring was full.
     pub log_dropped: u32,
 }

@@ -1,15 +1,23 @@
 //! Fault checks: stale, non-finite and over-limit inputs, and the averaging condition.
 //!
 //! Summary: each tick [`check`](crate::safety::check) sets one bit per condition in [`Faults`](crate::safety::Faults); the
-//! controller turns them into mode events in a fixed priority: over-limit (tension,
-//! spin rate, winch off plan → safe), non-finite input (→ hold, flagged), stale α, stale length, stale
-//! orbit (→ hold), spin too slow for the averaged model (orbit laws → hold), then the
-//! active law's own refusal.
+//! controller turns them into mode events in the one priority order of [`PRIORITY`](crate::safety::PRIORITY):
+//! over-limit (tension, spin rate, winch off plan → safe), non-finite input (→ hold,
+//! flagged), stale α, stale length, stale orbit (→ hold). A law is then refused or stopped
+//! by [`stopping_fault`](crate::safety::stopping_fault): the stop bits of that table, then an α tracker
+//! that has not converged (laws that use α or α̇), then the averaging condition (orbit
+//! laws), then the active law's own refusal.
 //!
 //! Algorithm: a reading is stale when none arrived within its timeout. The averaging
-//! condition is |α̇_slow| ≥ `averaging_ratio_min`·ḟ_max with the slowest spin of the
-//! length range, α̇_slow = α̇·(l/l_max)² (h_s nearly conserved while l changes), and the
-//! largest ḟ of the orbit (at perigee).
+//! condition ([`spin_fast_enough`](crate::safety::spin_fast_enough)) is |α̇_slow| ≥ `averaging_ratio_min`·ḟ_max
+//! with the slowest spin the law will fly and the largest ḟ of the orbit (at perigee).
+//! Between the tidal torques the spin momentum h_s = λ₁λ₂l²(φ̇ + α̇) of Eq 7 is conserved
+//! (Eq 6 times l reads d/dt[l²(φ̇ + α̇)] = l·(gravity-gradient torque), which averages
+//! out over a spin), so with |α̇| ≫ |φ̇| the spin rate at length L is
+//! α̇(L) = α̇(l)·(l/L)² = h_s/(λ₁λ₂L²): the slowest spin is at the longest length L_max
+//! the law commands, α̇_slow = α̇·(l/L_max)². The bang-bang laws of Tables 3 and 4
+//! command l_max; the keeping laws of Section V.B only the length their force needs at
+//! apogee (`controller/averaging.rs`). With no orbit law active the bit refers to l_max.
 //!
 //! A winch off plan (stalled or slipping, detected by `tracking.rs`) is an over-limit
 //! condition, not a law stop: the hardware does not do what it is told, so no law may be
@@ -25,6 +33,7 @@ use crate::config::ValidConfig;
 use crate::estimator::{Freshness, SpinEstimate, TetherEstimate};
 use crate::input::{Inputs, OrbitUpdate};
 use crate::kepler::OrbitState;
+use crate::mode::{Limit, Maneuver, StopReason};
 
 /// Active fault conditions, one bit each (stable: stored in every log record).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -48,6 +57,16 @@ impl Faults {
     pub const SPIN_TOO_SLOW: u16 = 1 << 6;
     /// The winch does not follow the planned reel rate (`tracking.rs`).
     pub const WINCH_TRACKING: u16 = 1 << 7;
+    /// Every defined bit: a log record with any other bit set was not written by this
+    /// controller.
+    pub const DEFINED: u16 = Self::STALE_ALPHA
+        | Self::STALE_LENGTH
+        | Self::STALE_ORBIT
+        | Self::NON_FINITE
+        | Self::TENSION
+        | Self::SPIN_RATE
+        | Self::SPIN_TOO_SLOW
+        | Self::WINCH_TRACKING;
 
     /// Whether every bit of `bits` is set.
     pub const fn contains(self, bits: u16) -> bool {
@@ -58,6 +77,88 @@ impl Faults {
     pub const fn newly_set(self, before: Faults) -> Faults {
         Faults(self.0 & !before.0)
     }
+
+    /// The first entry of [`PRIORITY`] whose bit is set.
+    pub fn first_effect(self) -> Option<Effect> {
+        PRIORITY
+            .iter()
+            .find(|(bit, _)| self.contains(*bit))
+            .map(|&(_, effect)| effect)
+    }
+
+    /// The highest-priority over-limit condition among these faults.
+    pub fn over_limit(self) -> Option<Limit> {
+        PRIORITY.iter().find_map(|&(bit, effect)| match effect {
+            Effect::OverLimit(l) if self.contains(bit) => Some(l),
+            Effect::OverLimit(_) | Effect::Stop(_) => None,
+        })
+    }
+}
+
+/// What a fault condition does to the mode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Effect {
+    /// Safe mode: no law until the ground clears it.
+    OverLimit(Limit),
+    /// Stops the active law (the mode goes to hold) and refuses new ones.
+    Stop(StopReason),
+}
+
+/// Every fault bit that is a mode event, with its effect, highest priority first: the one
+/// table the controller reads. [`Faults::SPIN_TOO_SLOW`] is not an event but a law
+/// admission condition (see [`stopping_fault`]).
+pub const PRIORITY: [(u16, Effect); 7] = [
+    (Faults::TENSION, Effect::OverLimit(Limit::Tension)),
+    (Faults::SPIN_RATE, Effect::OverLimit(Limit::SpinRate)),
+    (
+        Faults::WINCH_TRACKING,
+        Effect::OverLimit(Limit::WinchTracking),
+    ),
+    (Faults::NON_FINITE, Effect::Stop(StopReason::NonFinite)),
+    (Faults::STALE_ALPHA, Effect::Stop(StopReason::StaleAlpha)),
+    (Faults::STALE_LENGTH, Effect::Stop(StopReason::StaleLength)),
+    (Faults::STALE_ORBIT, Effect::Stop(StopReason::StaleOrbit)),
+];
+
+/// The first reason that stops (or refuses) `maneuver`, if any, in priority order: the
+/// stop bits of [`PRIORITY`] among `faults`; then, for a law that uses α or α̇, a spin
+/// estimate still settling ([`StopReason::NotConverged`]); then, for an orbit law,
+/// `averaging` false ([`StopReason::SpinTooSlow`], see [`spin_fast_enough`]).
+/// A reel-to uses neither α nor α̇: it flies while the tracker settles.
+pub fn stopping_fault(
+    maneuver: &Maneuver,
+    faults: Faults,
+    spin: Freshness,
+    averaging: bool,
+) -> Option<StopReason> {
+    let generic = PRIORITY.iter().find_map(|&(bit, effect)| match effect {
+        Effect::Stop(r) if faults.contains(bit) => Some(r),
+        Effect::Stop(_) | Effect::OverLimit(_) => None,
+    });
+    let settling = (maneuver.uses_spin_estimate() && spin == Freshness::Settling)
+        .then_some(StopReason::NotConverged);
+    let slow = (maneuver.is_orbit_law() && !averaging).then_some(StopReason::SpinTooSlow);
+    generic.or(settling).or(slow)
+}
+
+/// The averaging condition of the orbit laws (Section III: |α̇| ≫ |ḟ|) for a law whose
+/// longest commanded length is `longest_m`, the tether now at `length_m`: the spin
+/// estimate is fresh, an orbit is known and α̇·(l/L_max)² ≥ `averaging_ratio_min`·ḟ_max
+/// (module doc). False on any NaN.
+pub fn spin_fast_enough(
+    spin: SpinEstimate,
+    length_m: f32,
+    longest_m: f32,
+    orbit: Option<OrbitState>,
+    cfg: &ValidConfig,
+) -> bool {
+    let c = cfg.config();
+    let ratio = length_m / longest_m;
+    let slowest = spin.rate_rad_s.abs() * ratio * ratio;
+    let fast_enough =
+        orbit.is_some_and(|o| slowest >= c.averaging_ratio_min * o.max_true_anomaly_rate_rad_s());
+    spin.freshness == Freshness::Fresh && fast_enough
 }
 
 /// Whether any value in this tick's inputs is NaN or ∞.
@@ -99,6 +200,9 @@ pub struct SafetyInputs<'a> {
     pub orbit: Option<OrbitState>,
     /// Whether the winch monitor finds the winch off plan (`tracking.rs`).
     pub winch_off_plan: bool,
+    /// The longest length the active orbit law commands, m (l_max when none is
+    /// active): the reference of the averaging condition.
+    pub longest_length_m: f32,
 }
 
 /// The fault conditions of this tick.
@@ -130,12 +234,7 @@ pub fn check(s: &SafetyInputs<'_>, cfg: &ValidConfig) -> Faults {
     if fresh_spin && !(s.spin.rate_rad_s.abs() <= c.spin_rate_max_rad_s) {
         bits |= Faults::SPIN_RATE;
     }
-    let ratio = s.tether.length_m / c.tether_max_m;
-    let slowest = s.spin.rate_rad_s.abs() * ratio * ratio;
-    let fast_enough = s
-        .orbit
-        .is_some_and(|o| slowest >= c.averaging_ratio_min * o.max_true_anomaly_rate_rad_s());
-    if !(fresh_spin && fast_enough) {
+    if !spin_fast_enough(s.spin, s.tether.length_m, s.longest_length_m, s.orbit, cfg) {
         bits |= Faults::SPIN_TOO_SLOW;
     }
     Faults(bits)
@@ -187,6 +286,7 @@ mod tests {
             tether,
             orbit: Some(orbit()),
             winch_off_plan: false,
+            longest_length_m: 10_000.0,
         };
         assert_eq!(check(&ok, &cfg), Faults(0));
         let off_plan = SafetyInputs {

@@ -25,6 +25,12 @@ impl Tick {
         self.0.saturating_sub(earlier.0)
     }
 
+    /// Ticks elapsed from `earlier` to `self`, `None` if `earlier` is in the future (the
+    /// caller's clock went backwards: an estimate timed by it cannot be called fresh).
+    pub const fn since(self, earlier: Tick) -> Option<u64> {
+        self.0.checked_sub(earlier.0)
+    }
+
     /// Signed difference `self − other` in ticks, modulo 2⁶⁴ (exact for any pair less
     /// than 2⁶³ ticks apart, which is all of them).
     pub const fn wrapping_diff(self, other: Tick) -> u64 {
@@ -48,6 +54,8 @@ mod tests {
         let b = Tick::new(25);
         assert_eq!(b.saturating_since(a), 15);
         assert_eq!(a.saturating_since(b), 0);
+        assert_eq!(b.since(a), Some(15));
+        assert_eq!(a.since(b), None);
         assert_eq!(a.wrapping_diff(b) as i64, -15);
         assert_eq!(a.next().count(), 11);
     }

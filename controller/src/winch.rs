@@ -3,8 +3,9 @@
 //!
 //! Summary: a law names a target length (or none, to stop); the limiter turns it into a
 //! [`WinchCommand`](crate::output::WinchCommand) whose rate |v| ≤ v_max changes by at most a·Δt per tick, that never
-//! deploys at or beyond l_max nor retrieves at or below l_min, and that decelerates
-//! before the limits and before the target.
+//! deploys at or beyond l_max + m nor retrieves at or below l_min − m (m =
+//! [`LENGTH_MARGIN_M`](crate::winch::LENGTH_MARGIN_M)), and that decelerates before the
+//! limits and before the target.
 //!
 //! Algorithm: the largest speed from which the winch can stop within a distance d, in
 //! whole ticks at deceleration a, is v_stop(d) = a·Δt·(k + r): the speeds k + r,
@@ -13,29 +14,74 @@
 //! v_stop(d − v_stop(d)·Δt) = v_stop(d) − a·Δt exactly, and its last step lands on the
 //! limit, so following it needs no more than the acceleration limit and never passes
 //! the limit. Each tick:
-//! 1. v_goal = sign(e)·min(v_max, v_stop(|e|)) toward the target (0 to stop);
-//! 2. v = v_goal slewed from the previous command by at most a·Δt;
-//! 3. v clamped to [−v_stop(l − l_min), v_stop(l_max − l)] and to ±v_max.
+//! 1. l, the length acted on (below);
+//! 2. v_goal = sign(e)·min(v_max, v_stop(|e|)) toward the target (0 to stop);
+//! 3. v = v_goal slewed from the previous command by at most a·Δt;
+//! 4. v kept within the length limits: v ≤ v_up = min(v_max, v_stop(l_max − l)) and
+//!    v ≥ −v_down likewise. When obeying v_up would need more than a·Δt of deceleration
+//!    (a reading moved l toward the limit: encoder quantisation, `f32` rounding), the
+//!    winch decelerates by a·Δt instead as long as that still stops it within
+//!    l_max + m (v ≤ v_stop(l_max + m − l)); only a larger correction, a sensor fault,
+//!    makes the length limit win over the acceleration limit
+//!    ([`Limited::length_override`](crate::winch::Limited::length_override)).
 //!
-//! Step 3 can override step 2 only if the length jumps against the commanded motion
-//! (a sensor fault): the length limits win over the acceleration limit.
+//! The length acted on: the tick's encoder reading, if one arrived (finite and at most
+//! [`HISTORY_TICKS`](crate::winch::HISTORY_TICKS) old), brought forward by the rates
+//! commanded since it was taken (a reading of age k misses the last k commands); without
+//! one, the last length acted on advanced by the last command (dead reckoning). A
+//! reading is used only in the tick it arrives, never again, so encoder silence or NaN
+//! readings are dead-reckoned from the tick they start. Nothing here reads the tick: a
+//! clock that goes backwards changes nothing.
 //!
-//! The length l used is the encoder reading when fresh, else the last reading advanced
-//! by the commanded rates since (dead reckoning, reset by every fresh reading). Any
-//! non-finite intermediate gives a stop command.
+//! Guarantees, under any sequence of inputs (`controller/tests`, `winch.rs` tests):
+//! every command is finite with |v| ≤ v_max; |v − v_prev| ≤ a·Δt (to `f32` rounding)
+//! except in a tick with `length_override`; the acted-on length l' = l + v·Δt of the
+//! next tick stays within [l_min − m, l_max + m], so a winch that follows the commands
+//! (encoder readings equal to the commanded motion, to `f32` rounding, however
+//! delayed, lost or NaN) stays within them too; a NaN or ∞ never starts motion (it
+//! gives a stop command or is not used).
 //!
 //! Parameters: `tether_min_m`, `tether_max_m`, `winch_rate_max_m_s`,
-//! `winch_accel_max_m_s2`, tick period.
+//! `winch_accel_max_m_s2`, tick period. A configuration whose l_max − l_min is a few
+//! `f32` ulps is handled like any other: the margin keeps the rate from stepping.
 
 use crate::config::ValidConfig;
+use crate::input::Reading;
 use crate::math::clamp;
 use crate::output::WinchCommand;
 
-/// The limiter's memory: the last commanded rate and the dead-reckoned length.
+/// How far past a length limit the tether may run while the winch decelerates within
+/// its acceleration limit after a length correction, m. It covers the corrections of
+/// nominal flight: encoder quantisation (the built-ins use 1 cm, so ±5 mm) and `f32`
+/// rounding of the length (2 mm at 25 km, 16 mm at 180 km).
+pub const LENGTH_MARGIN_M: f32 = 0.05;
+
+/// Commanded rates kept to bring an aged reading forward, ticks: a reading older than
+/// this is not used by the limiter (the length stays dead-reckoned).
+pub const HISTORY_TICKS: usize = 64;
+
+/// What the limiter acted on in one tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Limited {
+    /// The length the limits were applied to, m: this tick's reading brought forward by
+    /// the commands since it was taken, or the dead-reckoned length.
+    pub length_m: f32,
+    /// Whether a reading of this tick was used for `length_m`.
+    pub measured: bool,
+    /// Whether the length limits overrode the acceleration limit this tick (a length
+    /// correction toward a limit beyond what a·Δt of deceleration can absorb within
+    /// [`LENGTH_MARGIN_M`]): the one documented reason for a rate step above a·Δt.
+    pub length_override: bool,
+}
+
+/// The limiter's memory: the last commanded rates and the length acted on.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WinchLimiter {
     rate_m_s: f32,
     length_m: f32,
+    history: [f32; HISTORY_TICKS],
+    newest: usize,
 }
 
 /// v_stop(d): largest speed that can stop within `distance_m` in whole ticks.
@@ -54,13 +100,36 @@ fn stopping_speed(distance_m: f32, accel: f32, dt: f32) -> f32 {
     }
 }
 
+/// The bound on v toward a limit `distance_m` away (`distance_m + LENGTH_MARGIN_M` to
+/// the margin), given the previous rate toward it `prev`: the hard bound v_stop(d) when
+/// that needs at most a·Δt of deceleration; else prev − a·Δt when that still stops
+/// within the margin; else the hard bound (`true`: an override).
+fn toward_limit(distance_m: f32, prev: f32, v_max: f32, a: f32, dt: f32) -> (f32, bool) {
+    let hard = v_max.min(stopping_speed(distance_m, a, dt));
+    let gentle = prev - a * dt;
+    if hard >= gentle {
+        (hard, false)
+    } else if v_max.min(stopping_speed(distance_m + LENGTH_MARGIN_M, a, dt)) >= gentle {
+        (gentle, false)
+    } else {
+        (hard, true)
+    }
+}
+
 impl WinchLimiter {
     /// A stopped winch believed to be at `length_m` (clamped into the limits).
     pub fn new(length_m: f32, cfg: &ValidConfig) -> Self {
         let c = cfg.config();
+        let length_m = if length_m.is_finite() {
+            length_m
+        } else {
+            c.tether_min_m
+        };
         Self {
             rate_m_s: 0.0,
             length_m: clamp(length_m, c.tether_min_m, c.tether_max_m),
+            history: [0.0; HISTORY_TICKS],
+            newest: 0,
         }
     }
 
@@ -69,28 +138,59 @@ impl WinchLimiter {
         self.rate_m_s
     }
 
-    /// The length the limiter works from, m.
+    /// The length the limiter last acted on, m.
     pub fn length_m(&self) -> f32 {
         self.length_m
     }
 
-    /// One tick. `measured_length_m` is the fresh encoder length if any; `target_m` the
-    /// law's target length, or `None` to stop.
+    /// The length motion commanded in the last `ticks` ticks, m (`None` beyond the
+    /// history).
+    fn commanded_since(&self, ticks: u32, dt: f32) -> Option<f32> {
+        let n = usize::try_from(ticks)
+            .ok()
+            .filter(|&n| n <= HISTORY_TICKS)?;
+        let mut sum = 0.0f32;
+        let mut at = self.newest;
+        for _ in 0..n {
+            sum += self.history.get(at).copied().unwrap_or(0.0);
+            at = at.checked_sub(1).unwrap_or(HISTORY_TICKS - 1);
+        }
+        Some(sum * dt)
+    }
+
+    /// One tick with a reading taken this tick (age 0), if any: the command of
+    /// [`WinchLimiter::step`].
     pub fn command(
         &mut self,
-        measured_length_m: Option<f32>,
+        measured_now_m: Option<f32>,
         target_m: Option<f32>,
         cfg: &ValidConfig,
     ) -> WinchCommand {
+        let reading = measured_now_m.map(|value| Reading {
+            value,
+            age_ticks: 0,
+        });
+        self.step(reading, target_m, cfg).0
+    }
+
+    /// One tick. `reading` is the encoder length that arrived this tick, if any, with its
+    /// age; `target_m` the law's target length, or `None` to stop.
+    pub fn step(
+        &mut self,
+        reading: Option<Reading<f32>>,
+        target_m: Option<f32>,
+        cfg: &ValidConfig,
+    ) -> (WinchCommand, Limited) {
         let c = cfg.config();
         let dt = cfg.tick_s();
         let (v_max, a) = (c.winch_rate_max_m_s, c.winch_accel_max_m_s2);
         let dead_reckoned = self.length_m + self.rate_m_s * dt;
-        let l = match measured_length_m {
-            Some(m) if m.is_finite() => m,
-            Some(_) | None => dead_reckoned,
-        };
-        let l = if l.is_finite() { l } else { c.tether_min_m };
+        let brought_forward = reading
+            .filter(|r| r.value.is_finite())
+            .and_then(|r| Some(r.value + self.commanded_since(r.age_ticks, dt)?))
+            .filter(|l| l.is_finite());
+        let l = brought_forward.unwrap_or(dead_reckoned);
+        let l = if l.is_finite() { l } else { self.length_m };
         let goal = match target_m {
             Some(t) if t.is_finite() => {
                 let t = clamp(t, c.tether_min_m, c.tether_max_m);
@@ -105,19 +205,29 @@ impl WinchLimiter {
             0.0
         };
         let slewed = clamp(goal, prev - a * dt, prev + a * dt);
-        let up = v_max.min(stopping_speed(c.tether_max_m - l, a, dt));
-        let down = v_max.min(stopping_speed(l - c.tether_min_m, a, dt));
+        let (up, up_override) = toward_limit(c.tether_max_m - l, prev, v_max, a, dt);
+        let (down, down_override) = toward_limit(l - c.tether_min_m, -prev, v_max, a, dt);
         let v = clamp(slewed, -down, up);
         let v = if v.is_finite() { v } else { 0.0 };
         self.rate_m_s = v;
         self.length_m = l;
-        if v > 0.0 {
+        self.newest = (self.newest + 1) % HISTORY_TICKS;
+        if let Some(slot) = self.history.get_mut(self.newest) {
+            *slot = v;
+        }
+        let limited = Limited {
+            length_m: l,
+            measured: brought_forward.is_some(),
+            length_override: (up_override && slewed > up) || (down_override && slewed < -down),
+        };
+        let command = if v > 0.0 {
             WinchCommand::Deploy { rate_m_s: v }
         } else if v < 0.0 {
             WinchCommand::Retrieve { rate_m_s: -v }
         } else {
             WinchCommand::Hold
-        }
+        };
+        (command, limited)
     }
 }
 
@@ -126,9 +236,17 @@ mod tests {
     use super::*;
     use crate::config::Config;
     use proptest::prelude::*;
+    use std::vec::Vec;
 
     fn cfg() -> ValidConfig {
         Config::default().validate().unwrap()
+    }
+
+    fn now(l: f32) -> Option<Reading<f32>> {
+        Some(Reading {
+            value: l,
+            age_ticks: 0,
+        })
     }
 
     /// A full swing 4 → 10 km on a perfect winch: arrives within 1 mm of the target, never
@@ -145,7 +263,8 @@ mod tests {
         let mut prev = 0.0f32;
         let mut arrived = None;
         for k in 0..2_000 {
-            let cmd = w.command(Some(l), Some(10_000.0), &c);
+            let (cmd, limited) = w.step(now(l), Some(10_000.0), &c);
+            assert!(!limited.length_override);
             let v = cmd.signed_rate_m_s();
             assert!(v.abs() <= 50.0 + 1e-4);
             assert!(
@@ -167,52 +286,198 @@ mod tests {
         );
     }
 
+    /// A reading of age k is brought forward by the last k commands: a winch moving at
+    /// 10 m/s whose encoder reports, three ticks late, where it was, is acted on at the
+    /// length it has now (3 m further), not where the reading says.
+    #[test]
+    fn aged_reading_brought_forward() {
+        let c = cfg();
+        let mut w = WinchLimiter::new(7_000.0, &c);
+        let mut truth = vec![7_000.0f32];
+        for _ in 0..40 {
+            let l = *truth.last().unwrap();
+            let (cmd, _) = w.step(now(l), Some(9_000.0), &c);
+            truth.push(l + cmd.signed_rate_m_s() * 0.1);
+        }
+        let v = w.rate_m_s();
+        assert!(v > 10.0, "{v}");
+        let l_now = *truth.last().unwrap();
+        let old = truth[truth.len() - 4];
+        let (_, limited) = w.step(
+            Some(Reading {
+                value: old,
+                age_ticks: 3,
+            }),
+            Some(9_000.0),
+            &c,
+        );
+        assert!(
+            (limited.length_m - l_now).abs() < 1e-2,
+            "{limited:?} vs {l_now}"
+        );
+        assert!(limited.measured);
+        // Older than the history: not used, dead-reckoned instead.
+        let (_, stale) = w.step(
+            Some(Reading {
+                value: 0.0,
+                age_ticks: HISTORY_TICKS as u32 + 1,
+            }),
+            Some(9_000.0),
+            &c,
+        );
+        assert!(!stale.measured);
+        assert!((stale.length_m - (l_now + w.rate_m_s() * 0.1)).abs() < 10.0);
+    }
+
+    /// Encoder quantisation near a limit (the failure of the `realistic-winch` run before
+    /// the length clamp respected the acceleration limit: 221 ticks in an hour stepped the
+    /// rate by more than 1.01·a·Δt, worst −0.0288 → 0 m/s): a 3 m/s, 0.05 m/s² winch
+    /// retrieving to l_min with its encoder rounded to 1 cm steps the rate by at most
+    /// a·Δt (1 %) and ends within `LENGTH_MARGIN_M` of l_min.
+    #[test]
+    fn quantised_encoder_near_limit_keeps_acceleration_limit() {
+        let c = Config {
+            tether_min_m: 20_000.0,
+            tether_max_m: 25_000.0,
+            winch_rate_max_m_s: 3.0,
+            winch_accel_max_m_s2: 0.05,
+            ..Config::default()
+        }
+        .validate()
+        .unwrap();
+        for offset in [0.0f64, 0.003, 0.0049, 0.0051, 0.007] {
+            let mut w = WinchLimiter::new(20_010.0, &c);
+            let mut l = 20_010.0f64 + offset;
+            let mut prev = 0.0f32;
+            let mut lowest = l;
+            for k in 0..4_000 {
+                let q = ((l / 0.01).round() * 0.01) as f32;
+                let (cmd, limited) = w.step(now(q), Some(20_000.0), &c);
+                let v = cmd.signed_rate_m_s();
+                assert!(!limited.length_override, "offset {offset} tick {k}");
+                assert!(
+                    (v - prev).abs() <= 0.05 * 0.1 * 1.01,
+                    "offset {offset} tick {k}: {prev} -> {v}"
+                );
+                prev = v;
+                l += f64::from(v) * 0.1;
+                lowest = lowest.min(l);
+            }
+            assert!(
+                lowest >= 20_000.0 - f64::from(LENGTH_MARGIN_M),
+                "offset {offset}: {lowest}"
+            );
+        }
+    }
+
+    /// A configuration with l_max one ulp above l_min validates; the limiter keeps every
+    /// guarantee on it (no rate step, inside the margin, finite).
+    #[test]
+    fn one_ulp_range_is_handled() {
+        let lo = 5_000.0f32;
+        let c = Config {
+            tether_min_m: lo,
+            tether_max_m: f32::from_bits(lo.to_bits() + 1),
+            ..Config::default()
+        }
+        .validate()
+        .unwrap();
+        let mut w = WinchLimiter::new(lo, &c);
+        let mut l = lo;
+        let mut prev = 0.0f32;
+        for k in 0..200 {
+            let target = if k % 20 < 10 { 0.0 } else { 1e9 };
+            let (cmd, limited) = w.step(now(l), Some(target), &c);
+            let v = cmd.signed_rate_m_s();
+            assert!(v.is_finite());
+            assert!(limited.length_override || (v - prev).abs() <= 2.0 * 1.01);
+            prev = v;
+            l += v * 0.1;
+            assert!((lo - LENGTH_MARGIN_M..=lo + LENGTH_MARGIN_M + 1e-3).contains(&l));
+        }
+    }
+
+    /// A reading as the encoder may deliver it: any f32 (NaN and ∞ included), any age.
+    fn any_reading() -> impl Strategy<Value = Option<Reading<f32>>> {
+        prop::option::of(
+            (prop::num::f32::ANY, 0u32..100)
+                .prop_map(|(value, age_ticks)| Reading { value, age_ticks }),
+        )
+    }
+
     proptest! {
-        /// Arbitrary inputs (NaN, ∞, lengths outside the limits, any target): the command
-        /// is finite, within ±v_max, never deploys at or beyond l_max nor retrieves at or
-        /// below l_min (from the length it acted on).
+        /// Arbitrary inputs (NaN, ∞, lengths outside the limits, any age, any target): the
+        /// command is finite, within ±v_max, never deploys at or beyond l_max + m nor
+        /// retrieves at or below l_min − m (from the length it acted on), the length acted
+        /// on is finite, and the rate steps by more than a·Δt only with `length_override`.
         #[test]
         fn command_always_inside_limits(
-            steps in prop::collection::vec((any::<Option<f32>>(), any::<Option<f32>>()), 1..200)
+            steps in prop::collection::vec(
+                (any_reading(), prop::option::of(prop::num::f32::ANY)),
+                1..200,
+            )
         ) {
             let c = cfg();
             let mut w = WinchLimiter::new(7_000.0, &c);
-            for (measured, target) in steps {
-                let cmd = w.command(measured, target, &c);
+            let mut prev = 0.0f32;
+            for (reading, target) in steps {
+                let (cmd, limited) = w.step(reading, target, &c);
                 let v = cmd.signed_rate_m_s();
                 prop_assert!(v.is_finite());
                 prop_assert!(v.abs() <= 50.0);
-                let l = w.length_m();
-                if l >= 10_000.0 { prop_assert!(v <= 0.0); }
-                if l <= 4_000.0 { prop_assert!(v >= 0.0); }
+                prop_assert!(limited.length_m.is_finite());
+                let l = limited.length_m;
+                if l >= 10_000.0 + LENGTH_MARGIN_M { prop_assert!(v <= 0.0); }
+                if l <= 4_000.0 - LENGTH_MARGIN_M { prop_assert!(v >= 0.0); }
+                prop_assert!(limited.length_override || (v - prev).abs() <= 2.0 * 1.01,
+                    "{} -> {}", prev, v);
                 match cmd {
                     WinchCommand::Deploy { rate_m_s } | WinchCommand::Retrieve { rate_m_s } => {
                         prop_assert!(rate_m_s > 0.0);
                     }
                     WinchCommand::Hold => {}
                 }
+                prev = v;
             }
         }
 
-        /// On a winch that follows the command (with the encoder arbitrarily dropping
-        /// out), any target sequence keeps l in [l_min, l_max] (to 1 mm of f32 rounding)
-        /// and the acceleration within a (to 1 %: f32 length rounding, see above).
+        /// On a winch that follows the command, whose encoder reports the true length of
+        /// some ticks ago, or nothing, or NaN/∞ (each tick drawn), any target sequence
+        /// (NaN and ∞ included) keeps l in [l_min − m, l_max + m] (plus 1 mm of f32
+        /// rounding) and the acceleration within a (1 %: f32 length rounding, see above),
+        /// with no length override: a consistent encoder never forces one.
         #[test]
         fn consistent_winch_stays_in_bounds(
-            steps in prop::collection::vec((any::<bool>(), prop::option::of(-1e5f32..1e5)), 1..400),
+            steps in prop::collection::vec(
+                (0u8..4, 0u32..12, prop::option::of(prop::num::f32::ANY), prop::num::f32::ANY),
+                1..400,
+            ),
             start in 4_000.0f32..10_000.0,
         ) {
             let c = cfg();
             let mut w = WinchLimiter::new(start, &c);
-            let mut l = start;
+            let mut past: Vec<f32> = vec![start];
             let mut prev = 0.0f32;
-            for (seen, target) in steps {
-                let cmd = w.command(seen.then_some(l), target, &c);
+            for (kind, age, target, junk) in steps {
+                let l = *past.last().unwrap_or(&start);
+                let age = age.min(past.len() as u32 - 1);
+                let reading = match kind {
+                    0 => None,
+                    1 => Some(Reading { value: if junk.is_finite() { f32::NAN } else { junk }, age_ticks: 0 }),
+                    _ => Some(Reading { value: past[past.len() - 1 - age as usize], age_ticks: age }),
+                };
+                let target = target.map(|t| if t.is_finite() { t % 2e4 } else { t });
+                let (cmd, limited) = w.step(reading, target, &c);
                 let v = cmd.signed_rate_m_s();
+                prop_assert!(!limited.length_override);
                 prop_assert!((v - prev).abs() <= 2.0 * 1.01, "{} -> {}", prev, v);
                 prev = v;
-                l += v * 0.1;
-                prop_assert!((4_000.0 - 1e-3..=10_000.0 + 1e-3).contains(&l), "l = {}", l);
+                let next = l + v * 0.1;
+                prop_assert!(
+                    (4_000.0 - LENGTH_MARGIN_M - 1e-3..=10_000.0 + LENGTH_MARGIN_M + 1e-3).contains(&next),
+                    "l = {}", next
+                );
+                past.push(next);
             }
         }
     }

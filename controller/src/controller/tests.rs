@@ -4,6 +4,7 @@ use super::*;
 use crate::config::Config;
 use crate::input::{Elements, Reading, StateFix, TetherReading};
 use crate::log::Record;
+use crate::mode::Limit;
 use proptest::prelude::*;
 use std::vec::Vec;
 

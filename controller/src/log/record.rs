@@ -2,6 +2,7 @@
 
 use super::code::{reason_bytes, reason_from};
 use super::{CRC32, DecodeError, RECORD_LEN, Record, f32_at, put, take};
+use crate::mode::ModeKind;
 use crate::output::WinchCommand;
 use crate::safety::Faults;
 use crate::time::Tick;
@@ -12,12 +13,7 @@ impl Record {
         let mut b = [0u8; RECORD_LEN];
         put(&mut b, 0, &self.tick.count().to_le_bytes());
         put(&mut b, 8, &self.sequence.to_le_bytes());
-        let command = match self.command {
-            WinchCommand::Hold => 0u8,
-            WinchCommand::Deploy { .. } => 1,
-            WinchCommand::Retrieve { .. } => 2,
-        };
-        put(&mut b, 12, &[self.mode_code, command]);
+        put(&mut b, 12, &[self.mode_code, self.command.code()]);
         put(&mut b, 14, &reason_bytes(self.reason));
         put(&mut b, 20, &self.faults.0.to_le_bytes());
         put(&mut b, 24, &self.command.signed_rate_m_s().to_le_bytes());
@@ -39,27 +35,35 @@ impl Record {
         if CRC32.checksum(b.get(..40).unwrap_or(&[])) != crc {
             return Err(DecodeError::BadChecksum);
         }
-        let rate = f32_at(b, 24);
-        let command = match (take::<1>(b, 13), rate) {
-            ([0], 0.0) => WinchCommand::Hold,
-            ([1], r) if r > 0.0 => WinchCommand::Deploy { rate_m_s: r },
-            ([2], r) if r < 0.0 => WinchCommand::Retrieve { rate_m_s: -r },
-            _ => return Err(DecodeError::BadField),
-        };
-        let [mode_code] = take::<1>(b, 12);
-        if mode_code > crate::mode::Mode::CODE_MAX {
+        let [mode_code, command] = take::<2>(b, 12);
+        let command =
+            WinchCommand::from_code(command, f32_at(b, 24)).ok_or(DecodeError::BadField)?;
+        let faults = Faults(u16::from_le_bytes(take(b, 20)));
+        let (alpha_rad, true_anomaly_rad, length_m) = (f32_at(b, 28), f32_at(b, 32), f32_at(b, 36));
+        let values_ok = ModeKind::from_code(mode_code).is_some()
+            && faults.0 & !Faults::DEFINED == 0
+            && alpha_rad.is_finite()
+            && !true_anomaly_rad.is_infinite()
+            && length_m.is_finite();
+        if !values_ok {
             return Err(DecodeError::BadField);
         }
-        Ok(Self {
+        let record = Self {
             tick: Tick::new(u64::from_le_bytes(take(b, 0))),
             sequence: u32::from_le_bytes(take(b, 8)),
             mode_code,
             command,
             reason: reason_from(take(b, 14)).ok_or(DecodeError::BadField)?,
-            faults: Faults(u16::from_le_bytes(take(b, 20))),
-            alpha_rad: f32_at(b, 28),
-            true_anomaly_rad: f32_at(b, 32),
-            length_m: f32_at(b, 36),
-        })
+            faults,
+            alpha_rad,
+            true_anomaly_rad,
+            length_m,
+        };
+        // Whatever the fields above leave unchecked (reserved bytes, bytes a reason does
+        // not use) must be what a writer puts there: the record encodes back to its bytes.
+        if record.encode().get(..40) != b.get(..40) {
+            return Err(DecodeError::BadField);
+        }
+        Ok(record)
     }
 }
