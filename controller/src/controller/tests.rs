@@ -26,6 +26,7 @@ struct World {
     alpha_ok: bool,
     alpha_value: Option<f32>,
     encoder_ok: bool,
+    encoder_value: Option<f32>,
 }
 
 fn elements(a: f64, e: f64) -> Elements {
@@ -40,18 +41,25 @@ fn elements(a: f64, e: f64) -> Elements {
 
 impl World {
     fn new(cfg: Config) -> Self {
+        Self::at(cfg, 7_000.0, 0.5)
+    }
+
+    /// The world with the tether at `length_m` and the spin at `spin_rate` rad/s, after
+    /// the uplink at tick 0 and 30 ticks (the α tracker has settled).
+    fn at(cfg: Config, length_m: f32, spin_rate: f64) -> Self {
         let mut w = Self {
-            ctl: Controller::new(cfg.validate().unwrap(), 7_000.0),
+            ctl: Controller::new(cfg.validate().unwrap(), length_m),
             tick: 0,
-            length_m: 7_000.0,
+            length_m,
             rate_m_s: 0.0,
             stalled: false,
             alpha_rad: 0.0,
-            spin_rate: 0.5,
+            spin_rate,
             tension_n: 100.0,
             alpha_ok: true,
             alpha_value: None,
             encoder_ok: true,
+            encoder_value: None,
         };
         w.step_with(Some(OrbitUpdate::Elements(elements(7.0e6, 0.01))), None);
         w.run(30);
@@ -67,7 +75,7 @@ impl World {
             }),
             tether: self.encoder_ok.then_some(Reading {
                 value: TetherReading {
-                    length_m: self.length_m,
+                    length_m: self.encoder_value.unwrap_or(self.length_m),
                     rate_m_s: self.rate_m_s,
                 },
                 age_ticks: 0,
@@ -638,7 +646,7 @@ fn idle_engage_spin_up_switches_and_target_reached_holds() {
 
 fn any_reading() -> impl Strategy<Value = Option<Reading<f32>>> {
     prop::option::of(
-        (any::<f32>(), 0u32..40).prop_map(|(value, age_ticks)| Reading { value, age_ticks }),
+        (prop::num::f32::ANY, 0u32..40).prop_map(|(value, age_ticks)| Reading { value, age_ticks }),
     )
 }
 
@@ -652,11 +660,12 @@ fn any_telecommand() -> impl Strategy<Value = Option<Telecommand>> {
             Just(Telecommand::ClearSafe),
             Just(Telecommand::Engage(Maneuver::RaiseApsides)),
             Just(Telecommand::Engage(Maneuver::AdvancePerigee)),
-            any::<f32>().prop_map(|t| Telecommand::Engage(Maneuver::SpinUp {
+            prop::num::f32::ANY.prop_map(|t| Telecommand::Engage(Maneuver::SpinUp {
                 target_rate_rad_s: t
             })),
-            any::<f32>().prop_map(|f| Telecommand::Engage(Maneuver::KeepForce { force_m_s2: f })),
-            any::<f32>().prop_map(|a| Telecommand::Engage(Maneuver::Freeze { amplitude_m_s2: a })),
+            prop::num::f32::ANY.prop_map(|f| Telecommand::Engage(Maneuver::KeepForce { force_m_s2: f })),
+            prop::num::f32::ANY.prop_map(|a| Telecommand::Engage(Maneuver::Freeze { amplitude_m_s2: a })),
+            prop::num::f32::ANY.prop_map(|l| Telecommand::Engage(Maneuver::ReelTo { length_m: l })),
         ],
     )
 }
@@ -695,15 +704,15 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
 
     /// Arbitrary input streams (NaN, ∞, stale, out-of-range, random telecommands and
-    /// orbit updates), fed through a winch that follows the commands: every command is
-    /// finite, within ±v_max and never deploys at or beyond l_max nor retrieves at or
-    /// below l_min (of the length the controller acted on), and the consistent winch
-    /// stays inside [l_min, l_max] (1 mm: f32 rounding). Every mode change and every
+    /// orbit updates; `f32::ANY` draws NaN and ∞), fed through a winch that follows the
+    /// commands: every command is finite and within ±v_max, and the consistent winch
+    /// stays inside [l_min − m, l_max + m] (m = `LENGTH_MARGIN_M`, plus 1 mm of f32
+    /// rounding). Every mode change and every
     /// telecommand is logged in its step.
     #[test]
     fn any_inputs_command_stays_inside_limits(
         steps in prop::collection::vec(
-            (any_reading(), any::<bool>(), any_reading(), any_orbit(), any_telecommand(), any::<f32>()),
+            (any_reading(), any::<bool>(), any_reading(), any_orbit(), any_telecommand(), prop::num::f32::ANY),
             1..300,
         )
     ) {
@@ -725,7 +734,8 @@ proptest! {
             v = out.command.signed_rate_m_s();
             prop_assert!(v.is_finite() && v.abs() <= 50.0);
             l += v * 0.1;
-            prop_assert!((4_000.0 - 1e-3..=10_000.0 + 1e-3).contains(&l), "l = {}", l);
+            let m = crate::winch::LENGTH_MARGIN_M + 1e-3;
+            prop_assert!((4_000.0 - m..=10_000.0 + m).contains(&l), "l = {}", l);
             // Every mode change is logged in the same step with its new mode, and every
             // telecommand leaves a record (accepted or rejected).
             let records: Vec<Record> = core::iter::from_fn(|| ctl.log_mut().pop()).collect();
@@ -1004,3 +1014,10 @@ fn maneuver_freeze_holds_a_e_omega() {
         keep.dw_rad
     );
 }
+
+/// Boot and the α tracker's settling: no fault at tick 0, early telecommands.
+mod startup;
+/// The averaging condition referred to each law's longest length.
+mod averaging;
+/// The limiter's guarantees through the whole step, under any inputs.
+mod limits;
