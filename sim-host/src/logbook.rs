@@ -12,6 +12,7 @@ use tether_controller::WinchCommand;
 use tether_controller::log::{
     CommandKind, DecodeError, HEADER_LEN, Header, RECORD_LEN, Reason, Record, RecordReader, Verdict,
 };
+use tether_controller::mode::{ModeKind, Rejection, StopReason};
 
 /// How much of a log could be read.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -104,22 +105,18 @@ impl Log {
     }
 }
 
-/// Stable short name of a mode code (`Mode::code`).
+/// Stable short name of a mode code (`ModeKind::name`), `unknown` for a code no writer
+/// produces.
 pub fn mode_name(code: u8) -> &'static str {
-    match code {
-        0 => "idle",
-        1 => "hold",
-        2 => "spin-up",
-        3 => "spin-down",
-        4 => "raise-apsides",
-        5 => "lower-apsides",
-        6 => "advance-perigee",
-        7 => "regress-perigee",
-        8 => "hold-apsides",
-        9 => "frozen-orbit",
-        10 => "safe",
-        11 => "reel-to",
-        _ => "unknown",
+    ModeKind::from_code(code).map_or("unknown", ModeKind::name)
+}
+
+/// A rejection with its detail, as the log tool prints it: `LawRefused(StaleAlpha)`.
+fn rejection_name(why: &Rejection) -> String {
+    match why {
+        Rejection::LawRefused(r) => format!("{}({})", why.name(), r.name()),
+        Rejection::LimitActive(l) => format!("{}({})", why.name(), l.name()),
+        Rejection::InSafe | Rejection::NotInSafe | Rejection::BadOrbit => why.name().to_owned(),
     }
 }
 
@@ -127,32 +124,24 @@ pub fn mode_name(code: u8) -> &'static str {
 pub fn reason_name(reason: &Reason) -> String {
     let verdict = |v: &Verdict| match v {
         Verdict::Accepted => "accepted".to_owned(),
-        Verdict::Rejected(why) => format!("rejected: {why:?}"),
+        Verdict::Rejected(why) => format!("rejected: {}", rejection_name(why)),
     };
     match reason {
         Reason::Law => "law".to_owned(),
         Reason::Telecommand(kind, v) => {
             let what = match kind {
-                CommandKind::Idle => "idle".to_owned(),
-                CommandKind::Hold => "hold".to_owned(),
-                CommandKind::Engage(code) => format!("engage {}", mode_name(*code)),
-                CommandKind::Abort => "abort".to_owned(),
-                CommandKind::ClearSafe => "clear-safe".to_owned(),
+                CommandKind::Engage(code) => format!("{} {}", kind.name(), mode_name(*code)),
+                CommandKind::Idle
+                | CommandKind::Hold
+                | CommandKind::Abort
+                | CommandKind::ClearSafe => kind.name().to_owned(),
             };
             format!("telecommand {what} ({})", verdict(v))
         }
-        Reason::Stop(why) => format!("stop: {why:?}"),
-        Reason::OverLimit(limit) => format!("over limit: {limit:?}"),
+        Reason::Stop(why) => format!("stop: {}", why.name()),
+        Reason::OverLimit(limit) => format!("over limit: {}", limit.name()),
         Reason::TargetReached => "target reached".to_owned(),
         Reason::OrbitUpdate(v) => format!("orbit update ({})", verdict(v)),
-    }
-}
-
-fn command_name(c: WinchCommand) -> &'static str {
-    match c {
-        WinchCommand::Hold => "hold",
-        WinchCommand::Deploy { .. } => "deploy",
-        WinchCommand::Retrieve { .. } => "retrieve",
     }
 }
 
@@ -160,11 +149,20 @@ fn command_name(c: WinchCommand) -> &'static str {
 /// f = 0, π for Table 3; f = π/2, 3π/2 for Table 4; α = 0, α1 ≈ π/2, π, α2 ≈ 3π/2 for
 /// Table 2 (Eq 20's boundaries are within l/ρ of the quarter points).
 fn ideal_phases(mode_code: u8) -> Option<(&'static str, &'static [f64])> {
-    match mode_code {
-        2 | 3 => Some(("alpha", &[0.0, FRAC_PI_2, PI, 3.0 * FRAC_PI_2])),
-        4 | 5 => Some(("f", &[0.0, PI])),
-        6 | 7 => Some(("f", &[FRAC_PI_2, 3.0 * FRAC_PI_2])),
-        _ => None,
+    match ModeKind::from_code(mode_code)? {
+        ModeKind::SpinUp | ModeKind::SpinDown => {
+            Some(("alpha", &[0.0, FRAC_PI_2, PI, 3.0 * FRAC_PI_2]))
+        }
+        ModeKind::RaiseApsides | ModeKind::LowerApsides => Some(("f", &[0.0, PI])),
+        ModeKind::AdvancePerigee | ModeKind::RegressPerigee => {
+            Some(("f", &[FRAC_PI_2, 3.0 * FRAC_PI_2]))
+        }
+        ModeKind::Idle
+        | ModeKind::Hold
+        | ModeKind::KeepForce
+        | ModeKind::Freeze
+        | ModeKind::Safe
+        | ModeKind::ReelTo => None,
     }
 }
 
@@ -228,13 +226,41 @@ pub fn switches(records: &[Record]) -> Vec<Switch> {
     out
 }
 
-/// Sequence gaps: (sequence expected, sequence found) wherever records were lost.
+/// Sequence gaps: (sequence expected, sequence found) wherever records were lost, or
+/// repeated or out of order (a found sequence behind the expected one).
 pub fn gaps(records: &[Record]) -> Vec<(u32, u32)> {
     records
         .windows(2)
         .filter(|p| p[1].sequence != p[0].sequence.wrapping_add(1))
         .map(|p| (p[0].sequence.wrapping_add(1), p[1].sequence))
         .collect()
+}
+
+/// How a sequence gap reads: records lost (the found sequence ahead of the expected one,
+/// by less than half the 32-bit range: a wrap of the counter is a forward step), or a
+/// step back (the same record again, or a log joined across a reboot).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Gap {
+    /// This many records are missing.
+    Lost(u32),
+    /// The sequence went back (repeated or out-of-order records).
+    Back,
+}
+
+impl Gap {
+    /// The gap from `expected` to `found`.
+    pub fn of((expected, found): (u32, u32)) -> Self {
+        match found.wrapping_sub(expected) {
+            ahead if ahead < 1 << 31 => Self::Lost(ahead),
+            _ => Self::Back,
+        }
+    }
+}
+
+/// Times the tick went backwards from one record to the next (a log concatenated across
+/// reboots, or a caller clock that went back).
+pub fn tick_steps_back(records: &[Record]) -> usize {
+    records.windows(2).filter(|p| p[1].tick < p[0].tick).count()
 }
 
 /// The `log inspect` report as text.
@@ -281,21 +307,43 @@ pub fn inspect(log: &Log) -> String {
     let (Some(first), Some(last)) = (log.records.first(), log.records.last()) else {
         return s;
     };
-    let span = (last.tick.count() - first.tick.count()) as f64 * log.tick_s();
-    let _ = writeln!(
-        s,
-        "duration    ticks {}–{} ({span:.1} s)",
-        first.tick.count(),
-        last.tick.count()
-    );
-    let lost: u64 = gaps(&log.records)
+    let (lo, hi) = log
+        .records
         .iter()
-        .map(|(a, b)| u64::from(b.wrapping_sub(*a)))
-        .sum();
+        .fold((first.tick, last.tick), |(lo, hi), r| {
+            (lo.min(r.tick), hi.max(r.tick))
+        });
+    let span = hi.saturating_since(lo) as f64 * log.tick_s();
+    let back = tick_steps_back(&log.records);
+    let back = if back == 0 {
+        String::new()
+    } else {
+        format!("; the tick goes back {back} times")
+    };
     let _ = writeln!(
         s,
-        "gaps        {} gaps, {lost} records lost; {} dropped before the first",
-        gaps(&log.records).len(),
+        "duration    ticks {}–{} ({span:.1} s){back}",
+        lo.count(),
+        hi.count()
+    );
+    let all_gaps = gaps(&log.records);
+    let (lost, back) =
+        all_gaps
+            .iter()
+            .map(|&g| Gap::of(g))
+            .fold((0u64, 0usize), |(lost, back), g| match g {
+                Gap::Lost(n) => (lost + u64::from(n), back),
+                Gap::Back => (lost, back + 1),
+            });
+    let back = if back == 0 {
+        String::new()
+    } else {
+        format!(", {back} steps back (repeated or out-of-order records)")
+    };
+    let _ = writeln!(
+        s,
+        "gaps        {} gaps, {lost} records lost{back}; {} dropped before the first",
+        all_gaps.len(),
         h.dropped_before
     );
     let mut by = |title: &str, key: &dyn Fn(&Record) -> String| {
@@ -308,7 +356,7 @@ pub fn inspect(log: &Log) -> String {
             let _ = writeln!(s, "  {n:>8}  {k}");
         }
     };
-    by("by command", &|r| command_name(r.command).to_owned());
+    by("by command", &|r| r.command.name().to_owned());
     by("by mode", &|r| mode_name(r.mode_code).to_owned());
     by("by reason", &|r| reason_name(&r.reason));
     let rates = log
@@ -323,12 +371,7 @@ pub fn inspect(log: &Log) -> String {
     let dropouts = log
         .records
         .iter()
-        .filter(|r| {
-            matches!(
-                r.reason,
-                Reason::Stop(tether_controller::mode::StopReason::StaleAlpha)
-            )
-        })
+        .filter(|r| matches!(r.reason, Reason::Stop(StopReason::StaleAlpha)))
         .count();
     let _ = writeln!(s, "dropouts    {dropouts} stale-α stops");
     let sw = switches(&log.records);
@@ -367,7 +410,7 @@ pub fn export_csv(log: &Log) -> String {
             r.tick.count() as f64 * tick_s,
             r.sequence,
             mode_name(r.mode_code),
-            command_name(r.command),
+            r.command.name(),
             r.command.signed_rate_m_s(),
             reason_name(&r.reason).replace('"', "'"),
             r.faults.0,
@@ -507,5 +550,55 @@ mod tests {
         let csv = export_csv(&Log::parse(&bytes(&sample())).unwrap());
         assert!(csv.starts_with("tick,t_s,sequence,mode,command,rate_m_s"));
         assert_eq!(csv.lines().count(), 5);
+    }
+
+    /// Records whose ticks decrease (a log joined across a reboot) are inspected without
+    /// a panic (before: "attempt to subtract with overflow" under overflow checks), the
+    /// span covers the lowest to the highest tick, and the steps back are named.
+    #[test]
+    fn inspect_ticks_going_back() {
+        let mut r = sample();
+        r[2].tick = Tick::new(5);
+        r[3].tick = Tick::new(1);
+        let text = inspect(&Log::parse(&bytes(&r)).unwrap());
+        assert!(
+            text.contains("ticks 1–20 (1.9 s); the tick goes back 2 times"),
+            "{text}"
+        );
+    }
+
+    /// Duplicated records are a step back of the sequence, not 4 294 967 286 records lost
+    /// (a wrapping count); a wrap of the 32-bit counter is a forward step.
+    #[test]
+    fn inspect_duplicates_are_not_losses() {
+        let s = sample();
+        let dup = vec![s[0], s[1], s[0], s[1]];
+        let text = inspect(&Log::parse(&bytes(&dup)).unwrap());
+        assert!(
+            text.contains("1 gaps, 0 records lost, 1 steps back"),
+            "{text}"
+        );
+        assert_eq!(Gap::of((u32::MAX, 2)), Gap::Lost(3));
+        assert_eq!(Gap::of((5, 3)), Gap::Back);
+    }
+
+    /// The names are the controller's: a mode code no writer produces prints `unknown`,
+    /// and the strings the CSV, the summary and `log inspect` show are unchanged.
+    #[test]
+    fn names_come_from_the_controller() {
+        assert_eq!(mode_name(8), "hold-apsides");
+        assert_eq!(mode_name(200), "unknown");
+        let refused = Reason::Telecommand(
+            CommandKind::Engage(4),
+            Verdict::Rejected(Rejection::LawRefused(StopReason::SpinTooSlow)),
+        );
+        assert_eq!(
+            reason_name(&refused),
+            "telecommand engage raise-apsides (rejected: LawRefused(SpinTooSlow))"
+        );
+        assert_eq!(
+            reason_name(&Reason::Stop(StopReason::StaleAlpha)),
+            "stop: StaleAlpha"
+        );
     }
 }

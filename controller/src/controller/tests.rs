@@ -663,8 +663,10 @@ fn any_telecommand() -> impl Strategy<Value = Option<Telecommand>> {
             prop::num::f32::ANY.prop_map(|t| Telecommand::Engage(Maneuver::SpinUp {
                 target_rate_rad_s: t
             })),
-            prop::num::f32::ANY.prop_map(|f| Telecommand::Engage(Maneuver::KeepForce { force_m_s2: f })),
-            prop::num::f32::ANY.prop_map(|a| Telecommand::Engage(Maneuver::Freeze { amplitude_m_s2: a })),
+            prop::num::f32::ANY
+                .prop_map(|f| Telecommand::Engage(Maneuver::KeepForce { force_m_s2: f })),
+            prop::num::f32::ANY
+                .prop_map(|a| Telecommand::Engage(Maneuver::Freeze { amplitude_m_s2: a })),
             prop::num::f32::ANY.prop_map(|l| Telecommand::Engage(Maneuver::ReelTo { length_m: l })),
         ],
     )
@@ -1015,9 +1017,9 @@ fn maneuver_freeze_holds_a_e_omega() {
     );
 }
 
-/// Boot and the α tracker's settling: no fault at tick 0, early telecommands.
-mod startup;
 /// The averaging condition referred to each law's longest length.
 mod averaging;
 /// The limiter's guarantees through the whole step, under any inputs.
 mod limits;
+/// Boot and the α tracker's settling: no fault at tick 0, early telecommands.
+mod startup;

@@ -142,3 +142,88 @@ fn drain_writes_whole_records_only() {
         Err(EncodeError)
     );
 }
+
+/// `bytes` with bytes `at..` replaced by `patch` and the CRC made valid again, so only the
+/// field check can refuse it.
+fn patched(mut bytes: [u8; RECORD_LEN], at: usize, patch: &[u8]) -> [u8; RECORD_LEN] {
+    bytes[at..at + patch.len()].copy_from_slice(patch);
+    let crc = CRC32.checksum(&bytes[..40]);
+    bytes[40..].copy_from_slice(&crc.to_le_bytes());
+    bytes
+}
+
+/// Fields no writer produces are `BadField` even under a valid CRC: a deploy at +∞ or
+/// NaN, a hold with a rate, undefined fault bits (0xff00), non-zero reserved bytes, an
+/// engage with maneuver code 200 (or naming idle), a maneuver byte on a non-engage
+/// telecommand, an accepted verdict with a rejection code, a mode code 12, a length
+/// that is not finite, a stop reason code 10. Before, all but the mode code decoded.
+#[test]
+fn fields_no_writer_produces_are_bad() {
+    let engage = Reason::Telecommand(CommandKind::Engage(4), Verdict::Accepted);
+    let good = record(3, engage).encode();
+    assert_eq!(Record::decode(&good), Ok(record(3, engage)));
+    let mut deploy = record(3, engage);
+    deploy.command = WinchCommand::Deploy { rate_m_s: 1.0 };
+    let deploy = deploy.encode();
+    assert!(Record::decode(&deploy).is_ok());
+    assert_eq!(
+        Record::decode(&patched(deploy, 24, &f32::INFINITY.to_le_bytes())),
+        Err(DecodeError::BadField),
+        "deploy at +inf"
+    );
+    let cases: [(&str, usize, &[u8]); 12] = [
+        ("retrieve at NaN", 24, &f32::NAN.to_le_bytes()),
+        ("hold with a rate", 13, &[0]),
+        ("fault bits 0xff00", 20, &[0, 0xff]),
+        ("reserved byte 22", 22, &[1]),
+        ("reserved byte 23", 23, &[0x80]),
+        ("engage maneuver 200", 19, &[200]),
+        ("engage naming idle", 19, &[0]),
+        ("accepted with a rejection", 17, &[2]),
+        ("mode code 12", 12, &[12]),
+        ("length +inf", 36, &f32::INFINITY.to_le_bytes()),
+        ("alpha NaN", 28, &f32::NAN.to_le_bytes()),
+        ("anomaly -inf", 32, &f32::NEG_INFINITY.to_le_bytes()),
+    ];
+    for (what, at, patch) in cases {
+        assert_eq!(
+            Record::decode(&patched(good, at, patch)),
+            Err(DecodeError::BadField),
+            "{what}"
+        );
+    }
+    let abort = record(
+        3,
+        Reason::Telecommand(CommandKind::Abort, Verdict::Accepted),
+    )
+    .encode();
+    assert_eq!(
+        Record::decode(&patched(abort, 19, &[4])),
+        Err(DecodeError::BadField),
+        "maneuver byte on an abort"
+    );
+    let stop = record(3, Reason::Stop(StopReason::NotConverged)).encode();
+    assert_eq!(
+        Record::decode(&stop),
+        Ok(record(3, Reason::Stop(StopReason::NotConverged)))
+    );
+    assert_eq!(
+        Record::decode(&patched(stop, 15, &[10])),
+        Err(DecodeError::BadField),
+        "stop reason 10"
+    );
+    // A record without an orbit carries f = NaN: that is written, so it reads back.
+    let mut no_orbit = record(3, Reason::Law);
+    no_orbit.true_anomaly_rad = f32::NAN;
+    assert!(Record::decode(&no_orbit.encode()).is_ok());
+}
+
+/// The codes appended for new reasons leave the earlier encodings unchanged: every stop
+/// reason's code is its index in `StopReason::ALL`, the new `NotConverged` last (9).
+#[test]
+fn new_stop_reason_is_appended() {
+    let bytes = record(1, Reason::Stop(StopReason::NotConverged)).encode();
+    assert_eq!(bytes[14..16], [2, 9]);
+    let bytes = record(1, Reason::Stop(StopReason::LengthOutOfRange)).encode();
+    assert_eq!(bytes[14..16], [2, 8]);
+}

@@ -29,7 +29,10 @@ fn idle_engage_keeping_law_on_long_tether_accepted() {
     let rho = w.run(1).orbit.unwrap().radius_m;
     let force = tidal.radial_force_m_s2(rho, 100_000.0);
     let keep = Maneuver::KeepForce { force_m_s2: force };
-    assert_eq!(w.command(Telecommand::Engage(keep)).mode, Mode::Maneuver(keep));
+    assert_eq!(
+        w.command(Telecommand::Engage(keep)).mode,
+        Mode::Maneuver(keep)
+    );
     let out = w.run(50);
     assert_eq!(out.mode, Mode::Maneuver(keep));
     assert!(!out.faults.contains(Faults::SPIN_TOO_SLOW));

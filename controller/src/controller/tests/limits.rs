@@ -50,7 +50,10 @@ fn maneuver_encoder_silent_near_limit_stays_inside() {
                 longest <= 10_000.0 + 2e-3,
                 "nan {nan}, {before} m before: {longest}"
             );
-            assert!(step <= 2.0 * 1.01, "nan {nan}, {before} m before: step {step}");
+            assert!(
+                step <= 2.0 * 1.01,
+                "nan {nan}, {before} m before: step {step}"
+            );
         }
     }
 }
@@ -66,7 +69,11 @@ fn tick_backwards_old_reading_is_stale() {
     w.tick = 150;
     w.encoder_ok = false;
     let out = w.run(1);
-    assert!(out.faults.contains(Faults::STALE_LENGTH), "{:?}", out.faults);
+    assert!(
+        out.faults.contains(Faults::STALE_LENGTH),
+        "{:?}",
+        out.faults
+    );
     w.encoder_ok = true;
     assert!(!w.run(1).faults.contains(Faults::STALE_LENGTH));
 }

@@ -64,7 +64,11 @@ fn boot_engage_while_settling_refused_not_converged() {
         CommandKind::Engage(4),
         Verdict::Rejected(Rejection::LawRefused(StopReason::NotConverged)),
     );
-    assert!(records.iter().any(|r| r.reason == refused && r.tick == Tick::new(5)));
+    assert!(
+        records
+            .iter()
+            .any(|r| r.reason == refused && r.tick == Tick::new(5))
+    );
     let (outs, _) = boot(30, 25, Some(Telecommand::Engage(Maneuver::RaiseApsides)));
     assert_eq!(outs[25].mode, Mode::Maneuver(Maneuver::RaiseApsides));
 }

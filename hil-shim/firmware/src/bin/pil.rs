@@ -31,7 +31,7 @@ use defmt_rtt as _;
 use defmt_semihosting as _;
 use panic_semihosting as _;
 use tether_controller::config::Problem;
-use tether_controller::{Config, Mode, WinchCommand};
+use tether_controller::{Config, Mode};
 use tether_hil::link::{ENCODED_LEN_MAX, LinkState, TargetLink};
 use tether_hil_firmware::{exit::exit, uart::Uart};
 
@@ -94,7 +94,7 @@ impl Logged {
         Self {
             configures: link.configure_outcome().0,
             mode,
-            direction: direction(command),
+            direction: command.name(),
             state: link.health().link,
         }
     }
@@ -123,7 +123,7 @@ impl Logged {
             self.mode = mode;
             defmt::info!("tick {=u64}: mode code {=u8}", tick.count(), mode.code());
         }
-        let direction = direction(command);
+        let direction = command.name();
         if direction != self.direction {
             self.direction = direction;
             defmt::info!("tick {=u64}: winch {=str}", tick.count(), direction);
@@ -143,14 +143,5 @@ impl Logged {
                 health.rx.rejected()
             );
         }
-    }
-}
-
-/// The winch direction of `command`, as logged.
-const fn direction(command: WinchCommand) -> &'static str {
-    match command {
-        WinchCommand::Hold => "hold",
-        WinchCommand::Deploy { .. } => "deploy",
-        WinchCommand::Retrieve { .. } => "retrieve",
     }
 }
