@@ -2,15 +2,17 @@
 //!
 //! Summary: [`Controller::step`](crate::controller::Controller::step) takes the tick and this tick's [`Inputs`](crate::input::Inputs) and returns
 //! the [`Output`](crate::output::Output) (winch command and telemetry). It never reads a clock or touches
-//! hardware. One step: estimator and winch monitor → orbit update → fault checks →
-//! telecommand → fault events → active law → winch limiter → log records.
+//! hardware. One step: estimator and winch monitor → orbit update → fault checks (once,
+//! with the new orbit) → telecommand → fault events → active law → winch limiter → log
+//! records. A law engaged this step is flown once, at its admission, and that output is
+//! the step's target.
 //!
 //! Mode changes go through one function, `set_mode`, which logs each transition with
 //! its reason; rejected telecommands and orbit updates are logged too. See `mode.rs` for
-//! the transition table and `safety.rs` for the fault priorities.
+//! the transition table and `safety.rs` for the one fault-priority table.
 //!
 //! Bounded work: every loop in the step has a fixed count (Kepler and tidal Newton
-//! steps, the efficiency quadrature); nothing depends on data.
+//! steps, the efficiency quadrature, the limiter's history); nothing depends on data.
 
 use crate::config::{SafeReaction, ValidConfig};
 use crate::estimator::{Freshness, SpinEstimate, SpinTracker, TetherEstimate, TetherTracker};

@@ -387,4 +387,87 @@ mod tests {
             Faults(Faults::SPIN_TOO_SLOW)
         );
     }
+
+    /// A settling spin estimate (measured, not converged) is no stale-α fault; the
+    /// averaging condition cannot hold on it.
+    #[test]
+    fn settling_spin_is_not_stale() {
+        let cfg = Config::default().validate().unwrap();
+        let (spin, tether) = fresh(0.5, 10_000.0);
+        let inputs = Inputs::default();
+        let settling = SafetyInputs {
+            inputs: &inputs,
+            spin: SpinEstimate {
+                freshness: Freshness::Settling,
+                ..spin
+            },
+            tether,
+            orbit: Some(orbit()),
+            winch_off_plan: false,
+            longest_length_m: 10_000.0,
+        };
+        assert_eq!(check(&settling, &cfg), Faults(Faults::SPIN_TOO_SLOW));
+    }
+
+    /// The averaging condition refers the spin to the law's longest length: 0.02 rad/s
+    /// at 10 km is 18.4·ḟ_max (too slow against 20) referred to 10 km, but referred to
+    /// 9 km it is 0.02·(10/9)² = 0.0247 rad/s = 22.7·ḟ_max: fast enough.
+    #[test]
+    fn averaging_refers_to_the_longest_length() {
+        let cfg = Config::default().validate().unwrap();
+        let (spin, _) = fresh(0.02, 10_000.0);
+        let o = Some(orbit());
+        assert!(!spin_fast_enough(spin, 10_000.0, 10_000.0, o, &cfg));
+        assert!(spin_fast_enough(spin, 10_000.0, 9_000.0, o, &cfg));
+        assert!(!spin_fast_enough(spin, 10_000.0, 9_000.0, None, &cfg));
+        assert!(!spin_fast_enough(spin, f32::NAN, 9_000.0, o, &cfg));
+    }
+
+    /// The one priority order: over-limit before stops, tension first; a stop bit before
+    /// a settling tracker before the averaging condition; a reel-to flies while the
+    /// tracker settles and without the averaging; a spin law needs no averaging.
+    #[test]
+    fn one_priority_order() {
+        let all = Faults(Faults::DEFINED);
+        assert_eq!(all.over_limit(), Some(Limit::Tension));
+        assert_eq!(
+            Faults(Faults::SPIN_RATE | Faults::WINCH_TRACKING).over_limit(),
+            Some(Limit::SpinRate)
+        );
+        assert_eq!(Faults(Faults::STALE_ORBIT).over_limit(), None);
+        assert_eq!(
+            Faults(Faults::STALE_ALPHA | Faults::NON_FINITE).first_effect(),
+            Some(Effect::Stop(StopReason::NonFinite))
+        );
+        let raise = Maneuver::RaiseApsides;
+        let reel = Maneuver::ReelTo { length_m: 5_000.0 };
+        let spin_up = Maneuver::SpinUp {
+            target_rate_rad_s: 0.3,
+        };
+        let none = Faults(0);
+        let stale = Faults(Faults::STALE_LENGTH);
+        let settling = Freshness::Settling;
+        assert_eq!(
+            stopping_fault(&raise, stale, settling, false),
+            Some(StopReason::StaleLength)
+        );
+        assert_eq!(
+            stopping_fault(&raise, none, settling, false),
+            Some(StopReason::NotConverged)
+        );
+        assert_eq!(
+            stopping_fault(&raise, none, Freshness::Fresh, false),
+            Some(StopReason::SpinTooSlow)
+        );
+        assert_eq!(stopping_fault(&raise, none, Freshness::Fresh, true), None);
+        assert_eq!(stopping_fault(&reel, none, settling, false), None);
+        assert_eq!(
+            stopping_fault(&spin_up, none, settling, false),
+            Some(StopReason::NotConverged)
+        );
+        assert_eq!(
+            stopping_fault(&spin_up, none, Freshness::Fresh, false),
+            None
+        );
+    }
 }

@@ -279,7 +279,7 @@ fn same_scenario_and_seed_give_identical_outputs() {
 #[test]
 fn damaged_logs_are_read_to_the_last_valid_record() {
     let f = flown(&raise(900.0));
-    assert!(f.records.len() >= 5, "{} records", f.records.len());
+    assert!(f.records.len() >= 4, "{} records", f.records.len());
     let whole = Log::parse(&f.log).expect("header");
     assert_eq!(whole.completeness, Completeness::Complete);
     assert_eq!(whole.records.len(), f.records.len());
