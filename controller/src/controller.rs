@@ -56,6 +56,9 @@ struct Snapshot {
     tether: TetherEstimate,
     orbit: Option<OrbitState>,
     faults: Faults,
+    /// The orbit law active at the fault check and its longest length, m (computed
+    /// once a step: a keeping law's costs a force inversion).
+    longest: Option<(Maneuver, f32)>,
 }
 
 fn same_direction(a: WinchCommand, b: WinchCommand) -> bool {
@@ -186,13 +189,15 @@ impl Controller {
             tether: self.tether.estimate(now, &self.cfg),
             orbit,
             faults: Faults::default(),
+            longest: None,
         };
-        let longest_length_m = match self.mode {
-            Mode::Maneuver(m) if m.is_orbit_law() => self.longest_length_m(&m, &snap),
-            Mode::Maneuver(_) | Mode::Idle | Mode::Hold | Mode::Safe => {
-                self.cfg.config().tether_max_m
-            }
+        snap.longest = match self.mode {
+            Mode::Maneuver(m) if m.is_orbit_law() => Some((m, self.longest_length_m(&m, &snap))),
+            Mode::Maneuver(_) | Mode::Idle | Mode::Hold | Mode::Safe => None,
         };
+        let longest_length_m = snap
+            .longest
+            .map_or(self.cfg.config().tether_max_m, |(_, l)| l);
         let s = SafetyInputs {
             inputs,
             spin: snap.spin,
@@ -205,8 +210,14 @@ impl Controller {
         snap
     }
 
+    /// The longest length `maneuver` commands on the snapshot's orbit, m.
     fn longest_length_m(&self, maneuver: &Maneuver, snap: &Snapshot) -> f32 {
-        averaging::longest_length_m(maneuver, snap.orbit, &self.tidal, &self.cfg)
+        match snap.longest {
+            Some((active, l)) if active == *maneuver => l,
+            Some(_) | None => {
+                averaging::longest_length_m(maneuver, snap.orbit, &self.tidal, &self.cfg)
+            }
+        }
     }
 
     /// Takes an orbit update (the orbit is kept from `now` when it converts).
