@@ -14,6 +14,11 @@
 //! | Maneuver | Idle | Hold | Maneuver(m) | Hold | rejected | Hold | Safe | Hold |
 //! | Safe | rejected | rejected | rejected | Safe | Idle | Safe | Safe | Safe |
 //!
+//! Names and log codes: [`ModeKind`](crate::mode::ModeKind) (a mode without its
+//! parameters), [`StopReason`](crate::mode::StopReason) and [`Limit`](crate::mode::Limit)
+//! each have `code`, `from_code` and `name`, the one place they are spelled: the log, the
+//! log tool, the CSV and the PIL firmware read them here.
+//!
 //! Law admission (can the law fly now?) is decided before an `Engage` event is made;
 //! a refused law is logged as a rejected telecommand and makes no event.
 

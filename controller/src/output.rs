@@ -4,7 +4,9 @@
 //! finite and, when produced by the controller, already inside the length, rate and
 //! acceleration limits of the configured winch (see `winch.rs`), on the understanding that
 //! the winch holds the commanded rate until the next step (one tick). [`Output`](crate::output::Output) carries it
-//! with the telemetry of the step: mode, faults, the law's target and the estimates.
+//! with the telemetry of the step: mode, faults, the law's target, the estimates and what
+//! the limiter acted on (so a test or fuzz harness checks the limits from the `Output`
+//! alone).
 
 use crate::estimator::SpinEstimate;
 use crate::kepler::OrbitState;
