@@ -7,7 +7,7 @@
 //! [`Telecommand`](crate::input::Telecommand). Nothing here is trusted: the estimator and the safety checks reject
 //! non-finite and stale values.
 
-use crate::mode::Maneuver;
+use crate::maneuver::Maneuver;
 use crate::time::Tick;
 
 /// A measured value and how old it was when the step ran.

@@ -71,6 +71,8 @@ pub mod kepler;
 pub mod law;
 /// Command log ring and its binary encoding.
 pub mod log;
+/// A maneuver: the law to fly and its target.
+pub mod maneuver;
 /// Angle wrapping and guarded arithmetic.
 pub mod math;
 /// Modes and the exhaustive transition table.

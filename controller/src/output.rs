@@ -12,7 +12,6 @@ use crate::estimator::SpinEstimate;
 use crate::kepler::OrbitState;
 use crate::mode::Mode;
 use crate::safety::Faults;
-use crate::winch::Limited;
 
 /// What the winch is told to do this tick (rates are magnitudes, m/s, finite, ≥ 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -81,6 +80,21 @@ impl WinchCommand {
             };
         valid.then_some(command)
     }
+}
+
+/// What the limiter acted on in one tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Limited {
+    /// The length the limits were applied to, m: this tick's reading brought forward by
+    /// the commands since it was taken, or the dead-reckoned length.
+    pub length_m: f32,
+    /// Whether a reading of this tick was used for `length_m`.
+    pub measured: bool,
+    /// Whether the length limits overrode the acceleration limit this tick (a length
+    /// correction toward a limit beyond what a·Δt of deceleration can absorb within
+    /// [`LENGTH_MARGIN_M`](crate::winch::LENGTH_MARGIN_M)): the one documented reason for a rate step above a·Δt.
+    pub length_override: bool,
 }
 
 /// Everything one step produces.

@@ -23,7 +23,7 @@
 //!    winch decelerates by a·Δt instead as long as that still stops it within
 //!    l_max + m (v ≤ v_stop(l_max + m − l)); only a larger correction, a sensor fault,
 //!    makes the length limit win over the acceleration limit
-//!    ([`Limited::length_override`](crate::winch::Limited::length_override)).
+//!    ([`Limited::length_override`](crate::output::Limited::length_override)).
 //!
 //! The length acted on: the tick's encoder reading, if one arrived (finite and at most
 //! [`HISTORY_TICKS`](crate::winch::HISTORY_TICKS) old), brought forward by the rates
@@ -48,7 +48,7 @@
 use crate::config::ValidConfig;
 use crate::input::Reading;
 use crate::math::clamp;
-use crate::output::WinchCommand;
+use crate::output::{Limited, WinchCommand};
 
 /// How far past a length limit the tether may run while the winch decelerates within
 /// its acceleration limit after a length correction, m. It covers the corrections of
@@ -59,21 +59,6 @@ pub const LENGTH_MARGIN_M: f32 = 0.05;
 /// Commanded rates kept to bring an aged reading forward, ticks: a reading older than
 /// this is not used by the limiter (the length stays dead-reckoned).
 pub const HISTORY_TICKS: usize = 64;
-
-/// What the limiter acted on in one tick.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub struct Limited {
-    /// The length the limits were applied to, m: this tick's reading brought forward by
-    /// the commands since it was taken, or the dead-reckoned length.
-    pub length_m: f32,
-    /// Whether a reading of this tick was used for `length_m`.
-    pub measured: bool,
-    /// Whether the length limits overrode the acceleration limit this tick (a length
-    /// correction toward a limit beyond what a·Δt of deceleration can absorb within
-    /// [`LENGTH_MARGIN_M`]): the one documented reason for a rate step above a·Δt.
-    pub length_override: bool,
-}
 
 /// The limiter's memory: the last commanded rates and the length acted on.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -320,7 +320,7 @@ fn with_overrides(
 }
 
 /// The sampling periods offered by default, s (0: every tick).
-const SAMPLE_LADDER_S: [f64; 7] = [0.0, 0.1, 1.0, 10.0, 60.0, 600.0, 3_600.0];
+pub const SAMPLE_LADDER_S: [f64; 7] = [0.0, 0.1, 1.0, 10.0, 60.0, 600.0, 3_600.0];
 /// Most rows the default sampling writes: a month at 60 s, about 15 MB of CSV.
 pub const DEFAULT_MAX_ROWS: f64 = 50_000.0;
 

@@ -4,7 +4,7 @@
 //! A run is *nominal* only when every commanded maneuver flew as commanded: each engage
 //! telecommand was accepted, no law was stopped by a fault, the controller never went to
 //! safe mode, the plant reached the end of the run, and nobody interrupted it. Anything
-//! else is the run's [`Outcome`], with what happened, why and when. The outcome is read
+//! else is the run's [`Outcome`](crate::outcome::Outcome), with what happened, why and when. The outcome is read
 //! from the controller's own command log (its records are the decisions it took) and from
 //! how the plant and the runner stopped, so it cannot disagree with the log.
 //!
@@ -16,7 +16,7 @@
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use tether_controller::log::{CommandKind, Reason, Record, Verdict};
-use tether_controller::mode::Rejection;
+use tether_controller::mode::{ModeKind, Rejection};
 
 use crate::logbook::mode_name;
 
@@ -224,11 +224,11 @@ pub fn first_departure(records: &[Record], tick_s: f64) -> Option<Outcome> {
             }
             Reason::Stop(why) if flying => Some(Outcome::LawStopped {
                 maneuver: mode_name(mode_before).to_owned(),
-                reason: format!("{why:?}"),
+                reason: why.name().to_owned(),
                 t_s,
             }),
             Reason::OverLimit(limit) => Some(Outcome::SafeMode {
-                reason: format!("{limit:?}"),
+                reason: limit.name().to_owned(),
                 t_s,
             }),
             Reason::Law
@@ -246,16 +246,15 @@ pub fn first_departure(records: &[Record], tick_s: f64) -> Option<Outcome> {
 }
 
 fn is_maneuver_code(code: u8) -> bool {
-    !matches!(mode_name(code), "idle" | "hold" | "safe" | "unknown")
+    ModeKind::from_code(code).is_some_and(ModeKind::is_maneuver)
 }
 
 fn rejection_text(why: Rejection) -> String {
     match why {
-        Rejection::LawRefused(reason) => format!("{reason:?}"),
+        Rejection::LawRefused(reason) => reason.name().to_owned(),
         Rejection::InSafe => "the controller is in safe mode".to_owned(),
-        Rejection::NotInSafe | Rejection::LimitActive(_) | Rejection::BadOrbit => {
-            format!("{why:?}")
-        }
+        Rejection::LimitActive(limit) => format!("{}({})", why.name(), limit.name()),
+        Rejection::NotInSafe | Rejection::BadOrbit => why.name().to_owned(),
     }
 }
 

@@ -207,9 +207,7 @@ type Counts = (BTreeMap<String, u64>, BTreeMap<String, u64>);
 fn counts(flight: Option<&Flight>) -> Counts {
     let (mut commands, mut reasons) = (BTreeMap::new(), BTreeMap::new());
     for r in flight.map_or(&[][..], |f| &f.records[..]) {
-        *commands
-            .entry(sil::command_name(r.command).to_owned())
-            .or_insert(0) += 1;
+        *commands.entry(r.command.name().to_owned()).or_insert(0) += 1;
         *reasons.entry(logbook::reason_name(&r.reason)).or_insert(0) += 1;
     }
     (commands, reasons)

@@ -26,7 +26,7 @@ mod truth;
 use recorder::Recorder;
 pub use recorder::{Row, WindowMean};
 use tether_controller::log::{Header, Record};
-use tether_controller::{Controller, Inputs, Maneuver, Mode, Tick, WinchCommand};
+use tether_controller::{Controller, Inputs, Mode, Tick, WinchCommand};
 pub use timeline::{Timeline, WinchFaults};
 pub use truth::{mean_anomaly, truth_of};
 
@@ -111,35 +111,6 @@ pub struct RunOptions<'a> {
     pub interrupt: Option<&'a AtomicBool>,
 }
 
-/// Short stable name of a mode, for the CSV and the summary.
-pub fn mode_name(mode: Mode) -> &'static str {
-    match mode {
-        Mode::Idle => "idle",
-        Mode::Hold => "hold",
-        Mode::Safe => "safe",
-        Mode::Maneuver(m) => match m {
-            Maneuver::SpinUp { .. } => "spin-up",
-            Maneuver::SpinDown { .. } => "spin-down",
-            Maneuver::RaiseApsides => "raise-apsides",
-            Maneuver::LowerApsides => "lower-apsides",
-            Maneuver::AdvancePerigee => "advance-perigee",
-            Maneuver::RegressPerigee => "regress-perigee",
-            Maneuver::KeepForce { .. } => "hold-apsides",
-            Maneuver::Freeze { .. } => "frozen-orbit",
-            Maneuver::ReelTo { .. } => "reel-to",
-        },
-    }
-}
-
-/// Short name of a winch command.
-pub fn command_name(command: WinchCommand) -> &'static str {
-    match command {
-        WinchCommand::Hold => "hold",
-        WinchCommand::Deploy { .. } => "deploy",
-        WinchCommand::Retrieve { .. } => "retrieve",
-    }
-}
-
 /// What the controller decided in one tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Decision {
@@ -197,7 +168,7 @@ impl FlightComputer for Controller {
 /// # Errors
 /// [`RunError`] when the scenario maps onto a plant or controller that refuses it. A
 /// trajectory that reaches the surface is not an error: the run ends there and says so in
-/// [`Flight::ended`].
+/// [`Flight::outcome`].
 pub fn fly(scenario: &Scenario, options: &RunOptions<'_>) -> Result<Flight, RunError> {
     let config = controller_config(scenario).validate()?;
     let mut controller = Controller::new(config, scenario.tether.length_m as f32);
@@ -205,7 +176,7 @@ pub fn fly(scenario: &Scenario, options: &RunOptions<'_>) -> Result<Flight, RunE
 }
 
 /// Flies `scenario` closed-loop with the flight code on `computer` (configured by the
-/// caller with [`controller_config`](crate::scenario::controller_config) and the scenario's initial length).
+/// caller with [`controller_config`] and the scenario's initial length).
 ///
 /// # Errors
 /// As [`fly`], and [`RunError::FlightComputer`] when a step fails.

@@ -20,9 +20,8 @@
 //! Timestamps are the simulated time since the start, in µs.
 
 use crate::logbook::{mode_name, reason_name};
-use tether_controller::WinchCommand;
 use tether_controller::log::{Header, Reason, Record, Verdict};
-use tether_controller::mode::Mode;
+use tether_controller::mode::ModeKind;
 
 use crate::sil::Row;
 
@@ -134,19 +133,12 @@ fn micros(t_s: f64) -> u64 {
     (t_s * 1e6).round().max(0.0) as u64
 }
 
-/// The mode code of a mode name (the inverse of `logbook::mode_name`; 255 if unknown).
+/// The mode code of a mode name (the inverse of `ModeKind::name`; 255 if unknown).
 fn mode_code(name: &str) -> u8 {
-    (0..=Mode::CODE_MAX)
-        .find(|&c| mode_name(c) == name)
-        .unwrap_or(u8::MAX)
-}
-
-fn command_code(c: WinchCommand) -> u8 {
-    match c {
-        WinchCommand::Hold => 0,
-        WinchCommand::Deploy { .. } => 1,
-        WinchCommand::Retrieve { .. } => 2,
-    }
+    ModeKind::ALL
+        .iter()
+        .find(|k| k.name() == name)
+        .map_or(u8::MAX, |k| k.code())
 }
 
 /// The syslog level of a record's logged string, `None` for a law's direction change.
@@ -257,7 +249,7 @@ fn emit_record(w: &mut Writer, record: Option<&Record>, t_us: u64) {
     }
     fields.extend_from_slice(&r.faults.0.to_le_bytes());
     fields.push(r.mode_code);
-    fields.push(command_code(r.command));
+    fields.push(r.command.code());
     w.data(COMMAND_ID, &fields);
     if let Some(level) = level(&r.reason) {
         let text = format!(

@@ -1,5 +1,5 @@
 //! From a scenario to the models it drives: the controller's configuration (one key per
-//! `Config` field, [`source`]), the plant's parameters and initial state, and the
+//! `Config` field, [`source`](crate::scenario::mapping::source)), the plant's parameters and initial state, and the
 //! controller's telecommands. The runners (SIL, PIL, reports, the averaged prediction)
 //! all map a scenario through here.
 

@@ -177,8 +177,8 @@ impl Recorder {
                 energy_j_kg: diag.energy_j_kg,
                 angular_momentum_m2_s: diag.angular_momentum_m2_s,
                 tension_n,
-                mode: super::mode_name(mode).to_owned(),
-                command: super::command_name(command).to_owned(),
+                mode: mode.name().to_owned(),
+                command: command.name().to_owned(),
                 command_rate_m_s: f64::from(command.signed_rate_m_s()),
             });
         }

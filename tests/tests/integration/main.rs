@@ -14,6 +14,8 @@ mod conservation;
 mod lockstep;
 /// Each law moves its target the right way at the averaged-model rate, in closed loop.
 mod maneuvers;
+/// No import cycle between the modules of a crate.
+mod module_graph;
 /// The README's built-in table against the runs it quotes.
 mod readme;
 /// The energy jump of a retrieval equals the winch's work and grows with the spin.
