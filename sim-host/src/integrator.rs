@@ -13,16 +13,25 @@
 //!
 //! Error control: Hairer's mixed norm, sk_i = atol_i + rtol_i · |y_i|, with
 //! atol_i = rtol · (typical size of component i), see `Tolerances::relative`. The angles φ and α
-//! get rtol_i = 0: they grow without bound (α by ~300 rad per orbit at a fast spin), and
-//! a tolerance relative to their size would loosen their control as the run goes on
-//! (at rtol 1e-10 that alone made the energy drift 2.6e-9 over 10 orbits at l = 180 km).
+//! get rtol_i = 0, an absolute tolerance of rtol × 1 rad: a tolerance relative to their
+//! size would make the accuracy depend on how many turns they carry (at rtol 1e-10, with α
+//! unbounded, that alone made the energy drift 2.6e-9 over 10 orbits at l = 180 km). The
+//! plant keeps them in [0, 2π) (`Integrator::restart` after a wrap, see
+//! [`crate::plant`]), so that absolute tolerance stays far above the spacing of `f64`.
+//!
+//! Bounded work: `Integrator::step_toward` gives up after a given number of rejections
+//! in a row ([`crate::integrator::StepError::Rejected`]) and when the step it would take
+//! next has collapsed below [`crate::integrator::min_step_s`]
+//! ([`crate::integrator::StepError::StepSize`]); the plant caps the steps of one call.
 
 use differential_equations::interpolate::Interpolation;
 use differential_equations::methods::{DormandPrince, ExplicitRungeKutta, Ordinary};
 use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
 use differential_equations::status::Status;
 
-use crate::state::DIM;
+use core::cell::Cell;
+
+use crate::state::{DIM, RATE_NAMES};
 
 /// DOP853 on the plant's state vector.
 type Dop853 = ExplicitRungeKutta<Ordinary, DormandPrince, f64, [f64; DIM], 8, 12, 16>;
@@ -55,11 +64,39 @@ impl Tolerances {
 /// Failure of a step.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum StepError {
-    /// The step size collapsed (the equations became singular or stiff) at `t_s`.
-    #[error("step size collapsed at t = {t_s} s")]
+    /// The step size collapsed at `t_s`: the solver's next step after an accepted one fell
+    /// below [`min_step_s`] (steps that no longer move time, e.g. creeping up to a point
+    /// past which the equations fail), or below 1e-14 of the last accepted step (the
+    /// solver's own test).
+    #[error("step size collapsed at t = {t_s} s (step {h_s:e} s)")]
     StepSize {
         /// Time reached, s.
         t_s: f64,
+        /// The step size the solver was down to, s.
+        h_s: f64,
+    },
+    /// More than [`crate::plant::StepLimits::rejections_in_a_row`] steps were rejected in a
+    /// row at `t_s`: the solution cannot be continued from there at this tolerance.
+    #[error(
+        "{rejections} steps rejected in a row at t = {t_s} s (step now {h_s:e} s, limit {limit}){}",
+        match non_finite {
+            Some(rate) => format!("; the equations gave a non-finite {rate}"),
+            None => String::new(),
+        }
+    )]
+    Rejected {
+        /// Time of the last accepted step, s.
+        t_s: f64,
+        /// The step size the rejections had shrunk to, s.
+        h_s: f64,
+        /// Rejections in a row.
+        rejections: u32,
+        /// The limit that was exceeded.
+        limit: u32,
+        /// The first derivative the equations returned non-finite during these attempts,
+        /// if any (`rho_dot_m_s`, `rho_ddot_m_s2`, `phi_dot_rad_s`, `phi_ddot_rad_s2`,
+        /// `alpha_dot_rad_s`, `alpha_ddot_rad_s2` or `winch_work_rate_w_kg`).
+        non_finite: Option<&'static str>,
     },
     /// The solver refused to go on at `t_s`.
     #[error("the integrator stopped at t = {t_s} s: {reason}")]
@@ -79,6 +116,8 @@ pub(crate) struct Integrator {
     pub accepted: u64,
     pub attempted: u64,
     pub evaluations: u64,
+    /// Most steps rejected in a row so far.
+    pub most_rejections: u32,
 }
 
 impl Integrator {
@@ -107,7 +146,31 @@ impl Integrator {
             accepted: 0,
             attempted: 0,
             evaluations: evals.function as u64,
+            most_rejections: 0,
         })
+    }
+
+    /// Goes on from the last accepted step with the state replaced by `y`, a state the
+    /// equations cannot tell from it (the same angles less whole turns), and the step size
+    /// the controller had chosen. Only between steps: the dense output of the last step is
+    /// dropped (the step is over), and the first stage of the next step is evaluated
+    /// afresh at `y` (one evaluation).
+    pub fn restart<F: ODE<f64, [f64; DIM]>>(
+        &mut self,
+        ode: &F,
+        y: &[f64; DIM],
+    ) -> Result<(), StepError> {
+        let (t, h) = (self.solver.t(), self.solver.h());
+        self.solver.h0 = h;
+        let evals = self
+            .solver
+            .init(ode, t, t + (2.0 * h).max(86_400.0), y)
+            .map_err(|_| StepError::Solver {
+                t_s: t,
+                reason: "could not restart after wrapping the angles",
+            })?;
+        self.evaluations += evals.function as u64;
+        Ok(())
     }
 
     /// Time of the last accepted step, s.
@@ -125,13 +188,22 @@ impl Integrator {
         self.solver.t_prev()
     }
 
+    /// Step size the controller proposes for the next step, s.
+    pub fn h(&self) -> f64 {
+        self.solver.h()
+    }
+
     /// Takes one accepted step that does not pass `t_stop`, landing on it if the natural
     /// step would cross it. Returns true when the integration has reached `t_stop`.
+    /// Gives up with [`StepError::Rejected`] after more than `max_rejections` rejected
+    /// attempts in a row.
     pub fn step_toward<F: ODE<f64, [f64; DIM]>>(
         &mut self,
         ode: &F,
         t_stop: f64,
+        max_rejections: u32,
     ) -> Result<bool, StepError> {
+        let ode = Watched::new(ode);
         let t0 = self.solver.t();
         let natural_h = self.solver.h();
         let remaining = t_stop - t0;
@@ -139,12 +211,14 @@ impl Integrator {
         if clamped {
             self.solver.set_h(remaining);
         }
+        let mut rejections = 0_u32;
         loop {
             self.attempted += 1;
-            let evals = self.solver.step(ode).map_err(|e| match e {
-                differential_equations::error::Error::StepSize { t, .. } => {
-                    StepError::StepSize { t_s: t }
-                }
+            let evals = self.solver.step(&ode).map_err(|e| match e {
+                differential_equations::error::Error::StepSize { t, .. } => StepError::StepSize {
+                    t_s: t,
+                    h_s: self.solver.h(),
+                },
                 _ => StepError::Solver {
                     t_s: t0,
                     reason: "step failed",
@@ -154,6 +228,17 @@ impl Integrator {
             if !matches!(self.solver.status(), Status::RejectedStep) {
                 break;
             }
+            rejections += 1;
+            self.most_rejections = self.most_rejections.max(rejections);
+            if rejections > max_rejections {
+                return Err(StepError::Rejected {
+                    t_s: t0,
+                    h_s: self.solver.h(),
+                    rejections,
+                    limit: max_rejections,
+                    non_finite: ode.non_finite.get(),
+                });
+            }
         }
         self.accepted += 1;
         let landed = reached(self.solver.t(), t_stop);
@@ -161,6 +246,10 @@ impl Integrator {
             // The short landing step says nothing about the step size the solution
             // allows: go on with the step the controller had chosen before.
             self.solver.set_h(natural_h);
+        }
+        let (t, h) = (self.solver.t(), self.solver.h());
+        if h.abs() < min_step_s(t) {
+            return Err(StepError::StepSize { t_s: t, h_s: h });
         }
         Ok(landed)
     }
@@ -171,6 +260,42 @@ impl Integrator {
         // In bounds by the clamp; the solver only fails out of bounds.
         self.solver.interpolate(t).unwrap_or(*self.solver.y())
     }
+}
+
+/// The equations, watched for the first non-finite derivative they return (a NaN in a
+/// trial stage only shows as a rejected step otherwise).
+struct Watched<'a, F> {
+    inner: &'a F,
+    non_finite: Cell<Option<&'static str>>,
+}
+
+impl<'a, F> Watched<'a, F> {
+    fn new(inner: &'a F) -> Self {
+        Self {
+            inner,
+            non_finite: Cell::new(None),
+        }
+    }
+}
+
+impl<F: ODE<f64, [f64; DIM]>> ODE<f64, [f64; DIM]> for Watched<'_, F> {
+    fn diff(&self, t: f64, y: &[f64; DIM], dydt: &mut [f64; DIM]) {
+        self.inner.diff(t, y, dydt);
+        if self.non_finite.get().is_none()
+            && let Some(k) = dydt.iter().position(|v| !v.is_finite())
+        {
+            self.non_finite.set(RATE_NAMES.get(k).copied());
+        }
+    }
+}
+
+/// Smallest step the controller may propose after an accepted step at time `t`, s:
+/// 1e-9 s, or 64 units in the last place of `t` once that is larger (2.4e-7 s after a
+/// year). No step the controller proposed was below 0.05 s in any case measured (every
+/// built-in scenario over 2 h; free days up to 10 rad/s on a 4 km tether at rtol 1e-13),
+/// so a step below this is a collapse, not physics.
+pub fn min_step_s(t: f64) -> f64 {
+    (64.0 * f64::EPSILON * t.abs()).max(1e-9)
 }
 
 /// True if `t` equals `t_stop` up to a few units in the last place (t_prev + h rounds,

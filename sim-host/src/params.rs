@@ -99,6 +99,9 @@ pub enum Problem {
     BelowSurface(f64),
     /// Outside the allowed length range (the range, m).
     OutsideRange(f64, f64),
+    /// The equations of motion are not finite at the start state (the field names the
+    /// derivative): a value so extreme that `f64` arithmetic overflows.
+    EquationsNotFinite,
 }
 
 impl fmt::Display for Problem {
@@ -116,6 +119,9 @@ impl fmt::Display for Problem {
                 write!(f, "must be above the body's radius {radius} m")
             }
             Self::OutsideRange(min, max) => write!(f, "must lie in [{min}, {max}] m"),
+            Self::EquationsNotFinite => f.write_str(
+                "the equations of motion are not finite at this start (a state or parameter too extreme for f64)",
+            ),
         }
     }
 }

@@ -10,15 +10,33 @@
 //! Events: an end mass reaching the body's surface ends the run with
 //! [`AdvanceError::Surface`] at the located instant (state interpolated there), never
 //! with a NaN; every later call returns the same error.
+//!
+//! Bounded angles: after every accepted step whose φ or α has left [0, 2π), the plant takes
+//! the whole turns out ([`Plant::turns`] counts them) and restarts the integrator from the
+//! wrapped state with the step size it had chosen. That is safe only between steps: the
+//! equations depend on α through sin α and cos α and not on φ, so the wrapped state has the
+//! same derivatives, and no dense output spans the change (a contact is located inside the
+//! step before the wrap). The error control does not see the angles' size (they are
+//! controlled absolutely), so the steps are the ones an unwrapped run takes, to rounding.
+//!
+//! Bounded work: a plant that cannot advance ends with an error naming the time, the step
+//! size and what was exceeded, never a hang. One call of [`Plant::advance_to`] takes at most
+//! [`crate::plant::StepLimits::steps_per_advance`] steps
+//! ([`crate::AdvanceError::TooManySteps`]); the integrator gives up after
+//! [`crate::plant::StepLimits::rejections_in_a_row`] rejected attempts in a row
+//! ([`crate::integrator::StepError::Rejected`], naming a non-finite derivative if the
+//! equations gave one) and when the step it proposes falls below
+//! [`crate::integrator::min_step_s`] ([`crate::integrator::StepError::StepSize`]); a
+//! non-finite state ends with [`AdvanceError::NonFinite`].
 
 use crate::diagnostics::Diagnostics;
 use crate::elements::Elements;
-use crate::equations::FullModel;
+use crate::equations::{FullModel, derivatives};
 use crate::gravity::GravityTerms;
 use crate::integrator::{Integrator, StepError, Tolerances, reached};
 use crate::length::{LengthProfile, LengthSample};
 use crate::params::{Field, ParamError, Problem, ValidParams, finite, positive};
-use crate::state::{DIM, State};
+use crate::state::{DIM, RATE_NAMES, State, Turns};
 
 /// Which end mass.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,9 +74,57 @@ pub enum AdvanceError {
         /// Offending component.
         component: &'static str,
     },
+    /// One call of [`Plant::advance_to`] used up its [`StepLimits::steps_per_advance`]
+    /// steps without reaching the requested time.
+    #[error(
+        "{steps} steps without reaching t = {requested_s} s (limit {limit} per advance): at t = {t_s} s with steps of {h_s:e} s"
+    )]
+    TooManySteps {
+        /// Time reached, s.
+        t_s: f64,
+        /// Step size the integrator was taking, s.
+        h_s: f64,
+        /// Steps taken in this call.
+        steps: u64,
+        /// The limit that was exceeded.
+        limit: u64,
+        /// The time the call asked for, s.
+        requested_s: f64,
+    },
     /// The integrator failed.
     #[error(transparent)]
     Step(#[from] StepError),
+}
+
+/// Caps on the integrator's work, so that a plant that cannot advance ends with an error
+/// instead of running on. [`Self::default`] is far above what a run of the product takes:
+/// see its doc for the measured figures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StepLimits {
+    /// Most accepted steps one call of [`Plant::advance_to`] may take.
+    pub steps_per_advance: u64,
+    /// Most steps the integrator may reject in a row.
+    pub rejections_in_a_row: u32,
+}
+
+impl Default for StepLimits {
+    /// 2²² = 4 194 304 steps per advance and 24 rejections in a row. Measured (rtol 1e-10
+    /// unless said): a 0.1 s controller tick takes 1 step (at most 2 in any built-in
+    /// scenario over 2 h, 3 at rtol 1e-13) and none is rejected; one free day in a single
+    /// call takes 6 615 steps for the default case (20 km, 0.051 rad/s), 204 019 at 4.1
+    /// rad/s on 20 km (the Table 3 spin at l_min) and 884 922 at 10 rad/s on 4 km with
+    /// rtol 1e-13 (the controller's spin limit, the tightest tolerance tried); no run
+    /// rejected more than 1 step in a row. So the cap allows about 4.7 such extreme days, or
+    /// 630 default ones, in one call, and bounds the call to about 80 million evaluations of
+    /// the equations (19 per step). 24 rejections shrink a step by 3²⁴ ≈ 3e11 at most, more than
+    /// any first-step guess is off, and stop before the solver's own collapse test (1e-14 of
+    /// the last accepted step, which never fires before a first accepted step).
+    fn default() -> Self {
+        Self {
+            steps_per_advance: 1 << 22,
+            rejections_in_a_row: 24,
+        }
+    }
 }
 
 /// Counters of the integration, for benchmarks and reports.
@@ -70,6 +136,11 @@ pub struct IntegrationStats {
     pub attempted_steps: u64,
     /// Right-hand side evaluations.
     pub evaluations: u64,
+    /// Most steps rejected in a row (against [`StepLimits::rejections_in_a_row`]).
+    pub most_rejections_in_a_row: u32,
+    /// Most accepted steps one call of [`Plant::advance_to`] took (against
+    /// [`StepLimits::steps_per_advance`]).
+    pub most_steps_per_advance: u64,
 }
 
 /// The full-model plant with length source `L` (a [`crate::Winch`] or a prescribed profile).
@@ -83,8 +154,12 @@ pub struct Plant<L: LengthProfile> {
     integrator: Integrator,
     time_s: f64,
     y: [f64; DIM],
+    /// Whole turns taken out of φ and α (`y` holds them in [0, 2π)).
+    turns: Turns,
     /// l̇ at the start, for W = W̃ + ½λ1λ2(l̇² − l̇₀²) (see [`crate::equations`]).
     initial_rate_m_s: f64,
+    limits: StepLimits,
+    most_steps_per_advance: u64,
     ended: Option<AdvanceError>,
 }
 
@@ -93,7 +168,14 @@ impl<L: LengthProfile> Plant<L> {
     ///
     /// Refuses (naming field and value): a non-finite state or time; ρ or an end mass at or
     /// below the body's radius; a length range with l_min ≤ 0, l_min > l_max, or l_max above
-    /// `max_length_fraction` of the initial perigee radius; rtol outside (0, 1e-3].
+    /// `max_length_fraction` of the initial perigee radius; rtol outside (0, 1e-3]; a state
+    /// where the equations of motion are not finite (e.g. ρ = 1e120 m, where the torque's
+    /// 1/r³ factors underflow to 0 and multiply a product that overflows to ∞), naming the
+    /// derivative.
+    ///
+    /// Angles may have any finite value: the plant wraps them into [0, 2π) and starts
+    /// [`Self::turns`] from the whole turns it took out. Work per call is capped by
+    /// [`StepLimits::default`] ([`Self::with_step_limits`] changes the caps).
     pub fn new(
         params: ValidParams,
         length: L,
@@ -126,7 +208,17 @@ impl<L: LengthProfile> Plant<L> {
                 Problem::BelowSurface(params.body_radius_m()),
             ));
         }
-        let y = state.to_array(0.0);
+        let mut y = state.to_array(0.0);
+        let mut turns = Turns::default();
+        turns.take_from(&mut y);
+        let rates = derivatives(&params, &length, t0_s, &y);
+        if let Some(k) = rates.iter().position(|v| !v.is_finite()) {
+            return Err(ParamError::new(
+                Field::State(RATE_NAMES[k]),
+                rates[k],
+                Problem::EquationsNotFinite,
+            ));
+        }
         let tol = Tolerances::relative(rtol, component_scales(&params, &state, tether.length_m));
         let model = FullModel {
             params,
@@ -141,8 +233,22 @@ impl<L: LengthProfile> Plant<L> {
             integrator,
             time_s: t0_s,
             y,
+            turns,
+            limits: StepLimits::default(),
+            most_steps_per_advance: 0,
             ended: None,
         })
+    }
+
+    /// The same plant with work caps `limits` instead of [`StepLimits::default`] (e.g. more
+    /// steps for one very long [`Self::advance_to`]). Limits of 0 are raised to 1.
+    #[must_use]
+    pub fn with_step_limits(mut self, limits: StepLimits) -> Self {
+        self.limits = StepLimits {
+            steps_per_advance: limits.steps_per_advance.max(1),
+            rejections_in_a_row: limits.rejections_in_a_row.max(1),
+        };
+        self
     }
 
     /// Integrates to `t_s`, stopping exactly there (and at every break of the length profile
@@ -157,6 +263,7 @@ impl<L: LengthProfile> Plant<L> {
                 requested_s: t_s,
             });
         }
+        let first_step = self.integrator.accepted;
         while self.time_s < t_s {
             let piece_end = self.length.smooth_until(self.time_s);
             let at_break = piece_end <= t_s;
@@ -166,7 +273,7 @@ impl<L: LengthProfile> Plant<L> {
                 // t + Δt): no step that short is meaningful, the state moves by ~1e-16 s.
                 self.time_s = stop;
             } else {
-                self.integrate_piece(stop)
+                self.integrate_piece(stop, first_step, t_s)
                     .inspect_err(|e| self.ended = Some(*e))?;
             }
             if at_break {
@@ -176,20 +283,47 @@ impl<L: LengthProfile> Plant<L> {
         Ok(())
     }
 
-    /// Integrates to `stop` inside one smooth piece of the length profile.
-    fn integrate_piece(&mut self, stop: f64) -> Result<(), AdvanceError> {
+    /// Integrates to `stop` inside one smooth piece of the length profile, as part of the
+    /// call to [`Self::advance_to`] (`requested_s`) that started at step `first_step`.
+    fn integrate_piece(
+        &mut self,
+        stop: f64,
+        first_step: u64,
+        requested_s: f64,
+    ) -> Result<(), AdvanceError> {
         loop {
             let model = FullModel {
                 params: self.params,
                 length: &self.length,
             };
-            let landed = self.integrator.step_toward(&model, stop)?;
+            let landed =
+                self.integrator
+                    .step_toward(&model, stop, self.limits.rejections_in_a_row)?;
             let t = if landed { stop } else { self.integrator.t() };
             self.check_step(t)?;
             self.time_s = t;
-            self.y = *self.integrator.y();
+            let mut y = *self.integrator.y();
+            if self.turns.take_from(&mut y) {
+                let model = FullModel {
+                    params: self.params,
+                    length: &self.length,
+                };
+                self.integrator.restart(&model, &y)?;
+            }
+            self.y = y;
+            let steps = self.integrator.accepted - first_step;
+            self.most_steps_per_advance = self.most_steps_per_advance.max(steps);
             if landed {
                 return Ok(());
+            }
+            if steps >= self.limits.steps_per_advance {
+                return Err(AdvanceError::TooManySteps {
+                    t_s: t,
+                    h_s: self.integrator.h(),
+                    steps,
+                    limit: self.limits.steps_per_advance,
+                    requested_s,
+                });
             }
         }
     }
@@ -235,6 +369,8 @@ impl<L: LengthProfile> Plant<L> {
             }
         }
         self.y = self.integrator.interpolate(hi);
+        // The run ends here: no restart, but the reported angles stay in [0, 2π).
+        self.turns.take_from(&mut self.y);
         self.time_s = hi;
         hi
     }
@@ -244,9 +380,15 @@ impl<L: LengthProfile> Plant<L> {
         self.time_s
     }
 
-    /// Truth state at [`Self::time_s`].
+    /// Truth state at [`Self::time_s`], φ and α in [0, 2π).
     pub fn state(&self) -> State {
         State::from_array(&self.y)
+    }
+
+    /// Whole turns taken out of φ and α since the start (those of the initial state
+    /// included): [`Turns::continuous_rad`] of [`Self::state`] gives the continuous angles.
+    pub const fn turns(&self) -> Turns {
+        self.turns
     }
 
     /// Tether length, rate and acceleration at [`Self::time_s`].
@@ -296,6 +438,8 @@ impl<L: LengthProfile> Plant<L> {
             accepted_steps: self.integrator.accepted,
             attempted_steps: self.integrator.attempted,
             evaluations: self.integrator.evaluations,
+            most_rejections_in_a_row: self.integrator.most_rejections,
+            most_steps_per_advance: self.most_steps_per_advance,
         }
     }
 }
@@ -368,4 +512,155 @@ fn component_scales(params: &ValidParams, state: &State, length_m: f64) -> [f64;
     let spin = state.spin_rate_rad_s().abs().max(n);
     let spin_energy = 0.5 * params.reduced_mass() * (length_m * spin).powi(2);
     [state.rho_m, v, 1.0, n, 1.0, spin, spin_energy]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::default_case;
+    use crate::length::ConstantLength;
+
+    /// A broken length source: 10 km until `fails_after_s`, NaN after.
+    #[derive(Debug, Clone, Copy)]
+    struct FailsAfter {
+        fails_after_s: f64,
+    }
+
+    impl LengthProfile for FailsAfter {
+        fn at(&self, t_s: f64) -> LengthSample {
+            let length_m = if t_s > self.fails_after_s {
+                f64::NAN
+            } else {
+                10e3
+            };
+            LengthSample {
+                length_m,
+                rate_m_s: 0.0,
+                accel_m_s2: 0.0,
+            }
+        }
+
+        fn smooth_until(&self, _t_s: f64) -> f64 {
+            f64::INFINITY
+        }
+
+        fn range_m(&self) -> (f64, f64) {
+            (10e3, 10e3)
+        }
+    }
+
+    fn default_plant<L: LengthProfile>(length: L) -> Plant<L> {
+        let params = ValidParams::earth();
+        let start = default_case::start_state(&params);
+        Plant::new(params, length, start, 0.0, default_case::RTOL).expect("valid plant")
+    }
+
+    /// The spin-down scenario with a perigee altitude of 1e120 m validated and then hung
+    /// `run` forever: at ρ = 1e120 m the torque's 1/r³ factors underflow to 0 and multiply
+    /// a product that overflows to ∞, so the torque is NaN. The plant now refuses that
+    /// start, naming the derivative.
+    #[test]
+    fn a_start_where_the_equations_overflow_is_refused() {
+        let params = ValidParams::earth();
+        let start = State::at_perigee(params.mu_m3_s2(), 1e120, 0.024, 0.0, 0.015);
+        let err = Plant::new(params, ConstantLength { length_m: 10e3 }, start, 0.0, 1e-10)
+            .expect_err("the equations are NaN there");
+        assert_eq!(err.field, Field::State("phi_ddot_rad_s2"), "{err}");
+        assert_eq!(err.problem, Problem::EquationsNotFinite, "{err}");
+    }
+
+    /// A plant that cannot take its first step (its length source turns NaN at t > 0, so
+    /// every trial stage is NaN) used to loop forever: each rejection shrank the step, and
+    /// the solver's own collapse test compares with the last accepted step, of which there
+    /// was none. Now the 25th rejection in a row ends the run with `StepError::Rejected`
+    /// (time, step size, count, limit, the non-finite derivative), after exactly 25
+    /// attempts; later calls return the same error. The same source failing at 5 s, after
+    /// accepted steps, let the steps creep up to 5 s ever shorter, also forever (with the
+    /// step cap alone: 4.2 million steps of 2.4e-16 s): it now ends with
+    /// `StepError::StepSize` as soon as the proposed step falls below `min_step_s`, after
+    /// 26 accepted steps of 62 tried (6.7e-10 s short of 5 s).
+    #[test]
+    fn a_plant_that_cannot_advance_ends_with_a_step_error() {
+        let mut p = default_plant(FailsAfter { fails_after_s: 0.0 });
+        let err = p.advance_to(20.0).expect_err("cannot advance");
+        let AdvanceError::Step(StepError::Rejected {
+            t_s,
+            h_s,
+            rejections,
+            limit,
+            non_finite,
+        }) = err
+        else {
+            panic!("{err}");
+        };
+        assert_eq!((rejections, limit), (25, 24), "{err}");
+        assert!(t_s.abs() < 1e-300 && h_s > 0.0 && h_s < 1e-9, "{err}");
+        assert_eq!(non_finite, Some("rho_ddot_m_s2"), "{err}");
+        let stats = p.stats();
+        assert_eq!((stats.accepted_steps, stats.attempted_steps), (0, 25));
+        assert_eq!(p.advance_to(30.0), Err(err));
+
+        let mut p = default_plant(FailsAfter { fails_after_s: 5.0 });
+        let err = p.advance_to(20.0).expect_err("cannot advance");
+        let AdvanceError::Step(StepError::StepSize { t_s, h_s }) = err else {
+            panic!("{err}");
+        };
+        assert!(
+            (t_s - 5.0).abs() < 1e-8 && h_s < crate::integrator::min_step_s(t_s),
+            "{err}"
+        );
+        let stats = p.stats();
+        assert_eq!((stats.accepted_steps, stats.attempted_steps), (26, 62));
+    }
+
+    /// One call that needs more steps than `StepLimits::steps_per_advance` ends with
+    /// `AdvanceError::TooManySteps` after exactly that many steps, naming time, step size,
+    /// count, limit and the requested time. With the default limits the same free day
+    /// takes 6 615 steps and never more than 1 rejection in a row (the figures the
+    /// defaults are chosen from: 0.16 % and 4 % of the caps).
+    #[test]
+    fn too_many_steps_for_one_advance_end_the_call() {
+        let limits = StepLimits {
+            steps_per_advance: 1000,
+            rejections_in_a_row: 24,
+        };
+        let mut p = default_plant(ConstantLength { length_m: 20e3 }).with_step_limits(limits);
+        let err = p.advance_to(86_400.0).expect_err("a day needs 6 615 steps");
+        let AdvanceError::TooManySteps {
+            t_s,
+            h_s,
+            steps,
+            limit,
+            requested_s,
+        } = err
+        else {
+            panic!("{err}");
+        };
+        assert_eq!((steps, limit), (1000, 1000), "{err}");
+        assert!((requested_s - 86_400.0).abs() < 1e-9, "{err}");
+        assert!(t_s > 0.0 && t_s < 86_400.0 && h_s > 1.0, "{err}");
+        assert_eq!(p.stats().accepted_steps, 1000);
+
+        let mut p = default_plant(ConstantLength { length_m: 20e3 });
+        p.advance_to(86_400.0).expect("a free day");
+        let stats = p.stats();
+        assert_eq!(stats.most_steps_per_advance, 6615, "{stats:?}");
+        assert!(stats.most_rejections_in_a_row <= 1, "{stats:?}");
+    }
+
+    /// Zero limits would stop every call at once: they are raised to 1.
+    #[test]
+    fn zero_limits_are_raised_to_one() {
+        let p = default_plant(ConstantLength { length_m: 20e3 }).with_step_limits(StepLimits {
+            steps_per_advance: 0,
+            rejections_in_a_row: 0,
+        });
+        assert_eq!(
+            p.limits,
+            StepLimits {
+                steps_per_advance: 1,
+                rejections_in_a_row: 1
+            }
+        );
+    }
 }

@@ -1,7 +1,8 @@
 //! M (Eq 7) is conserved always, E (Eq 8) while l is fixed, and while the tether moves
-//! E changes by exactly the winch work −∫T dl (Eqs 18–19).
+//! E changes by exactly the winch work −∫T dl (Eqs 18–19); over 30 days as well per orbit
+//! as over one.
 
-use tether_sim::{ConstantLength, LengthProfile, Plant, SmoothChange};
+use tether_sim::{ConstantLength, LengthProfile, LengthSample, Plant, SmoothChange};
 use tether_tests::{RTOL, SPIN_RAD_S, period_s, plant, rel, start};
 
 /// Largest relative drift of (M, E) from their start values over `duration_s`, sampled
@@ -137,4 +138,183 @@ fn retrieval_raises_energy_more_at_faster_spin() {
             "spin {spin}: {gain} vs Eq 19 {predicted}"
         );
     }
+}
+
+/// A tether that breathes, l = 20 km + 2 km · sin(2πt / 3000 s) (peak rate 4.2 m/s,
+/// smooth, no breaks): it moves all the time, so E changes and E − W is what is conserved.
+#[derive(Debug, Clone, Copy)]
+struct Breathing;
+
+impl Breathing {
+    const MEAN_M: f64 = 20e3;
+    const AMPLITUDE_M: f64 = 2e3;
+    const RATE_RAD_S: f64 = core::f64::consts::TAU / 3000.0;
+}
+
+impl LengthProfile for Breathing {
+    fn at(&self, t_s: f64) -> LengthSample {
+        let (s, c) = (Self::RATE_RAD_S * t_s).sin_cos();
+        LengthSample {
+            length_m: Self::MEAN_M + Self::AMPLITUDE_M * s,
+            rate_m_s: Self::AMPLITUDE_M * Self::RATE_RAD_S * c,
+            accel_m_s2: -Self::AMPLITUDE_M * Self::RATE_RAD_S * Self::RATE_RAD_S * s,
+        }
+    }
+
+    fn smooth_until(&self, _t_s: f64) -> f64 {
+        f64::INFINITY
+    }
+
+    fn range_m(&self) -> (f64, f64) {
+        (
+            Self::MEAN_M - Self::AMPLITUDE_M,
+            Self::MEAN_M + Self::AMPLITUDE_M,
+        )
+    }
+}
+
+/// Conservation errors of a long run, per orbit.
+struct PerOrbit {
+    /// Largest |E − E(0) − W| / |E(0)| over the run, divided by the orbits flown.
+    energy: f64,
+    /// Largest |M − M(0)| / |M(0)| over the run, divided by the orbits flown.
+    momentum: f64,
+}
+
+/// Flies `p` for `days` with a stop every 60 s (as a runner samples it) and returns the
+/// per-orbit errors and the plant at the end.
+fn fly_days<L: LengthProfile>(mut p: Plant<L>, days: f64) -> (PerOrbit, Plant<L>) {
+    let d0 = p.diagnostics();
+    let end = days * 86_400.0;
+    let (mut de, mut dm) = (0.0_f64, 0.0_f64);
+    for k in 1..=(end / 60.0).round() as u32 {
+        p.advance_to(60.0 * f64::from(k)).expect("no event");
+        let d = p.diagnostics();
+        de = de.max(rel(d.energy_j_kg - p.winch_work_j_kg(), d0.energy_j_kg));
+        dm = dm.max(rel(d.angular_momentum_m2_s, d0.angular_momentum_m2_s));
+    }
+    let orbits = end / period_s(0.02);
+    let errors = PerOrbit {
+        energy: de / orbits,
+        momentum: dm / orbits,
+    };
+    (errors, p)
+}
+
+/// Long runs stay accurate: 30 days (453 orbits) conserve E (E − W with the breathing
+/// tether) and M as well per orbit as one day does, for a fixed 20 km tether and one that
+/// breathes ±2 km. Measured per orbit, 1 day → 30 days: E 2.961e-13 → 2.819e-13 (fixed),
+/// 3.506e-13 → 3.538e-13 (breathing); M 6.9e-16 → 7.1e-17 and 5.2e-16 → 1.1e-16 (M stays
+/// at rounding level, it does not grow). Bounds: the 30-day figure at most 4 % above the
+/// one-day one (worst measured +0.9 %), and 3 % above its own measured value.
+///
+/// The plant keeps φ and α in [0, 2π) (whole turns counted apart): the reported α keeps
+/// the resolution of an angle below 2π, also in `f32` (what the runner's sensor model sends
+/// the controller). Before the angles were bounded, α had reached 1.29e5 rad after 30
+/// days, where one `f32` step is 7.8e-3 rad (`raise-apsides` turns α by 1.4e4 rad in its
+/// first 2 h; at 1e6 rad one `f32` step is 0.06 rad). The conservation figures were the
+/// same then (2.978e-13 and 2.823e-13 per orbit), as the spacing of `f64` at 1.3e5 rad
+/// (1.5e-11 rad) is still below α's tolerance (1e-10 rad):
+/// [`accuracy_does_not_depend_on_turns_already_flown`] goes where it is not. The test
+/// fails if the plant lets α grow again (the `f32` check) or if the error per orbit grows
+/// with run length.
+#[test]
+fn thirty_days_conserve_as_well_per_orbit_as_one_day() {
+    let fixed = || {
+        plant(
+            ConstantLength { length_m: 20e3 },
+            start(0.02, 0.3, SPIN_RAD_S),
+            RTOL,
+        )
+    };
+    let breathing = || plant(Breathing, start(0.02, 0.3, SPIN_RAD_S), RTOL);
+    let (fixed_day, _) = fly_days(fixed(), 1.0);
+    let (fixed_month, p) = fly_days(fixed(), 30.0);
+    check_no_worse("fixed", &fixed_day, &fixed_month, 2.819e-13);
+    let alpha = p.state().alpha_rad;
+    assert!(
+        (0.0..core::f64::consts::TAU).contains(&alpha),
+        "α = {alpha}"
+    );
+    assert!(
+        (f64::from(alpha as f32) - alpha).abs() <= 2.4e-7,
+        "α = {alpha}"
+    );
+    let (breathing_day, _) = fly_days(breathing(), 1.0);
+    let (breathing_month, _) = fly_days(breathing(), 30.0);
+    check_no_worse("breathing", &breathing_day, &breathing_month, 3.538e-13);
+}
+
+/// The 30-day per-orbit errors are no worse than the one-day ones (4 % margin on E) and E
+/// is within 3 % of `measured_energy`.
+fn check_no_worse(case: &str, day: &PerOrbit, month: &PerOrbit, measured_energy: f64) {
+    assert!(
+        month.energy <= 1.04 * day.energy,
+        "{case}: E per orbit {:e} after 30 days, {:e} after 1",
+        month.energy,
+        day.energy
+    );
+    assert!(
+        month.energy <= 1.03 * measured_energy,
+        "{case}: E per orbit {:e}",
+        month.energy
+    );
+    assert!(
+        month.momentum <= day.momentum,
+        "{case}: M per orbit {:e} after 30 days, {:e} after 1",
+        month.momentum,
+        day.momentum
+    );
+}
+
+/// A plant whose angles have already turned 2^30 times (6.7e9 rad: 53 years at 4 rad/s)
+/// flies a day exactly like one at turn 0: the same steps (7 203 accepted, 9 032 tried,
+/// with stops every 60 s, the figures of the integrator before it wrapped angles) and E
+/// per orbit within 2 % (measured 2.963e-13 against 2.961e-13); the turn counter carries
+/// the 2^30 turns. With unbounded angles that start cost 380× the energy error (1.13e-10
+/// per orbit, 7 258 / 9 049 steps) and at 2^36 turns 9 000× the error and 82× the steps:
+/// the spacing of `f64` there exceeds the tolerance on α. It also checks the counter: one
+/// day is 15 orbits and 686 turns of α, and the continuous angles equal those of the
+/// unwrapped integration (φ = 94.858 100 546 459 65 rad, α = 4 310.468 063 313 776 rad)
+/// to 1e-11 rad (measured 3.4e-12 and 3.6e-12). Restarting the integrator at each wrap
+/// with a fresh first-step guess instead of the controller's step fails the step count.
+#[test]
+fn accuracy_does_not_depend_on_turns_already_flown() {
+    let offset = core::f64::consts::TAU * f64::from(1u32 << 30);
+    let fresh = plant(
+        ConstantLength { length_m: 20e3 },
+        start(0.02, 0.3, SPIN_RAD_S),
+        RTOL,
+    );
+    let mut old_start = start(0.02, 0.3 + offset, SPIN_RAD_S);
+    old_start.phi_rad += offset;
+    let old = plant(ConstantLength { length_m: 20e3 }, old_start, RTOL);
+    let (fresh_errors, fresh) = fly_days(fresh, 1.0);
+    let (old_errors, old) = fly_days(old, 1.0);
+    assert!(
+        old_errors.energy <= 1.02 * fresh_errors.energy,
+        "E per orbit {:e} after 2^30 turns, {:e} from turn 0",
+        old_errors.energy,
+        fresh_errors.energy
+    );
+    let (steps, old_steps) = (fresh.stats(), old.stats());
+    assert_eq!(
+        (steps.accepted_steps, steps.attempted_steps),
+        (7203, 9032),
+        "steps from turn 0"
+    );
+    assert_eq!(
+        (old_steps.accepted_steps, old_steps.attempted_steps),
+        (7203, 9032),
+        "steps after 2^30 turns"
+    );
+    let (turns, old_turns) = (fresh.turns(), old.turns());
+    assert_eq!((turns.phi, turns.alpha), (15, 686));
+    assert_eq!(
+        (old_turns.phi - turns.phi, old_turns.alpha - turns.alpha),
+        (1 << 30, 1 << 30)
+    );
+    let (phi, alpha) = turns.continuous_rad(&fresh.state());
+    assert!((phi - 94.858_100_546_459_65).abs() < 1e-11, "φ = {phi}");
+    assert!((alpha - 4_310.468_063_313_776).abs() < 1e-11, "α = {alpha}");
 }
