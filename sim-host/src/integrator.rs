@@ -29,8 +29,6 @@ use differential_equations::methods::{DormandPrince, ExplicitRungeKutta, Ordinar
 use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
 use differential_equations::status::Status;
 
-use core::cell::Cell;
-
 use crate::state::{DIM, RATE_NAMES};
 
 /// DOP853 on the plant's state vector.
@@ -93,9 +91,11 @@ pub enum StepError {
         rejections: u32,
         /// The limit that was exceeded.
         limit: u32,
-        /// The first derivative the equations returned non-finite during these attempts,
-        /// if any (`rho_dot_m_s`, `rho_ddot_m_s2`, `phi_dot_rad_s`, `phi_ddot_rad_s2`,
-        /// `alpha_dot_rad_s`, `alpha_ddot_rad_s2` or `winch_work_rate_w_kg`).
+        /// The first derivative the equations give non-finite at the last accepted state,
+        /// at its time or at the time of the next attempt, if any (`rho_dot_m_s`,
+        /// `rho_ddot_m_s2`, `phi_dot_rad_s`, `phi_ddot_rad_s2`, `alpha_dot_rad_s`,
+        /// `alpha_ddot_rad_s2` or `winch_work_rate_w_kg`); a NaN met only inside a trial
+        /// stage is not named.
         non_finite: Option<&'static str>,
     },
     /// The solver refused to go on at `t_s`.
@@ -203,7 +203,6 @@ impl Integrator {
         t_stop: f64,
         max_rejections: u32,
     ) -> Result<bool, StepError> {
-        let ode = Watched::new(ode);
         let t0 = self.solver.t();
         let natural_h = self.solver.h();
         let remaining = t_stop - t0;
@@ -214,7 +213,7 @@ impl Integrator {
         let mut rejections = 0_u32;
         loop {
             self.attempted += 1;
-            let evals = self.solver.step(&ode).map_err(|e| match e {
+            let evals = self.solver.step(ode).map_err(|e| match e {
                 differential_equations::error::Error::StepSize { t, .. } => StepError::StepSize {
                     t_s: t,
                     h_s: self.solver.h(),
@@ -231,12 +230,15 @@ impl Integrator {
             rejections += 1;
             self.most_rejections = self.most_rejections.max(rejections);
             if rejections > max_rejections {
+                let h = self.solver.h();
+                let y = *self.solver.y();
                 return Err(StepError::Rejected {
                     t_s: t0,
-                    h_s: self.solver.h(),
+                    h_s: h,
                     rejections,
                     limit: max_rejections,
-                    non_finite: ode.non_finite.get(),
+                    non_finite: non_finite_rate(ode, t0, &y)
+                        .or_else(|| non_finite_rate(ode, t0 + h, &y)),
                 });
             }
         }
@@ -262,31 +264,20 @@ impl Integrator {
     }
 }
 
-/// The equations, watched for the first non-finite derivative they return (a NaN in a
-/// trial stage only shows as a rejected step otherwise).
-struct Watched<'a, F> {
-    inner: &'a F,
-    non_finite: Cell<Option<&'static str>>,
-}
-
-impl<'a, F> Watched<'a, F> {
-    fn new(inner: &'a F) -> Self {
-        Self {
-            inner,
-            non_finite: Cell::new(None),
-        }
-    }
-}
-
-impl<F: ODE<f64, [f64; DIM]>> ODE<f64, [f64; DIM]> for Watched<'_, F> {
-    fn diff(&self, t: f64, y: &[f64; DIM], dydt: &mut [f64; DIM]) {
-        self.inner.diff(t, y, dydt);
-        if self.non_finite.get().is_none()
-            && let Some(k) = dydt.iter().position(|v| !v.is_finite())
-        {
-            self.non_finite.set(RATE_NAMES.get(k).copied());
-        }
-    }
+/// The name of the first derivative of `ode` at (`t`, `y`) that is not finite, if any.
+/// Called only when the integrator gives up: checking every evaluation costs ~5 % of the
+/// plant's instructions.
+#[cold]
+#[inline(never)]
+fn non_finite_rate<F: ODE<f64, [f64; DIM]>>(
+    ode: &F,
+    t: f64,
+    y: &[f64; DIM],
+) -> Option<&'static str> {
+    let mut rates = [0.0; DIM];
+    ode.diff(t, y, &mut rates);
+    let k = rates.iter().position(|v| !v.is_finite())?;
+    RATE_NAMES.get(k).copied()
 }
 
 /// Smallest step the controller may propose after an accepted step at time `t`, s:

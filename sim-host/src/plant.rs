@@ -24,8 +24,8 @@
 //! [`crate::plant::StepLimits::steps_per_advance`] steps
 //! ([`crate::AdvanceError::TooManySteps`]); the integrator gives up after
 //! [`crate::plant::StepLimits::rejections_in_a_row`] rejected attempts in a row
-//! ([`crate::integrator::StepError::Rejected`], naming a non-finite derivative if the
-//! equations gave one) and when the step it proposes falls below
+//! ([`crate::integrator::StepError::Rejected`], naming a derivative that is not finite
+//! there) and when the step it proposes falls below
 //! [`crate::integrator::min_step_s`] ([`crate::integrator::StepError::StepSize`]); a
 //! non-finite state ends with [`AdvanceError::NonFinite`].
 
