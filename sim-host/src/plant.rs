@@ -570,11 +570,13 @@ mod tests {
     }
 
     /// A plant that cannot take its first step (its length source turns NaN at t > 0, so
-    /// every trial stage is NaN) used to loop forever: each rejection shrank the step, and
-    /// the solver's own collapse test compares with the last accepted step, of which there
-    /// was none. Now the 25th rejection in a row ends the run with `StepError::Rejected`
-    /// (time, step size, count, limit, the non-finite derivative), after exactly 25
-    /// attempts; later calls return the same error. The same source failing at 5 s, after
+    /// every trial stage is NaN) used to loop forever: each rejection shrank the step until
+    /// it underflowed to 0, and steps of length 0 (evaluated at t = 0 only) were then
+    /// accepted without end; the solver's own collapse test compares with the last accepted
+    /// step, of which there was none. Now the 25th rejection in a row ends the run with
+    /// `StepError::Rejected` (time, step size, count, limit, the non-finite derivative),
+    /// after exactly 25 attempts; later calls return the same error. (Without that cap the
+    /// step floor ends it: "step size collapsed at t = 0 s (step 0e0 s)".) The same source failing at 5 s, after
     /// accepted steps, let the steps creep up to 5 s ever shorter, also forever (with the
     /// step cap alone: 4.2 million steps of 2.4e-16 s): it now ends with
     /// `StepError::StepSize` as soon as the proposed step falls below `min_step_s`, after
