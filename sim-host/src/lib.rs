@@ -94,6 +94,6 @@ pub use diagnostics::Diagnostics;
 pub use elements::Elements;
 pub use length::{ConstantLength, LengthProfile, LengthSample, SmoothChange};
 pub use params::{ParamError, PlantParams, ValidParams};
-pub use plant::{AdvanceError, EndMass, Plant};
-pub use state::State;
+pub use plant::{AdvanceError, EndMass, Plant, StepLimits};
+pub use state::{State, Turns};
 pub use winch::{Winch, WinchLimits};

@@ -299,10 +299,12 @@ fn plant_stop(stop: AdvanceError, t_s: f64) -> Outcome {
             mass: format!("end mass {mass:?}"),
             t_s,
         },
-        AdvanceError::NonFinite { t_s, .. } => Outcome::PlantStopped {
-            reason: stop.to_string(),
-            t_s,
-        },
+        AdvanceError::NonFinite { t_s, .. } | AdvanceError::TooManySteps { t_s, .. } => {
+            Outcome::PlantStopped {
+                reason: stop.to_string(),
+                t_s,
+            }
+        }
         AdvanceError::Backward { .. } | AdvanceError::Step(_) => Outcome::PlantStopped {
             reason: stop.to_string(),
             t_s,
