@@ -2,7 +2,7 @@
 //! retrieves or holds, and at what rate (paper Tables 2–4 and Section V.B).
 //!
 //! Heads up: the physics is in the paper (Baoyin, Yu, Li, "Orbit Maneuver of Spinning
-//! Tether via Tidal Force") and `DESIGN.md`; each module cites the equations it
+//! Tether via Tidal Force") and the repository's `docs/physics.md`; each module cites the equations it
 //! implements. `no_std`, no heap, no `unsafe`, no panicking path in
 //! [`Controller::step`] (proved at link time by `controller/no-panic`), fixed work per
 //! tick.

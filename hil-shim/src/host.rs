@@ -8,7 +8,7 @@
 //! a run; [`HostLink::send_raw`] puts arbitrary bytes on the line (the
 //! PIL run's corruption injection). [`Qemu::start`] runs `qemu-system-arm -machine
 //! mps2-an386` on a firmware ELF and returns the connected stream (`TCP_NODELAY` on both
-//! ends: without it a round trip takes 45 ms, see EMBEDDED.md) and collects QEMU's
+//! ends: without it a round trip takes 45 ms, see `docs/embedded.md`) and collects QEMU's
 //! stdout; [`Qemu::stop`] kills QEMU and returns that output (the firmware's defmt
 //! frames, decoded by [`defmt_log::decode`]); QEMU is also killed when the [`Qemu`] is
 //! dropped. [`Loopback`] serves a target in this process instead.

@@ -1,4 +1,4 @@
-//! The serial link protocol a hardware-in-the-loop rig speaks (issue 5).
+//! The serial link protocol a hardware-in-the-loop rig speaks.
 //!
 //! Summary: the host configures the target's controller once ([`ConfigureMessage`]), then
 //! sends one [`SensorMessage`] per tick, the target answers with one

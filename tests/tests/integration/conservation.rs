@@ -22,7 +22,7 @@ fn max_drift<L: LengthProfile>(p: &mut Plant<L>, duration_s: f64) -> (f64, f64) 
 }
 
 /// Fixed 20 km tether, spin 0.051 rad/s, e = 0.02, 10 orbits at the product's rtol 1e-10,
-/// sampled every 60 s: M and E drift by at most 1e-10 relative (the bound;
+/// sampled every 60 s: M and E drift by at most 1e-10 relative (the bound asked of the plant;
 /// measured 9e-15 and 2.9e-12). A first-order error in the equations would break energy
 /// conservation at the 1e-3 level (the spin energy is 5e-3 of |E|), and a 4th-order
 /// integrator at these steps (~12 s) drifts far above 1e-10, so the test can fail.

@@ -7,7 +7,7 @@
 //! 27–29 under the law's schedule with the winch's transitions as centred ramps; for
 //! Table 2 the first-order torque average, `prediction::spin_momentum_rate`). A fast
 //! length change at an arbitrary spin phase also exchanges angular momentum between spin
-//! and orbit (DESIGN.md), which the averaged model leaves out: the bounds leave room for
+//! and orbit (`docs/physics.md`), which the averaged model leaves out: the bounds leave room for
 //! that, a few per cent, and no more.
 
 use tether_sim::prediction::of_scenario as predict;
