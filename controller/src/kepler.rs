@@ -17,7 +17,11 @@
 //!   [`NEWTON_STEPS`](crate::kepler::NEWTON_STEPS) from Danby's start E₀ = M + 0.85·e·sign(sin M); converged to f32
 //!   precision for e ≤ 0.9 (tested).
 //! - f = 2·atan2(√(1+e)·sin(E/2), √(1−e)·cos(E/2)), ρ = a(1 − e cos E),
-//!   ḟ = n(1 + e cos f)²/(1 − e²)^{3/2}.
+//!   ḟ = n(1 + e cos f)²/(1 − e²)^{3/2} with 1 + e cos f = (1 − e²)/(1 − e cos E).
+//! - Per tick only `f32` arithmetic and the `f32` sine, cosine and atan2 of `math.rs`
+//!   (one sin/cos pair per Newton step and one for E/2, one atan2): √(1 ± e),
+//!   n/(1 − e²)^{3/2} and the perigee rate ḟ_max are computed once, when the orbit is
+//!   updated.
 //! - A fix (r, v) is converted with the energy and the eccentricity vector
 //!   e⃗ = ((v² − μ/r) r⃗ − (r⃗·v⃗) v⃗)/μ, in `f64` with nalgebra's `Vector2`.
 //!
@@ -28,13 +32,13 @@
 //!
 //! Parameters: μ from the configuration; the tick period sets `inc`.
 
-use core::f32::consts::TAU;
+use core::f32::consts::{PI, TAU};
 use core::f64::consts::TAU as TAU_F64;
 
 use nalgebra::Vector2;
 
 use crate::input::{Elements, StateFix};
-use crate::math::wrap_two_pi;
+use crate::math::{atan2, sin_cos, wrap_two_pi};
 use crate::time::Tick;
 
 /// Newton iterations on Kepler's equation (fixed: bounded work per tick).
@@ -66,6 +70,13 @@ pub struct Orbit {
     epoch: Tick,
     phase_at_epoch: u64,
     phase_per_tick: u64,
+    /// √(1 + e), √(1 − e): the half-angle form of f.
+    sqrt_one_plus_e: f32,
+    sqrt_one_minus_e: f32,
+    /// n/(1 − e²)^{3/2}: ḟ = this·(1 + e cos f)².
+    rate_scale_rad_s: f32,
+    /// ḟ at perigee, n(1 + e)²/(1 − e²)^{3/2}.
+    max_true_anomaly_rate_rad_s: f32,
 }
 
 /// The orbit quantities at one tick.
@@ -86,6 +97,10 @@ pub struct OrbitState {
     pub eccentricity: f32,
     /// Argument of perigee ω, rad.
     pub argument_of_perigee_rad: f32,
+    /// Mean motion n, rad/s.
+    pub mean_motion_rad_s: f32,
+    /// Largest ḟ on the orbit (at perigee), n(1 + e)²/(1 − e²)^{3/2}, rad/s.
+    pub max_true_anomaly_rate_rad_s: f32,
 }
 
 impl OrbitState {
@@ -104,22 +119,9 @@ impl OrbitState {
         self.semi_major_axis_m * (1.0 - self.eccentricity * self.eccentricity)
     }
 
-    /// Largest ḟ on the orbit (at perigee), rad/s.
+    /// Largest ḟ on the orbit (at perigee), rad/s (computed once per orbit update).
     pub fn max_true_anomaly_rate_rad_s(&self) -> f32 {
-        let e = self.eccentricity;
-        let n = mean_motion(self);
-        n * (1.0 + e) * (1.0 + e) / libm::powf(1.0 - e * e, 1.5)
-    }
-}
-
-fn mean_motion(s: &OrbitState) -> f32 {
-    let e = s.eccentricity;
-    let q = libm::powf(1.0 - e * e, 1.5);
-    let c = 1.0 + e * libm::cosf(s.true_anomaly_rad);
-    if c > 0.0 {
-        s.true_anomaly_rate_rad_s * q / (c * c)
-    } else {
-        0.0
+        self.max_true_anomaly_rate_rad_s
     }
 }
 
@@ -155,7 +157,14 @@ impl Orbit {
         if !(inc.is_finite() && inc < TURN_UNITS / 4.0) {
             return Err(OrbitError::Unsupported);
         }
+        let e = el.eccentricity as f32;
+        let one_e2 = 1.0 - e * e;
+        let rate_scale_rad_s = n as f32 / (one_e2 * libm::sqrtf(one_e2));
         Ok(Self {
+            sqrt_one_plus_e: libm::sqrtf(1.0 + e),
+            sqrt_one_minus_e: libm::sqrtf(1.0 - e),
+            rate_scale_rad_s,
+            max_true_anomaly_rate_rad_s: rate_scale_rad_s * (1.0 + e) * (1.0 + e),
             semi_major_axis_m: a as f32,
             eccentricity: el.eccentricity as f32,
             argument_of_perigee_rad: (phase_units(el.argument_of_perigee_rad) >> 40) as f32
@@ -224,30 +233,35 @@ impl Orbit {
         let mean = top as f32 * (TAU / 16_777_216.0);
         let e = self.eccentricity;
         let big_e = solve_kepler(mean, e);
-        let (s, c) = (libm::sinf(big_e / 2.0), libm::cosf(big_e / 2.0));
-        let f = wrap_two_pi(2.0 * libm::atan2f(libm::sqrtf(1.0 + e) * s, libm::sqrtf(1.0 - e) * c));
-        let one_e2 = 1.0 - e * e;
-        let g = 1.0 + e * libm::cosf(f);
+        let (s, c) = sin_cos(0.5 * big_e);
+        let f = wrap_two_pi(2.0 * atan2(self.sqrt_one_plus_e * s, self.sqrt_one_minus_e * c));
+        // cos E = 1 − 2 sin²(E/2); 1 + e cos f = (1 − e²)/(1 − e cos E).
+        let one_minus_e_cos_big_e = 1.0 - e * (1.0 - 2.0 * s * s);
+        let g = (1.0 - e * e) / one_minus_e_cos_big_e;
         OrbitState {
             mean_anomaly_rad: mean,
             true_anomaly_rad: f,
-            radius_m: self.semi_major_axis_m * (1.0 - e * libm::cosf(big_e)),
-            true_anomaly_rate_rad_s: self.mean_motion_rad_s * g * g / libm::powf(one_e2, 1.5),
+            radius_m: self.semi_major_axis_m * one_minus_e_cos_big_e,
+            true_anomaly_rate_rad_s: self.rate_scale_rad_s * g * g,
             semi_major_axis_m: self.semi_major_axis_m,
             eccentricity: e,
             argument_of_perigee_rad: self.argument_of_perigee_rad,
+            mean_motion_rad_s: self.mean_motion_rad_s,
+            max_true_anomaly_rate_rad_s: self.max_true_anomaly_rate_rad_s,
         }
     }
 }
 
-/// Eccentric anomaly E for mean anomaly `mean` (rad) and eccentricity `e` ∈ [0, 0.9],
-/// by [`NEWTON_STEPS`] Newton steps (the derivative 1 − e cos E ≥ 0.1 never vanishes).
+/// Eccentric anomaly E for mean anomaly `mean` (rad, in [0, 2π)) and eccentricity
+/// `e` ∈ [0, 0.9], by [`NEWTON_STEPS`] Newton steps (the derivative 1 − e cos E ≥ 0.1
+/// never vanishes).
+/// Danby's start takes the sign of sin M as M < π (M ∈ [0, 2π) from the phase: no
+/// `sin` call).
 pub fn solve_kepler(mean: f32, e: f32) -> f32 {
-    let s = libm::sinf(mean);
-    let mut big_e = mean + 0.85 * e * if s < 0.0 { -1.0 } else { 1.0 };
+    let mut big_e = mean + 0.85 * e * if mean >= PI { -1.0 } else { 1.0 };
     for _ in 0..NEWTON_STEPS {
-        let residual = big_e - e * libm::sinf(big_e) - mean;
-        big_e -= residual / (1.0 - e * libm::cosf(big_e));
+        let (s, c) = sin_cos(big_e);
+        big_e -= (big_e - e * s - mean) / (1.0 - e * c);
     }
     big_e
 }

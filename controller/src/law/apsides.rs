@@ -91,10 +91,9 @@ pub fn perigee_fall_rate_bound_m_s(inputs: &LawInputs<'_>) -> f32 {
     }
 }
 
-/// Mean motion n = √(μ/a³), rad/s.
+/// Mean motion n = √(μ/a³), rad/s (the orbit's, computed once per update).
 fn mean_motion_rad_s(inputs: &LawInputs<'_>) -> f32 {
-    let a = inputs.orbit.semi_major_axis_m;
-    libm::sqrtf(inputs.cfg.mu_f32() / a / a / a)
+    inputs.orbit.mean_motion_rad_s
 }
 
 /// Perigee altitude predicted one orbit ahead of now from the orbit of age
@@ -132,7 +131,7 @@ pub fn fly(sense: Sense, inputs: &LawInputs<'_>) -> LawResult {
         inputs.orbit.true_anomaly_rate_rad_s,
         t,
     );
-    let short = (libm::sinf(f) > 0.0) == (sense == Sense::Increase);
+    let short = crate::math::sin_is_positive(f) == (sense == Sense::Increase);
     Ok(LawOutput {
         target_length_m: extreme(inputs.cfg, !short),
         efficiency,

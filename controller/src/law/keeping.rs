@@ -88,7 +88,7 @@ pub fn fly_frozen(amplitude_m_s2: f32, inputs: &LawInputs<'_>) -> LawResult {
         return Err(StopReason::ForceOutOfRange);
     }
     let o = &inputs.orbit;
-    let g = 1.0 + o.eccentricity * libm::cosf(o.true_anomaly_rad);
+    let g = 1.0 + o.eccentricity * crate::math::sin_cos(o.true_anomaly_rad).1;
     length_for(inputs, amplitude_m_s2 * g * g)
 }
 

@@ -120,6 +120,8 @@ pub(crate) mod tests_support {
             semi_major_axis_m: a,
             eccentricity: e,
             argument_of_perigee_rad: 0.0,
+            mean_motion_rad_s: n,
+            max_true_anomaly_rate_rad_s: n * (1.0 + e) * (1.0 + e) / libm::powf(1.0 - e * e, 1.5),
         };
         let spin = SpinEstimate {
             alpha_rad: 0.0,

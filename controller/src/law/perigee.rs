@@ -37,7 +37,7 @@ pub fn fly(sense: Sense, inputs: &LawInputs<'_>) -> LawResult {
         inputs.orbit.true_anomaly_rate_rad_s,
         t,
     );
-    let short = (libm::cosf(f) < 0.0) == (sense == Sense::Increase);
+    let short = crate::math::cos_is_negative(f) == (sense == Sense::Increase);
     Ok(LawOutput {
         target_length_m: extreme(inputs.cfg, !short),
         efficiency,

@@ -182,6 +182,8 @@ mod tests {
             semi_major_axis_m: 7.0e6,
             eccentricity: 0.0,
             argument_of_perigee_rad: 0.0,
+            mean_motion_rad_s: 1.08e-3,
+            max_true_anomaly_rate_rad_s: 1.08e-3,
         }
     }
 

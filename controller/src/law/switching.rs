@@ -24,9 +24,20 @@
 //!
 //! the same for the up and the down switch (mirror symmetry), and there is one switch
 //! per half period, so the expected efficiency is η = 1 − L(W)/2. For p = 1 this is
-//! closed form: L = 2(1 − cos(W/2)) − (4/W)(sin(W/2) − (W/2)cos(W/2)) ≈ W²/12. It is
-//! evaluated by a [`QUADRATURE_POINTS`](crate::law::switching::QUADRATURE_POINTS)-point midpoint rule (fixed count). Ramps wider
-//! than π overlap the next switch: efficiency 0 (the law refuses).
+//! closed form: L = 2(1 − cos(W/2)) − (4/W)(sin(W/2) − (W/2)cos(W/2)) ≈ W²/12.
+//!
+//! Evaluation, for p = 1 ..= 4, without a quadrature: with y = W·t, t ∈ [−½, ½], the
+//! length is l = m + d·t (m the mid length, d the swing), so u is a polynomial in t of
+//! which only the odd terms a₁t + a₃t³ survive against the odd sin y:
+//! a_k = C(p, k)ρᵏ / Σ_{k odd} C(p, k)(ρ/2)ᵏ with ρ = d/m (a₁ = 2 for p = 1 and 2, which
+//! therefore lose the same). Then L = 4 sin²(W/4) − W Σ a_k J_k(W) with
+//! J_k(W) = ∫_{−½}^{½} tᵏ sin(Wt) dt = 2 Σ_j (−1)ʲ W^{2j+1}/((2j+1)!·2^{k+2j+2}(k+2j+2)),
+//! summed to [`SERIES_TERMS`](crate::law::switching::SERIES_TERMS) terms (fixed count;
+//! for W < π the first omitted term is below 2e-9). One `f32` sine and about 40
+//! operations, against the 32-point midpoint rule with 32 `sinf` and 32 `powf` (about
+//! 77 000 instructions on the Cortex-M4F) that it replaces; the value is the exact
+//! integral (the midpoint rule was off by up to 1.3e-3 at W = 3). Ramps wider than π
+//! overlap the next switch: efficiency 0 (the law refuses).
 //!
 //! Assumptions and limitations: the ramp is taken linear in phase (constant winch rate
 //! and phase rate over the transition; the acceleration phases and the change of α̇ with
@@ -34,10 +45,10 @@
 
 use core::f32::consts::PI;
 
-use crate::math::wrap_two_pi;
+use crate::math::{sin_cos, wrap_two_pi};
 
-/// Midpoint-rule points of the efficiency integral.
-pub const QUADRATURE_POINTS: usize = 32;
+/// Terms of the series J_k(W) of the efficiency integral (module doc).
+pub const SERIES_TERMS: usize = 7;
 
 /// Time for a rate- and acceleration-limited move of `delta_m`, s (0 for non-positive or
 /// non-finite input; ∞ when the limits are not positive).
@@ -64,26 +75,39 @@ pub fn lookahead_phase_rad(phase_rad: f32, rate_rad_s: f32, transition_s: f32) -
 
 /// Expected efficiency of a bang-bang law with linear ramps of width `width_rad` (in the
 /// integrand's sine argument) between `l_min_m` and `l_max_m`, when the effect scales as
-/// l^`power`. In [0, 1]; 0 for widths ≥ π or invalid input.
+/// l^`power` (1 ..= 4). In [0, 1]; 0 for widths ≥ π or invalid input (module doc).
 pub fn ramp_efficiency(width_rad: f32, power: i32, l_min_m: f32, l_max_m: f32) -> f32 {
-    if !((0.0..PI).contains(&width_rad) && l_max_m > l_min_m && l_min_m > 0.0) {
+    let valid = (0.0..PI).contains(&width_rad)
+        && l_max_m > l_min_m
+        && l_min_m > 0.0
+        && l_max_m.is_finite()
+        && (1..=4).contains(&power);
+    if !valid {
         return 0.0;
     }
     if width_rad == 0.0 {
         return 1.0;
     }
-    let lo = libm::powf(l_min_m, power as f32);
-    let span = libm::powf(l_max_m, power as f32) - lo;
-    let h = width_rad / QUADRATURE_POINTS as f32;
-    let mut loss = 0.0f32;
-    for k in 0..QUADRATURE_POINTS {
-        let s = (k as f32 + 0.5) / QUADRATURE_POINTS as f32; // ramp fraction
-        let y = (s - 0.5) * width_rad;
-        let l = l_min_m + s * (l_max_m - l_min_m);
-        let u = 2.0 * (libm::powf(l, power as f32) - lo) / span - 1.0;
-        let sy = libm::sinf(y);
-        loss += (sy.abs() - u * sy) * h;
+    // u(t) = a₁t + a₃t³ + (even terms), from C(p, 1) = p and C(p, 3).
+    let p = power as f32;
+    let (c1, c3) = (p, p * (p - 1.0) * (p - 2.0) / 6.0);
+    let x = 0.5 * (l_max_m - l_min_m) / (0.5 * (l_max_m + l_min_m)); // ρ/2
+    let norm = c1 * x + c3 * x * x * x;
+    let (a1, a3) = (2.0 * c1 * x / norm, 8.0 * c3 * x * x * x / norm);
+    // Σ_j (−1)ʲ W^{2j+1}/((2j+1)!·4ʲ) / (k + 2j + 2) for k = 1 and 3.
+    let w = width_rad;
+    let mut term = w;
+    let (mut s1, mut s3) = (0.0f32, 0.0f32);
+    for j in 0..SERIES_TERMS {
+        let jf = j as f32;
+        s1 += term / (2.0 * jf + 3.0);
+        s3 += term / (2.0 * jf + 5.0);
+        term *= -w * w / (4.0 * (2.0 * jf + 2.0) * (2.0 * jf + 3.0));
     }
+    // J₁ = 2·2⁻³·s1, J₃ = 2·2⁻⁵·s3.
+    let odd = a1 * 0.25 * s1 + a3 * 0.0625 * s3;
+    let quarter = sin_cos(0.25 * w).0;
+    let loss = 4.0 * quarter * quarter - w * odd;
     crate::math::clamp(1.0 - loss / 2.0, 0.0, 1.0)
 }
 
@@ -101,22 +125,50 @@ mod tests {
         assert_eq!(transition_time_s(1.0, 0.0, 1.0), f32::INFINITY);
     }
 
-    /// For p = 1 the quadrature matches the closed form 1 − L(W)/2 within the midpoint
-    /// rule's bound: the loss integrand has |f''| ≤ 1 + 4/W, so the error in η is at most
-    /// W·h²·(1 + 4/W)/48 with h = W/32 (1.3e-3 at W = 3, 3.3e-4 at W = 2), plus 1e-5 for
-    /// f32 rounding; for small W, η = 1 − W²/24 to 1e-5.
+    /// η from Eq L(W) by a 20 000-point f64 midpoint rule (error ~W³/(24·n²) < 1e-9).
+    fn efficiency_f64(w: f64, p: i32, l_min: f64, l_max: f64) -> f64 {
+        let n = 20_000;
+        let (lo, span) = (l_min.powi(p), l_max.powi(p) - l_min.powi(p));
+        let h = w / f64::from(n);
+        let loss: f64 = (0..n)
+            .map(|k| {
+                let s = (f64::from(k) + 0.5) / f64::from(n);
+                let y = (s - 0.5) * w;
+                let u = 2.0 * ((l_min + s * (l_max - l_min)).powi(p) - lo) / span - 1.0;
+                (y.sin().abs() - u * y.sin()) * h
+            })
+            .sum();
+        1.0 - loss / 2.0
+    }
+
+    /// The series against the integral in f64 (a fine midpoint rule, and the closed form
+    /// for p = 1) over the whole domain W ∈ [0, π) on 400 widths, for p = 1, 2, 4 and
+    /// the tether ranges 4–10 km (the default), 20–180 km and 4–4.5 km (the full-model
+    /// spin test): within 2.1e-7 (measured 1.98e-7: f32 rounding of a sum of O(1) terms;
+    /// the series truncation is below 2e-9); for small W, η = 1 − W²/24 for p = 1.
     #[test]
-    fn linear_ramp_matches_closed_form() {
-        for &w in &[0.1f32, 0.5, 1.0, 2.0, 3.0] {
+    fn efficiency_matches_integral_over_the_domain() {
+        let mut worst = 0.0f64;
+        for &(l_min, l_max) in &[(4e3f32, 1e4f32), (2e4, 1.8e5), (4e3, 4.5e3)] {
+            for &p in &[1, 2, 4] {
+                for k in 0..400 {
+                    let w = k as f32 * (PI / 400.0);
+                    let want = efficiency_f64(f64::from(w), p, f64::from(l_min), f64::from(l_max));
+                    let got = f64::from(ramp_efficiency(w, p, l_min, l_max));
+                    worst = worst.max((got - want.clamp(0.0, 1.0)).abs());
+                }
+            }
+        }
+        assert!(worst < 2.1e-7, "efficiency error {worst:e}");
+        for &w in &[0.1f64, 1.0, 3.0] {
             let h = w / 2.0;
             let loss = 2.0 * (1.0 - h.cos()) - (4.0 / w) * (h.sin() - h * h.cos());
-            let want = 1.0 - loss / 2.0;
-            let got = ramp_efficiency(w, 1, 1.0, 2.0);
-            let h = w / QUADRATURE_POINTS as f32;
-            let tol = w * h * h * (1.0 + 4.0 / w) / 48.0 + 1e-5;
-            assert!((got - want).abs() < tol, "W={w}: {got} vs {want}");
+            let got = f64::from(ramp_efficiency(w as f32, 1, 1.0, 2.0));
+            assert!((got - (1.0 - loss / 2.0)).abs() < 2.1e-7, "W={w}");
         }
-        assert!((ramp_efficiency(0.05, 1, 1.0, 2.0) - (1.0 - 0.05f32 * 0.05 / 24.0)).abs() < 1e-5);
+        assert!((ramp_efficiency(0.05, 1, 1.0, 2.0) - (1.0 - 0.05f32 * 0.05 / 24.0)).abs() < 1e-6);
+        assert_eq!(ramp_efficiency(1.0, 5, 1.0, 2.0), 0.0);
+        assert_eq!(ramp_efficiency(1.0, 0, 1.0, 2.0), 0.0);
     }
 
     /// Efficiency falls monotonically with width, is 1 at zero width, 0 from π on, and a
