@@ -14,8 +14,8 @@
 //!   error is the rounding of `inc` (≤ 2⁻⁶⁵ turn per tick: 5e-12 rad after 30 days at
 //!   10 Hz) and of M₀; nothing grows with the number of steps taken.
 //! - Kepler's equation M = E − e sin E by Newton's method with a fixed count of
-//!   [`NEWTON_STEPS`](crate::kepler::NEWTON_STEPS) from Danby's start E₀ = M + 0.85·e·sign(sin M); converged to f32
-//!   precision for e ≤ 0.9 (tested).
+//!   2 to [`NEWTON_STEPS`](crate::kepler::NEWTON_STEPS) by eccentricity from Danby's start E₀ = M + 0.85·e·sign(sin M);
+//!   converged to f32 precision for e ≤ 0.9 (tested).
 //! - f = 2·atan2(√(1+e)·sin(E/2), √(1−e)·cos(E/2)), ρ = a(1 − e cos E),
 //!   ḟ = n(1 + e cos f)²/(1 − e²)^{3/2} with 1 + e cos f = (1 − e²)/(1 − e cos E).
 //! - Per tick only `f32` arithmetic and the `f32` sine, cosine and atan2 of `math.rs`
@@ -41,8 +41,15 @@ use crate::input::{Elements, StateFix};
 use crate::math::{atan2, sin_cos, wrap_two_pi};
 use crate::time::Tick;
 
-/// Newton iterations on Kepler's equation (fixed: bounded work per tick).
-pub const NEWTON_STEPS: usize = 6;
+/// Newton iterations on Kepler's equation by eccentricity: (largest e, steps), the fewest
+/// that reach the f32 floor of the residual from Danby's start on every M (test
+/// `kepler_converges_with_fixed_steps`; measured on 20 000 M: 2 steps leave 4.8e-7 up to
+/// e = 0.3 and 2.9e-6 at 0.4, 3 steps 4.8e-7 to 0.7 and 7.2e-6 at 0.8, 4 steps 4.8e-7 to
+/// 0.9). At most [`NEWTON_STEPS`]: bounded work per tick.
+const NEWTON_STEPS_BY_ECCENTRICITY: [(f32, usize); 3] = [(0.3, 2), (0.7, 3), (0.9, 4)];
+
+/// The most Newton iterations on Kepler's equation in one tick.
+pub const NEWTON_STEPS: usize = 4;
 
 /// Largest eccentricity accepted from an update.
 pub const ECCENTRICITY_MAX: f64 = 0.9;
@@ -253,13 +260,17 @@ impl Orbit {
 }
 
 /// Eccentric anomaly E for mean anomaly `mean` (rad, in [0, 2π)) and eccentricity
-/// `e` ∈ [0, 0.9], by [`NEWTON_STEPS`] Newton steps (the derivative 1 − e cos E ≥ 0.1
-/// never vanishes).
+/// `e` ∈ [0, 0.9], by Newton steps from Danby's start, 2 to [`NEWTON_STEPS`] by e (the
+/// derivative 1 − e cos E ≥ 0.1 never vanishes).
 /// Danby's start takes the sign of sin M as M < π (M ∈ [0, 2π) from the phase: no
 /// `sin` call).
 pub fn solve_kepler(mean: f32, e: f32) -> f32 {
+    let steps = NEWTON_STEPS_BY_ECCENTRICITY
+        .iter()
+        .find(|&&(e_max, _)| e <= e_max)
+        .map_or(NEWTON_STEPS, |&(_, n)| n);
     let mut big_e = mean + 0.85 * e * if mean >= PI { -1.0 } else { 1.0 };
-    for _ in 0..NEWTON_STEPS {
+    for _ in 0..steps {
         let (s, c) = sin_cos(big_e);
         big_e -= (big_e - e * s - mean) / (1.0 - e * c);
     }
@@ -283,11 +294,12 @@ mod tests {
     }
 
     /// Kepler's equation is solved to 2e-6 rad (a few f32 ulps of 2π) for every e ≤ 0.9
-    /// and M on a 1000-point grid with the fixed iteration count.
+    /// (steps of 0.001, so every bracket of the step count and its edges) and M on a
+    /// 1000-point grid, with the step count of the bracket.
     #[test]
     fn kepler_converges_with_fixed_steps() {
-        for ei in 0..=9 {
-            let e = ei as f32 * 0.1;
+        for ei in 0..=900 {
+            let e = ei as f32 * 0.001;
             for k in 0..1000 {
                 let m = k as f32 * TAU / 1000.0;
                 let big_e = solve_kepler(m, e);

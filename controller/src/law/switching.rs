@@ -50,6 +50,17 @@ use crate::math::{sin_cos, wrap_two_pi};
 /// Terms of the series J_k(W) of the efficiency integral (module doc).
 pub const SERIES_TERMS: usize = 7;
 
+/// Per term j of the series: 1/(2j + 3), 1/(2j + 5) and 1/(4(2j + 2)(2j + 3)).
+const SERIES: [[f32; 3]; SERIES_TERMS] = [
+    [1.0 / 3.0, 1.0 / 5.0, 1.0 / 24.0],
+    [1.0 / 5.0, 1.0 / 7.0, 1.0 / 80.0],
+    [1.0 / 7.0, 1.0 / 9.0, 1.0 / 168.0],
+    [1.0 / 9.0, 1.0 / 11.0, 1.0 / 288.0],
+    [1.0 / 11.0, 1.0 / 13.0, 1.0 / 440.0],
+    [1.0 / 13.0, 1.0 / 15.0, 1.0 / 624.0],
+    [1.0 / 15.0, 1.0 / 17.0, 1.0 / 840.0],
+];
+
 /// Time for a rate- and acceleration-limited move of `delta_m`, s (0 for non-positive or
 /// non-finite input; ∞ when the limits are not positive).
 pub fn transition_time_s(delta_m: f32, rate_max_m_s: f32, accel_max_m_s2: f32) -> f32 {
@@ -94,15 +105,16 @@ pub fn ramp_efficiency(width_rad: f32, power: i32, l_min_m: f32, l_max_m: f32) -
     let x = 0.5 * (l_max_m - l_min_m) / (0.5 * (l_max_m + l_min_m)); // ρ/2
     let norm = c1 * x + c3 * x * x * x;
     let (a1, a3) = (2.0 * c1 * x / norm, 8.0 * c3 * x * x * x / norm);
-    // Σ_j (−1)ʲ W^{2j+1}/((2j+1)!·4ʲ) / (k + 2j + 2) for k = 1 and 3.
+    // Σ_j (−1)ʲ W^{2j+1}/((2j+1)!·4ʲ) / (k + 2j + 2) for k = 1 and 3, by the ratio of
+    // consecutive terms −W²/(4(2j+2)(2j+3)) (constants: no division in the loop).
     let w = width_rad;
+    let w2 = w * w;
     let mut term = w;
     let (mut s1, mut s3) = (0.0f32, 0.0f32);
-    for j in 0..SERIES_TERMS {
-        let jf = j as f32;
-        s1 += term / (2.0 * jf + 3.0);
-        s3 += term / (2.0 * jf + 5.0);
-        term *= -w * w / (4.0 * (2.0 * jf + 2.0) * (2.0 * jf + 3.0));
+    for &[r1, r3, ratio] in &SERIES {
+        s1 += term * r1;
+        s3 += term * r3;
+        term *= -w2 * ratio;
     }
     // J₁ = 2·2⁻³·s1, J₃ = 2·2⁻⁵·s3.
     let odd = a1 * 0.25 * s1 + a3 * 0.0625 * s3;

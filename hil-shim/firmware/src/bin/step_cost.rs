@@ -14,7 +14,8 @@
 //! sees every true anomaly; α readings drop out now and then, carry noise and ages of
 //! 0–2 ticks, and a NaN tension arrives once in each hold. The QEMU plugin
 //! `tools/insn_between.c`, given the markers' addresses, prints the instructions executed
-//! between them; this binary prints `tick mode` per step on the console, so the two lists
+//! between them; this binary prints `tick mode update` per step on the console (update: 0
+//! none, 1 elements, 2 position/velocity fix), so the two lists
 //! pair up line by line (`tools/step-cost` does it all and prints a table per mode).
 #![no_std]
 #![no_main]
@@ -35,6 +36,11 @@ const MU: f64 = 3.986_004_418e14;
 
 /// Ticks between orbit updates.
 const UPDATE_EVERY: u64 = 10;
+
+/// The tick of each period of [`UPDATE_EVERY`] that brings the update (away from the
+/// telecommands, which come on multiples of 50: an update and an engagement in the same
+/// tick would cost both).
+const UPDATE_PHASE: u64 = 5;
 
 /// One scripted flight.
 struct Flight {
@@ -142,7 +148,7 @@ fn noise(k: u64, salt: u64) -> f32 {
 /// The orbit update of the flight's tick `k` (controller tick `now`), if any: elements at a = 7 000 km with the mean anomaly
 /// stepped by 2π/15 per update, or (every other update) the same orbit as a fix.
 fn orbit_update(k: u64, now: u64, e: f64) -> Option<OrbitUpdate> {
-    if !k.is_multiple_of(UPDATE_EVERY) {
+    if k % UPDATE_EVERY != UPDATE_PHASE {
         return None;
     }
     let n = k / UPDATE_EVERY;
@@ -214,7 +220,8 @@ fn inputs(flight: &Flight, k: u64, now: u64, alpha: f32, length_m: f32, rate_m_s
     }
 }
 
-/// Flies `flight` with `config`, printing `tick mode` per step.
+/// Flies `flight` with `config`, printing `tick mode update` per step (update: 0 none,
+/// 1 elements, 2 fix).
 fn fly(uart: &mut Uart, flight: &Flight, config: Config, first_tick: u64) {
     let Ok(config) = config.validate() else {
         exit(101)
@@ -239,7 +246,12 @@ fn fly(uart: &mut Uart, flight: &Flight, config: Config, first_tick: u64) {
         };
         alpha = (alpha + spin * tick_s) % TAU;
         while controller.log_mut().pop().is_some() {}
-        let _ = writeln!(uart, "{k} {}", output.mode.code());
+        let update = match inputs.orbit {
+            None => 0,
+            Some(OrbitUpdate::Elements(_)) => 1,
+            Some(OrbitUpdate::Fix(_)) => 2,
+        };
+        let _ = writeln!(uart, "{k} {} {update}", output.mode.code());
     }
 }
 
