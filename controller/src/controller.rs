@@ -184,11 +184,11 @@ impl Controller {
         if let Some(update) = inputs.orbit {
             self.take_orbit(&update, &mut snap, inputs);
         }
-        if let Some(tc) = inputs.telecommand {
-            self.telecommand(tc, &snap);
-        }
+        let engaged = inputs
+            .telecommand
+            .and_then(|tc| self.telecommand(tc, &snap));
         self.fault_events(&snap);
-        let (target, efficiency) = self.active_target(&snap);
+        let (target, efficiency) = self.active_target(&snap, engaged);
         let measured = (snap.tether.freshness == Freshness::Fresh).then_some(snap.tether.length_m);
         let command = self.winch.command(measured, target, &self.cfg);
         self.monitor.planned(now, self.winch.rate_m_s());
@@ -314,15 +314,18 @@ impl Controller {
         }
     }
 
-    fn telecommand(&mut self, tc: Telecommand, snap: &Snapshot) {
+    /// Applies a telecommand; returns the maneuver it engaged with the law's output of
+    /// this tick (the admission flew it on this tick's snapshot: not flown twice).
+    fn telecommand(&mut self, tc: Telecommand, snap: &Snapshot) -> Option<(Maneuver, LawOutput)> {
         let kind = command_kind(&tc);
+        let mut flown = None;
         let admitted = match tc {
             Telecommand::Engage(m) if !target_is_finite(&m) => {
                 Err(Rejection::LawRefused(StopReason::NonFinite))
             }
             Telecommand::Engage(m) if self.mode != Mode::Safe => self
                 .fly(&m, snap)
-                .map(|_| ())
+                .map(|out| flown = Some((m, out)))
                 .map_err(Rejection::LawRefused),
             Telecommand::ClearSafe => {
                 over_limit(snap.faults).map_or(Ok(()), |l| Err(Rejection::LimitActive(l)))
@@ -333,7 +336,10 @@ impl Controller {
         };
         let outcome = admitted.and_then(|()| next_mode(self.mode, Event::Command(tc)));
         match outcome {
-            Ok(mode) => self.set_mode(snap, mode, Reason::Telecommand(kind, Verdict::Accepted)),
+            Ok(mode) => {
+                self.set_mode(snap, mode, Reason::Telecommand(kind, Verdict::Accepted));
+                flown.filter(|(m, _)| mode == Mode::Maneuver(*m))
+            }
             Err(r) => {
                 info!("telecommand rejected: {}", r);
                 self.record(
@@ -341,6 +347,7 @@ impl Controller {
                     self.last_command,
                     Reason::Telecommand(kind, Verdict::Rejected(r)),
                 );
+                None
             }
         }
     }
@@ -371,8 +378,13 @@ impl Controller {
     }
 
     /// The target length and efficiency of the active mode (a maneuver that cannot fly
-    /// or reached its target is stopped here).
-    fn active_target(&mut self, snap: &Snapshot) -> (Option<f32>, Option<f32>) {
+    /// or reached its target is stopped here); `engaged`: the law output of a maneuver
+    /// engaged this tick, reused while that maneuver is the mode.
+    fn active_target(
+        &mut self,
+        snap: &Snapshot,
+        engaged: Option<(Maneuver, LawOutput)>,
+    ) -> (Option<f32>, Option<f32>) {
         match self.mode {
             Mode::Idle | Mode::Hold => (None, None),
             Mode::Safe => match self.cfg.config().safe_reaction {
@@ -384,7 +396,11 @@ impl Controller {
                     self.apply(snap, Event::TargetReached, Reason::TargetReached);
                     return (None, None);
                 }
-                match self.fly(&m, snap) {
+                let result = match engaged {
+                    Some((e, out)) if e == m => Ok(out),
+                    _ => self.fly(&m, snap),
+                };
+                match result {
                     Ok(LawOutput {
                         target_length_m,
                         efficiency,
