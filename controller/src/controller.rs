@@ -180,9 +180,11 @@ impl Controller {
         let relative_rate = length_rate / self.winch.length_m().max(self.cfg.config().tether_min_m);
         self.spin
             .update(now, inputs.alpha_rad, relative_rate, &self.cfg);
-        let mut snap = self.snapshot(now, inputs);
-        if let Some(update) = inputs.orbit {
-            self.take_orbit(&update, &mut snap, inputs);
+        // The update first, so the snapshot propagates (and checks) only the orbit in use.
+        let orbit_verdict = inputs.orbit.map(|update| self.take_orbit(&update, now));
+        let snap = self.snapshot(now, inputs);
+        if let Some(verdict) = orbit_verdict {
+            self.record(&snap, self.last_command, Reason::OrbitUpdate(verdict));
         }
         let engaged = inputs
             .telecommand
@@ -237,22 +239,20 @@ impl Controller {
         safety::check(&s, &self.cfg)
     }
 
-    fn take_orbit(&mut self, update: &OrbitUpdate, snap: &mut Snapshot, inputs: &Inputs) {
+    /// Takes an orbit update received at `now` (kept when valid); its verdict.
+    fn take_orbit(&mut self, update: &OrbitUpdate, now: Tick) -> Verdict {
         let (mu, dt) = (self.cfg.config().mu_m3_s2, self.cfg.tick_s_f64());
         let orbit = match update {
             OrbitUpdate::Elements(e) => Orbit::from_elements(e, mu, dt),
             OrbitUpdate::Fix(f) => Orbit::from_fix(f, mu, dt),
         };
-        let verdict = match orbit {
+        match orbit {
             Ok(o) => {
-                self.orbit = Some((o, snap.now));
-                snap.orbit = Some(o.state_at(snap.now));
-                snap.faults = self.check(snap, inputs);
+                self.orbit = Some((o, now));
                 Verdict::Accepted
             }
             Err(_) => Verdict::Rejected(Rejection::BadOrbit),
-        };
-        self.record(snap, self.last_command, Reason::OrbitUpdate(verdict));
+        }
     }
 
     fn law_inputs(&self, snap: &Snapshot) -> Option<LawInputs<'_>> {

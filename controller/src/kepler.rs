@@ -165,11 +165,12 @@ impl Orbit {
             return Err(OrbitError::Unsupported);
         }
         let e = el.eccentricity as f32;
-        let one_e2 = 1.0 - e * e;
-        let rate_scale_rad_s = n as f32 / (one_e2 * libm::sqrtf(one_e2));
+        let (sqrt_one_plus_e, sqrt_one_minus_e) = (libm::sqrtf(1.0 + e), libm::sqrtf(1.0 - e));
+        let sqrt_one_e2 = sqrt_one_plus_e * sqrt_one_minus_e;
+        let rate_scale_rad_s = n as f32 / (sqrt_one_e2 * sqrt_one_e2 * sqrt_one_e2);
         Ok(Self {
-            sqrt_one_plus_e: libm::sqrtf(1.0 + e),
-            sqrt_one_minus_e: libm::sqrtf(1.0 - e),
+            sqrt_one_plus_e,
+            sqrt_one_minus_e,
             rate_scale_rad_s,
             max_true_anomaly_rate_rad_s: rate_scale_rad_s * (1.0 + e) * (1.0 + e),
             semi_major_axis_m: a as f32,
