@@ -23,7 +23,8 @@
 //!   n/(1 − e²)^{3/2} and the perigee rate ḟ_max are computed once, when the orbit is
 //!   updated.
 //! - A fix (r, v) is converted with the energy and the eccentricity vector
-//!   e⃗ = ((v² − μ/r) r⃗ − (r⃗·v⃗) v⃗)/μ, in `f64` with nalgebra's `Vector2`.
+//!   e⃗ = ((v² − μ/r) r⃗ − (r⃗·v⃗) v⃗)/μ, in `f64` with nalgebra's `Vector2`; the angles ω
+//!   and E from them by the `f32` atan2 and sine of `math.rs` (within 3e-7 rad).
 //!
 //! Assumptions and limitations: two-body motion between updates. The tidal perturbation
 //! F_r ~ 1e-6 m/s² moves the elements slowly; the ground re-uplinks them (the orbit goes
@@ -204,13 +205,18 @@ impl Orbit {
         let a = -mu_m3_s2 / (2.0 * energy);
         let ecc = (r * (v.norm_squared() - mu_m3_s2 / rn) - v * r.dot(&v)) / mu_m3_s2;
         let e = ecc.norm();
+        // The angles in f32 (`math.rs`, within 3e-7 rad): ω is kept in f32 and M is read
+        // out to 24 bits (3.7e-7 rad) every tick; the f64 atan2 and sin are soft-float
+        // on the target (about 4 000 instructions each).
+        let angle = |y: f64, x: f64| f64::from(atan2(y as f32, x as f32));
         let (omega, mean) = if e < 1e-9 {
-            (0.0, libm::atan2(r.y, r.x))
+            (0.0, angle(r.y, r.x))
         } else {
             let cos_e = (1.0 - rn / a) / e;
             let sin_e = r.dot(&v) / (e * libm::sqrt(mu_m3_s2 * a));
-            let big_e = libm::atan2(sin_e, cos_e);
-            (libm::atan2(ecc.y, ecc.x), big_e - e * libm::sin(big_e))
+            let big_e = atan2(sin_e as f32, cos_e as f32);
+            let mean = f64::from(big_e) - e * f64::from(sin_cos(big_e).0);
+            (angle(ecc.y, ecc.x), mean)
         };
         let el = Elements {
             semi_major_axis_m: a,
