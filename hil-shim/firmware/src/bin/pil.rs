@@ -16,6 +16,11 @@
 //! `pil-defmt.log`; with the feature `rtt` the same lines go to `defmt-rtt` for a real
 //! board.
 //!
+//! Stack: painted once the link is built (`stack.rs`); the high-water mark is logged
+//! after each configuration (which builds the controller) and the stack repainted, then
+//! read every 100th answer and logged when it grew ("stack high water N bytes
+//! stepping"). The link and the controller live in a static, not on `main`'s stack.
+//!
 //! Run by the host: `tether-sim pil` (the scenario's plant in the loop) and
 //! `cargo run --release -p tether-hil --features std --example pil_twin -- <this ELF>`
 //! (scripted inputs, checked against a controller stepped on the host) start QEMU with
@@ -33,15 +38,20 @@ use panic_semihosting as _;
 use tether_controller::config::Problem;
 use tether_controller::{Config, Mode, WinchCommand};
 use tether_hil::link::{ENCODED_LEN_MAX, LinkState, TargetLink};
-use tether_hil_firmware::{exit::exit, uart::Uart};
+use tether_hil_firmware::{exit::exit, stack, uart::Uart};
 
 /// Target ticks without a good frame before the link is stale.
 const STALE_TIMEOUT_TICKS: u64 = 20;
 /// Core clock of the mps2-an386 image, Hz (SysTick counts it).
 const CORE_CLOCK_HZ: u64 = 25_000_000;
 
+/// Answered frames between two reads of the stack's high-water mark.
+const STACK_CHECK_EVERY: u32 = 100;
+
 #[entry]
 fn main() -> ! {
+    // The link (and the controller in it) lives in a static, not on this stack.
+    static mut LINK: Option<TargetLink> = None;
     let (Some(mut uart), Some(peripherals)) = (Uart::take(), Peripherals::take()) else {
         exit(100)
     };
@@ -57,24 +67,52 @@ fn main() -> ! {
     systick.clear_current();
     systick.enable_counter();
 
-    let mut link = TargetLink::new(STALE_TIMEOUT_TICKS);
+    let link = LINK.insert(TargetLink::new(STALE_TIMEOUT_TICKS));
+    let (mut answered, mut stack_high) = (0_u32, 0_usize);
+    let mut configures = 0_u32;
+    // Painted after the link is built (its construction passes through this stack).
+    stack::paint();
     let mut out = [0_u8; ENCODED_LEN_MAX];
     let mut now_tick: u64 = 0;
-    let mut logged = Logged::of(&link);
+    let mut logged = Logged::of(link);
     defmt::info!("pil firmware up: waiting for the configuration");
     loop {
         if systick.has_wrapped() {
             now_tick += 1;
             // No winch on this rig: the guarded command only shows in the link state.
             let _ = link.guard(now_tick);
-            logged.log_changes(&link, now_tick);
+            logged.log_changes(link, now_tick);
         }
         let Some(byte) = uart.read_byte() else {
             continue;
         };
         if let Some(Ok(len)) = link.serve(byte, now_tick, &mut out) {
             uart.write_all(out.get(..len).unwrap_or(&[]));
-            logged.log_changes(&link, now_tick);
+            logged.log_changes(link, now_tick);
+            answered = answered.wrapping_add(1);
+            let (count, _) = link.configure_outcome();
+            if count != configures {
+                // Configuring builds the controller, passing through the stack: its peak
+                // is logged apart, and the stepping is measured from a fresh paint.
+                configures = count;
+                defmt::info!(
+                    "stack high water {=usize} bytes at configure #{=u32}",
+                    stack::used_bytes(),
+                    count
+                );
+                stack::paint();
+                stack_high = 0;
+            } else if answered % STACK_CHECK_EVERY == 0 {
+                let used = stack::used_bytes();
+                if used > stack_high {
+                    stack_high = used;
+                    defmt::info!(
+                        "stack high water {=usize} bytes stepping, after {=u32} answers",
+                        used,
+                        answered
+                    );
+                }
+            }
         }
     }
 }
