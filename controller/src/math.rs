@@ -81,12 +81,47 @@ pub fn atan2(y: f32, x: f32) -> f32 {
     if y < 0.0 { -t } else { t }
 }
 
+/// The exact remainder of finite `x` by f32 2π, with the sign of `x` (C `fmodf`): the
+/// integer long division of the significands, one shift per binary order of magnitude
+/// of x/2π (none below 2π, at most 125). libm's `fmodf` gets the same bits through a
+/// 64-bit division, a software routine on the Cortex-M (about 1.2 KB of code).
+fn fmod_tau(x: f32) -> f32 {
+    let ax = x.abs();
+    if !(ax >= TAU) {
+        return x;
+    }
+    let (ux, uy) = (ax.to_bits(), TAU.to_bits());
+    let (mut e, ey) = (ux >> 23, uy >> 23);
+    let my = (uy & 0x007F_FFFF) | 0x0080_0000;
+    let mut m = (ux & 0x007F_FFFF) | 0x0080_0000;
+    // Invariant m < 2·my < 2²⁵: the remainder of (x's significand)·2^(e − ey) by my.
+    while e > ey {
+        if m >= my {
+            m -= my;
+        }
+        m <<= 1;
+        e -= 1;
+    }
+    if m >= my {
+        m -= my;
+    }
+    if m == 0 {
+        return 0.0 * x;
+    }
+    while m < 0x0080_0000 {
+        m <<= 1;
+        e -= 1;
+    }
+    let r = f32::from_bits((e << 23) | (m & 0x007F_FFFF));
+    if x < 0.0 { -r } else { r }
+}
+
 /// `x` wrapped to [0, 2π) rad (non-finite input returns 0).
 pub fn wrap_two_pi(x: f32) -> f32 {
     if !x.is_finite() {
         return 0.0;
     }
-    let r = libm::fmodf(x, TAU);
+    let r = fmod_tau(x);
     let r = if r < 0.0 { r + TAU } else { r };
     // r + TAU can round up to TAU for tiny negative r.
     if r >= TAU { 0.0 } else { r }
@@ -153,6 +188,33 @@ mod tests {
         assert_eq!(wrap_two_pi(f32::NAN), 0.0);
         assert_eq!(clamp(f32::NAN, 1.0, 2.0), 1.0);
         assert_eq!(clamp(5.0, 1.0, 2.0), 2.0);
+    }
+
+    /// The remainder by 2π is libm's `fmodf(x, 2π)` bit for bit on every 251st f32 bit
+    /// pattern (17 million finite values of both signs, every exponent) and on every f32
+    /// within 100 000 ulps of ±2π, ±4π and 0.
+    #[test]
+    fn fmod_tau_matches_libm() {
+        let check = |x: f32| {
+            if x.is_finite() {
+                let (got, want) = (fmod_tau(x), libm::fmodf(x, TAU));
+                assert_eq!(
+                    got.to_bits(),
+                    want.to_bits(),
+                    "fmod({x}, 2π): {got} vs {want}"
+                );
+            }
+        };
+        for bits in (0..=u32::MAX).step_by(251) {
+            check(f32::from_bits(bits));
+        }
+        for centre in [0.0f32, TAU, -TAU, 2.0 * TAU, -2.0 * TAU] {
+            let bits = centre.to_bits();
+            for d in 0..100_000u32 {
+                check(f32::from_bits(bits.wrapping_add(d)));
+                check(f32::from_bits(bits.wrapping_sub(d)));
+            }
+        }
     }
 
     /// The angle comparisons give the sign of libm's (correctly rounded) `sinf` and
