@@ -161,6 +161,9 @@ impl TargetLink {
     }
 
     /// Validates `configure`; when valid, a fresh controller replaces any previous one.
+    /// Never inlined: the new `Controller` (2.9 KB) passes through this frame, which
+    /// would otherwise sit in `serve`'s on every sensor message.
+    #[inline(never)]
     fn configure(&mut self, configure: ConfigureMessage) -> ConfiguredMessage {
         let length = configure.initial_length_m;
         let outcome = if !length.is_finite() || length <= 0.0 {
