@@ -4,8 +4,9 @@
 //! are wrapped to [−π, π). All functions are total: a non-finite input gives a
 //! non-finite or zero output that the callers check, never a panic.
 //!
-//! Trigonometry on the tick path is computed here in `f32` ([`sin_cos`], [`atan2`]):
-//! libm's `f32` functions compute in `f64`, which is soft-float on the Cortex-M4F (about
+//! Trigonometry on the tick path is computed here in `f32`
+//! ([`sin_cos`](crate::math::sin_cos), [`atan2`](crate::math::atan2)): libm's `f32`
+//! functions compute in `f64`, which is soft-float on the Cortex-M4F (about
 //! 1 200 instructions a `sinf` there, 91 % of a step); micromath's (maximum error 1.1e-3)
 //! changed the laws' decisions when tried. These take a few dozen instructions, stay
 //! within 8e-8 (sin, cos) and 3e-7 (atan2) of the exact value on the domains the
@@ -14,8 +15,8 @@
 //!
 //! Algorithm (sin, cos): Cody–Waite reduction by the multiple k of π/2 nearest to |x|,
 //! with π/4 split in three parts whose products with k are exact for k < 2¹³ (hence the
-//! domain |x| ≤ [`TRIG_ARG_MAX`]); then degree-7 (sin) and degree-8 (cos) polynomials on
-//! [−π/4, π/4] (the Cephes `sinf` coefficients). Algorithm (atan2): the ratio of the
+//! domain |x| ≤ [`TRIG_ARG_MAX`](crate::math::TRIG_ARG_MAX)); then degree-7 (sin) and
+//! degree-8 (cos) polynomials on [−π/4, π/4] (the Cephes `sinf` coefficients). Algorithm (atan2): the ratio of the
 //! smaller to the larger magnitude in [0, 1], reduced once more about tan(π/8), a degree-9
 //! odd polynomial (Cephes `atanf`), then the octant and the signs.
 
