@@ -161,7 +161,7 @@ impl TargetLink {
     }
 
     /// Validates `configure`; when valid, a fresh controller replaces any previous one.
-    /// Never inlined: the new `Controller` (2.9 KB) passes through this frame, which
+    /// Never inlined: the new `Controller` (3 KB) passes through this frame, which
     /// would otherwise sit in `serve`'s on every sensor message.
     #[inline(never)]
     fn configure(&mut self, configure: ConfigureMessage) -> ConfiguredMessage {
