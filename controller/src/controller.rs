@@ -46,6 +46,19 @@ pub struct Controller {
     log: CommandLog,
     faults: Faults,
     last_command: WinchCommand,
+    longest: Option<Longest>,
+}
+
+/// The active orbit law's longest length, kept from step to step: it depends only on the
+/// law, on the orbit's a and e (constant between updates) and on whether an orbit is
+/// known, so it is computed again only when one of those changes (for a keeping law it
+/// costs a force inversion).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Longest {
+    maneuver: Maneuver,
+    /// Receipt tick of the orbit it was computed on (`None`: no orbit known).
+    orbit_epoch: Option<Tick>,
+    length_m: f32,
 }
 
 /// The estimates of one step, shared by its stages.
@@ -106,6 +119,7 @@ impl Controller {
             log: CommandLog::new(),
             faults: Faults::default(),
             last_command: WinchCommand::Hold,
+            longest: None,
             cfg,
         }
     }
@@ -141,6 +155,12 @@ impl Controller {
         // sees the new orbit; its record follows, with the faults of that check.
         let orbit_verdict = inputs.orbit.map(|update| self.take_orbit(&update, now));
         let snap = self.snapshot(now, inputs);
+        let orbit_epoch = self.orbit_epoch(&snap);
+        self.longest = snap.longest.map(|(maneuver, length_m)| Longest {
+            maneuver,
+            orbit_epoch,
+            length_m,
+        });
         if let Some(verdict) = orbit_verdict {
             self.record(&snap, self.last_command, Reason::OrbitUpdate(verdict));
         }
@@ -191,8 +211,19 @@ impl Controller {
             faults: Faults::default(),
             longest: None,
         };
+        // Referred to l_max the spin is at its slowest: when it is fast enough there it is
+        // fast enough at any shorter reference (the check is monotonic in the length,
+        // under f32 rounding too), and the law's own longest length is not needed.
+        let fast_at_max = self.fast_at_max(&snap);
+        let epoch = self.orbit_epoch(&snap);
         snap.longest = match self.mode {
-            Mode::Maneuver(m) if m.is_orbit_law() => Some((m, self.longest_length_m(&m, &snap))),
+            Mode::Maneuver(_) if fast_at_max => None,
+            Mode::Maneuver(m) if m.is_orbit_law() => match self.longest {
+                Some(kept) if kept.maneuver == m && kept.orbit_epoch == epoch => {
+                    Some((m, kept.length_m))
+                }
+                Some(_) | None => Some((m, self.longest_length_m(&m, &snap))),
+            },
             Mode::Maneuver(_) | Mode::Idle | Mode::Hold | Mode::Safe => None,
         };
         let longest_length_m = snap
@@ -210,13 +241,45 @@ impl Controller {
         snap
     }
 
+    /// The receipt tick of the orbit the snapshot uses (`None` when it has none).
+    fn orbit_epoch(&self, snap: &Snapshot) -> Option<Tick> {
+        snap.orbit.and(self.orbit.map(|(_, at)| at))
+    }
+
     /// The longest length `maneuver` commands on the snapshot's orbit, m.
     fn longest_length_m(&self, maneuver: &Maneuver, snap: &Snapshot) -> f32 {
-        match snap.longest {
-            Some((active, l)) if active == *maneuver => l,
-            Some(_) | None => {
-                averaging::longest_length_m(maneuver, snap.orbit, &self.tidal, &self.cfg)
+        let epoch = self.orbit_epoch(snap);
+        match (snap.longest, self.longest) {
+            (Some((active, l)), _) if active == *maneuver => l,
+            (_, Some(kept)) if kept.maneuver == *maneuver && kept.orbit_epoch == epoch => {
+                kept.length_m
             }
+            _ => averaging::longest_length_m(maneuver, snap.orbit, &self.tidal, &self.cfg),
+        }
+    }
+
+    /// Whether the spin is fast enough for the averaging even referred to l_max (then so
+    /// it is at every law's own longest length).
+    fn fast_at_max(&self, snap: &Snapshot) -> bool {
+        safety::spin_fast_enough(
+            snap.spin,
+            snap.tether.length_m,
+            self.cfg.config().tether_max_m,
+            snap.orbit,
+            &self.cfg,
+        )
+    }
+
+    /// Computes the longest length of a maneuver about to be admitted once, for the
+    /// admission and for this step's fault events (only when the spin is too slow at
+    /// l_max: otherwise it is not needed).
+    fn keep_longest(&mut self, maneuver: &Maneuver, snap: &Snapshot) {
+        if maneuver.is_orbit_law() && !self.fast_at_max(snap) {
+            self.longest = Some(Longest {
+                maneuver: *maneuver,
+                orbit_epoch: self.orbit_epoch(snap),
+                length_m: self.longest_length_m(maneuver, snap),
+            });
         }
     }
 
@@ -258,13 +321,14 @@ impl Controller {
     /// the averaging condition referred to this law's longest length).
     fn fault_stop(&self, maneuver: &Maneuver, snap: &Snapshot) -> Option<StopReason> {
         let averaging = maneuver.is_orbit_law()
-            && safety::spin_fast_enough(
-                snap.spin,
-                snap.tether.length_m,
-                self.longest_length_m(maneuver, snap),
-                snap.orbit,
-                &self.cfg,
-            );
+            && (self.fast_at_max(snap)
+                || safety::spin_fast_enough(
+                    snap.spin,
+                    snap.tether.length_m,
+                    self.longest_length_m(maneuver, snap),
+                    snap.orbit,
+                    &self.cfg,
+                ));
         safety::stopping_fault(maneuver, snap.faults, snap.spin.freshness, averaging)
     }
 
@@ -318,6 +382,7 @@ impl Controller {
                 Err(Rejection::LawRefused(StopReason::NonFinite))
             }
             Telecommand::Engage(m) if self.mode != Mode::Safe => {
+                self.keep_longest(&m, snap);
                 self.fly(&m, snap).map(Some).map_err(Rejection::LawRefused)
             }
             Telecommand::ClearSafe => snap

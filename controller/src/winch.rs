@@ -85,16 +85,35 @@ fn stopping_speed(distance_m: f32, accel: f32, dt: f32) -> f32 {
     }
 }
 
+/// The speed bound toward a point `distance_m` away, min(v_max, v_stop(d)). At or beyond
+/// `far_m` (twice the distance needed to stop from v_max, [`far_m`]) v_stop(d) exceeds
+/// v_max by far more than `f32` rounding, so the bound is v_max exactly and the square
+/// root of [`stopping_speed`] is not taken: the same value, cheaper in the common case.
+fn speed_bound(distance_m: f32, v_max: f32, a: f32, dt: f32, far_m: f32) -> f32 {
+    if distance_m >= far_m {
+        v_max
+    } else {
+        v_max.min(stopping_speed(distance_m, a, dt))
+    }
+}
+
+/// Twice the distance the limiter needs to stop from v_max at deceleration a in ticks
+/// of Δt (v²/2a plus a tick at v), m: beyond it [`stopping_speed`] exceeds v_max.
+fn far_m(v_max: f32, a: f32, dt: f32) -> f32 {
+    2.0 * (v_max * v_max / (2.0 * a) + v_max * dt)
+}
+
 /// The bound on v toward a limit `distance_m` away (`distance_m + LENGTH_MARGIN_M` to
 /// the margin), given the previous rate toward it `prev`: the hard bound v_stop(d) when
 /// that needs at most a·Δt of deceleration; else prev − a·Δt when that still stops
 /// within the margin; else the hard bound (`true`: an override).
 fn toward_limit(distance_m: f32, prev: f32, v_max: f32, a: f32, dt: f32) -> (f32, bool) {
-    let hard = v_max.min(stopping_speed(distance_m, a, dt));
+    let far = far_m(v_max, a, dt);
+    let hard = speed_bound(distance_m, v_max, a, dt, far);
     let gentle = prev - a * dt;
     if hard >= gentle {
         (hard, false)
-    } else if v_max.min(stopping_speed(distance_m + LENGTH_MARGIN_M, a, dt)) >= gentle {
+    } else if speed_bound(distance_m + LENGTH_MARGIN_M, v_max, a, dt, far) >= gentle {
         (gentle, false)
     } else {
         (hard, true)
@@ -180,7 +199,8 @@ impl WinchLimiter {
             Some(t) if t.is_finite() => {
                 let t = clamp(t, c.tether_min_m, c.tether_max_m);
                 let e = t - l;
-                crate::math::sign(e) * v_max.min(stopping_speed(e.abs(), a, dt))
+                let far = far_m(v_max, a, dt);
+                crate::math::sign(e) * speed_bound(e.abs(), v_max, a, dt, far)
             }
             Some(_) | None => 0.0,
         };
@@ -463,6 +483,39 @@ mod tests {
                     "l = {}", next
                 );
                 past.push(next);
+            }
+        }
+    }
+
+    /// Beyond `far_m` the stopping speed exceeds v_max with room to spare, so the
+    /// shortcut of `speed_bound` returns exactly what the full formula gives, for winches
+    /// from the 3 m/s of `realistic-winch` to the 10 km/s the configuration allows.
+    #[test]
+    fn speed_bound_shortcut_is_exact() {
+        for (v_max, a) in [
+            (3.0, 0.05),
+            (50.0, 20.0),
+            (400.0, 2.0),
+            (1e4, 1e4),
+            (0.01, 1e-3),
+        ] {
+            for dt in [0.001, 0.1, 1.0] {
+                let far = far_m(v_max, a, dt);
+                for d in [far, far * 1.5, far * 10.0, far * 1e3] {
+                    assert!(
+                        stopping_speed(d, a, dt) >= v_max * 1.2,
+                        "{v_max} {a} {dt} {d}"
+                    );
+                    assert_eq!(
+                        speed_bound(d, v_max, a, dt, far),
+                        v_max.min(stopping_speed(d, a, dt))
+                    );
+                }
+                let near = far * 0.25;
+                assert_eq!(
+                    speed_bound(near, v_max, a, dt, far),
+                    v_max.min(stopping_speed(near, a, dt))
+                );
             }
         }
     }
