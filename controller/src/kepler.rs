@@ -68,6 +68,19 @@ pub enum OrbitError {
     Unsupported,
 }
 
+impl core::fmt::Display for OrbitError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            Self::NotFinite => "orbit update has a NaN or infinite value",
+            Self::Unsupported => {
+                "orbit update is not a bound prograde ellipse with 0 ≤ e ≤ 0.9 and a > 0"
+            }
+        })
+    }
+}
+
+impl core::error::Error for OrbitError {}
+
 /// An orbit the controller can propagate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Orbit {

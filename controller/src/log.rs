@@ -256,10 +256,34 @@ pub enum DecodeError {
     BadField,
 }
 
+impl core::fmt::Display for DecodeError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            Self::Truncated => "truncated: fewer bytes than the structure needs",
+            Self::BadMagic => "not a command log (the magic is not TTLG)",
+            Self::UnsupportedVersion => {
+                "a format version or record length this reader does not know"
+            }
+            Self::BadChecksum => "the CRC does not match",
+            Self::BadField => "a field holds a value no writer produces",
+        })
+    }
+}
+
+impl core::error::Error for DecodeError {}
+
 /// The output buffer is too small.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct EncodeError;
+
+impl core::fmt::Display for EncodeError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("the output buffer cannot hold the log header")
+    }
+}
+
+impl core::error::Error for EncodeError {}
 
 fn put(out: &mut [u8], at: usize, bytes: &[u8]) {
     if let Some(dst) = out.get_mut(at..at + bytes.len()) {
