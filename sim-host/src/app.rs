@@ -187,7 +187,7 @@ impl AppError {
             },
             Self::Log(e) => match e {
                 logbook::LogError::Io { .. } => IO,
-                _ => INVALID_INPUT,
+                logbook::LogError::Header { .. } => INVALID_INPUT,
             },
             Self::Output(e) => match e {
                 OutputError::NotEmpty(_) | OutputError::NotAFolder(_) => INVALID_INPUT,
