@@ -59,6 +59,12 @@ pub struct SensorFaults {
     pub tension_spike_n: Option<f64>,
     /// No orbit update arrives any more.
     pub orbit_lost: bool,
+    /// No encoder reading arrives.
+    pub encoder_dropout: bool,
+    /// The encoder reads NaN.
+    pub encoder_nan: bool,
+    /// The encoder's reading arrives this many ticks late, with that age.
+    pub encoder_late_ticks: Option<u32>,
 }
 
 /// The seeded sensor model of one run.
@@ -70,11 +76,51 @@ pub struct Sensors {
     velocity_noise: Normal<f64>,
     /// α truths waiting out the latency, oldest first.
     alpha_delay: VecDeque<f64>,
+    /// The last encoder readings (length, rate), newest first, for late readings.
+    encoder_history: VecDeque<(f64, f64)>,
     /// Ticks between orbit uplinks (0: only the first).
     uplink_every_ticks: u64,
 }
 
+/// Encoder readings kept for `encoder-late` faults (one more than the longest delay).
+const ENCODER_HISTORY: usize = crate::scenario::MAX_ENCODER_LATE_TICKS as usize + 1;
+
 impl Sensors {
+    /// The encoder reading of this tick: quantised length and tachometer rate, or none
+    /// (dropout), NaN, or the reading of `k` ticks ago with age `k` (late).
+    fn encoder(&mut self, truth: &Truth, faults: SensorFaults) -> Option<Reading<TetherReading>> {
+        let length_m = quantize(truth.length_m, self.settings.encoder_quantum_m);
+        if self.encoder_history.len() == ENCODER_HISTORY {
+            self.encoder_history.pop_back();
+        }
+        self.encoder_history
+            .push_front((length_m, truth.length_rate_m_s));
+        if faults.encoder_dropout {
+            return None;
+        }
+        let late = faults.encoder_late_ticks.unwrap_or(0);
+        let (length_m, rate_m_s) = self
+            .encoder_history
+            .get(late as usize)
+            .copied()
+            .unwrap_or((length_m, truth.length_rate_m_s));
+        let value = if faults.encoder_nan {
+            TetherReading {
+                length_m: f32::NAN,
+                rate_m_s: f32::NAN,
+            }
+        } else {
+            TetherReading {
+                length_m: length_m as f32,
+                rate_m_s: rate_m_s as f32,
+            }
+        };
+        Some(Reading {
+            value,
+            age_ticks: late,
+        })
+    }
+
     /// A sensor model with these settings, seeded.
     ///
     /// # Errors
@@ -91,6 +137,7 @@ impl Sensors {
             orbit_noise: Normal::new(0.0, settings.orbit_position_error_m)?,
             velocity_noise: Normal::new(0.0, settings.orbit_velocity_error_m_s)?,
             alpha_delay: VecDeque::with_capacity(settings.alpha_latency_ticks as usize + 1),
+            encoder_history: VecDeque::with_capacity(ENCODER_HISTORY),
             uplink_every_ticks: if period > 0.0 {
                 (period / tick_s).round().max(1.0) as u64
             } else {
@@ -132,14 +179,7 @@ impl Sensors {
             _ => None,
         };
 
-        let length_m = quantize(truth.length_m, s.encoder_quantum_m);
-        let tether = Some(Reading {
-            value: TetherReading {
-                length_m: length_m as f32,
-                rate_m_s: truth.length_rate_m_s as f32,
-            },
-            age_ticks: 0,
-        });
+        let tether = self.encoder(truth, faults);
         let tension = faults.tension_spike_n.unwrap_or(truth.tension_n);
         let tension_n = Some(Reading {
             value: tension as f32,
@@ -251,6 +291,7 @@ mod tests {
             alpha_dropout: true,
             tension_spike_n: Some(5e5),
             orbit_lost: true,
+            ..SensorFaults::default()
         };
         let mut s = Sensors::new(settings, 3, 0.1).unwrap();
         let m = s.measure(Tick::new(0), &truth(1.0), faults);

@@ -32,7 +32,9 @@ mod check;
 pub mod mapping;
 
 pub use builtin::{BUILTIN, builtin, builtin_text};
-pub use check::{InvalidValue, MAX_APOGEE_BODY_RADII, MAX_LENGTH_FRACTION, ScenarioError};
+pub use check::{
+    InvalidValue, MAX_APOGEE_BODY_RADII, MAX_ENCODER_LATE_TICKS, MAX_LENGTH_FRACTION, ScenarioError,
+};
 pub use mapping::{controller_config, initial_state, plant_params, telecommand};
 
 use serde::{Deserialize, Serialize};
@@ -317,6 +319,13 @@ pub enum FaultKind {
     AlphaDropout,
     /// No orbit update arrives any more.
     OrbitLoss,
+    /// No winch encoder reading arrives (for `duration_s`).
+    EncoderDropout,
+    /// The winch encoder reads NaN (for `duration_s`).
+    EncoderNan,
+    /// The winch encoder's readings arrive `magnitude` ticks late, with that age (for
+    /// `duration_s`; whole ticks, 1 to 1 000).
+    EncoderLate,
 }
 
 /// A fault at a time on the timeline.

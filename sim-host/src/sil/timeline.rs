@@ -104,6 +104,11 @@ impl Timeline {
             alpha_dropout: self.active(FaultKind::AlphaDropout, k).is_some(),
             tension_spike_n: self.active(FaultKind::TensionSpike, k).map(|w| w.magnitude),
             orbit_lost: self.active(FaultKind::OrbitLoss, k).is_some(),
+            encoder_dropout: self.active(FaultKind::EncoderDropout, k).is_some(),
+            encoder_nan: self.active(FaultKind::EncoderNan, k).is_some(),
+            encoder_late_ticks: self
+                .active(FaultKind::EncoderLate, k)
+                .map(|w| w.magnitude.round() as u32),
         }
     }
 

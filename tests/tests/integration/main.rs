@@ -10,6 +10,8 @@ mod bad_input;
 mod cartesian;
 /// Conservation of M and E with a fixed tether; bookkeeping of the winch work.
 mod conservation;
+/// The winch encoder silent, NaN or late in closed loop: limits kept, reaction logged.
+mod encoder_faults;
 /// The plant driven tick by tick through the winch.
 mod lockstep;
 /// Each law moves its target the right way at the averaged-model rate, in closed loop.
