@@ -241,14 +241,30 @@ fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), AppError
 pub fn execute(command: &Command) -> Result<Finished, AppError> {
     match command {
         Command::Run(args) => run(args),
-        Command::Scenarios => {
-            let mut text = String::new();
-            for (name, toml) in scenario::BUILTIN {
-                let description = Scenario::from_toml(toml)
-                    .map(|s| s.description)
-                    .unwrap_or_default();
-                text += &format!("{name:<18} {description}\n");
-            }
+        Command::Scenarios { json } => {
+            let list: Vec<(&str, String)> = scenario::BUILTIN
+                .iter()
+                .map(|(name, toml)| {
+                    let description = Scenario::from_toml(toml)
+                        .map(|s| s.description)
+                        .unwrap_or_default();
+                    (*name, description)
+                })
+                .collect();
+            let text = if *json {
+                let items: Vec<serde_json::Value> = list
+                    .iter()
+                    .map(|(name, description)| {
+                        serde_json::json!({ "name": name, "description": description })
+                    })
+                    .collect();
+                serde_json::to_string_pretty(&items).map_err(encoding(Path::new("<stdout>")))?
+                    + "\n"
+            } else {
+                list.iter()
+                    .map(|(name, description)| format!("{name:<18} {description}\n"))
+                    .collect()
+            };
             emit(&text)?;
             Ok(Finished::Nominal)
         }
@@ -266,7 +282,9 @@ pub fn execute(command: &Command) -> Result<Finished, AppError> {
     }
 }
 
-/// A built-in scenario by name, or a scenario file.
+/// A built-in scenario by name, or a scenario file. A built-in's name always means the
+/// built-in, even when a file or folder of that name is in the working directory (write
+/// `./NAME` for the file).
 ///
 /// # Errors
 /// [`AppError::Scenario`] or [`AppError::Io`].
@@ -275,8 +293,11 @@ pub fn load(name_or_file: &str) -> Result<Scenario, AppError> {
         source_name: name_or_file.to_owned(),
         error,
     };
+    let is_builtin = scenario::BUILTIN
+        .iter()
+        .any(|(name, _)| *name == name_or_file);
     let path = Path::new(name_or_file);
-    if path.extension().is_some_and(|e| e == "toml") || path.exists() {
+    if !is_builtin && (path.extension().is_some_and(|e| e == "toml") || path.exists()) {
         let text = std::fs::read_to_string(path).map_err(io(path))?;
         Scenario::from_toml(&text).map_err(fail)
     } else {
@@ -431,8 +452,13 @@ fn run(args: &RunArgs) -> Result<Finished, AppError> {
         &summary,
     )?;
     let out = folder.commit()?;
-    emit(&report::summary_table(&summary))?;
-    emit(&format!("report written to {}\n", out.display()))?;
+    if args.json {
+        let json = serde_json::to_string_pretty(&summary).map_err(encoding(&out))?;
+        emit(&(json + "\n"))?;
+    } else {
+        emit(&report::summary_table(&summary))?;
+        emit(&format!("report written to {}\n", out.display()))?;
+    }
     Ok(Finished::of(&summary.outcome))
 }
 
@@ -696,6 +722,7 @@ fn montecarlo_command(args: &MonteCarloArgs) -> Result<Finished, AppError> {
         return Ok(Finished::Interrupted);
     }
     let result = ShardResult {
+        version: crate::VERSION.to_owned(),
         scenario: base.name.clone(),
         scenario_fingerprint: fingerprint,
         runs: args.runs,

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 /// Software-in-the-loop simulator, log inspector and Monte Carlo driver of the tidal-tether
 /// flight controller.
 #[derive(Debug, Parser)]
-#[command(name = "tether-sim", version, about, long_about = None, after_help = EXIT_CODES)]
+#[command(name = "tether-sim", version = crate::VERSION, about, long_about = None, after_help = EXIT_CODES)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -35,7 +35,11 @@ pub enum Command {
     /// report into DIR.
     Run(RunArgs),
     /// List the built-in scenarios, one line each.
-    Scenarios,
+    Scenarios {
+        /// Print a JSON array of `{name, description}` instead.
+        #[arg(long)]
+        json: bool,
+    },
     /// Print a built-in scenario as TOML, to copy and edit.
     Scenario {
         /// Name of the built-in scenario.
@@ -87,6 +91,9 @@ pub struct RunArgs {
     /// Replace the contents of a non-empty `--out` (refused otherwise).
     #[arg(long)]
     pub replace: bool,
+    /// Print the summary as JSON (`summary.json`'s content) instead of the table.
+    #[arg(long)]
+    pub json: bool,
     /// Fly run K of a Monte Carlo campaign bit for bit: the campaign's seed (with
     /// `--campaign-run`).
     #[arg(long, requires = "campaign_run", conflicts_with = "seed")]

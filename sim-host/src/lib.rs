@@ -90,6 +90,15 @@ pub mod sil;
 /// A run or a command log as a ULog file (PX4's log format: pyulog, PlotJuggler).
 pub mod ulog;
 
+/// The product's version and the commit it was built from, as `--version`, `summary.json`
+/// and Monte Carlo shards give it.
+pub const VERSION: &str = concat!(
+    env!("CARGO_PKG_VERSION"),
+    " (commit ",
+    env!("TETHER_SIM_COMMIT"),
+    ")"
+);
+
 pub use diagnostics::Diagnostics;
 pub use elements::Elements;
 pub use length::{ConstantLength, LengthProfile, LengthSample, SmoothChange};

@@ -144,6 +144,9 @@ impl RunResult {
 /// A shard's results, as written to `shard-K-of-N.json`.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct ShardResult {
+    /// The `tether-sim` that wrote it: version and commit ([`crate::VERSION`]).
+    #[serde(default)]
+    pub version: String,
     /// Scenario name.
     pub scenario: String,
     /// Fingerprint of the resolved scenario text (FNV-1a, hex): shards must agree.
@@ -612,6 +615,7 @@ mod tests {
             seed: run_seed(1, run),
             failed: None,
             summary: Some(Summary {
+                version: crate::VERSION.into(),
                 scenario: "s".into(),
                 seed: 1,
                 duration_s: 1.0,
@@ -638,6 +642,7 @@ mod tests {
     fn shard(index: u32, count: u32, runs: u32, fingerprint: &str) -> ShardResult {
         let s = Shard { index, count };
         ShardResult {
+            version: crate::VERSION.into(),
             scenario: "s".into(),
             scenario_fingerprint: fingerprint.into(),
             runs,

@@ -58,6 +58,9 @@ pub struct Conservation {
 /// `summary.json`.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Summary {
+    /// The `tether-sim` that wrote it: version and commit ([`crate::VERSION`]).
+    #[serde(default)]
+    pub version: String,
     /// Scenario name.
     pub scenario: String,
     /// Seed used.
@@ -298,6 +301,7 @@ pub fn summarize(
         .filter(|_| law.is_some())
         .map(|p| averaged_rates(s, &params, p, window, law.as_deref()));
     Ok(Summary {
+        version: crate::VERSION.to_owned(),
         scenario: s.name.clone(),
         seed: s.seed,
         duration_s: s.duration_s,

@@ -440,3 +440,65 @@ fn a_full_disk_leaves_the_earlier_run() {
     assert_eq!(after.0, ["run"], "no staging folder left");
     assert_eq!(after.1.unwrap(), "earlier run");
 }
+
+/// A folder in the working directory named like a built-in does not shadow it (it gave
+/// "raise-apsides: Is a directory"); `./NAME` still reads a file of that name.
+#[test]
+fn a_folder_named_like_a_builtin_does_not_shadow_it() {
+    let dir = scratch("shadow");
+    std::fs::create_dir_all(dir.join("raise-apsides")).unwrap();
+    let run = Command::new(BIN)
+        .current_dir(&dir)
+        .args(["run", "raise-apsides", "--duration-s", "20", "--out", "run"])
+        .output()
+        .unwrap();
+    assert_eq!(code(&run), 0, "{}", String::from_utf8_lossy(&run.stderr));
+    let file = Command::new(BIN)
+        .current_dir(&dir)
+        .args([
+            "run",
+            "./raise-apsides",
+            "--duration-s",
+            "20",
+            "--out",
+            "run2",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(code(&file), 4, "the folder is read as a file: an I/O error");
+}
+
+/// `--version` names the commit the binary was built from.
+#[test]
+fn version_names_the_commit() {
+    let out = tether_sim(&["--version"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.starts_with("tether-sim 0.1.0 (commit "), "{text}");
+}
+
+/// `scenarios --json` and `run --json` print JSON a script can read: the list of
+/// built-ins, and the run's summary with its outcome.
+#[test]
+fn json_output_for_scripts() {
+    let list: serde_json::Value =
+        serde_json::from_slice(&tether_sim(&["scenarios", "--json"]).stdout).unwrap();
+    assert!(
+        list.as_array()
+            .unwrap()
+            .iter()
+            .any(|s| s["name"] == "raise-apsides")
+    );
+    let dir = scratch("json");
+    let run = tether_sim(&[
+        "run",
+        "raise-apsides",
+        "--duration-s",
+        "20",
+        "--json",
+        "--out",
+        dir.join("run").to_str().unwrap(),
+    ]);
+    let summary: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(summary["outcome"]["kind"], "nominal");
+    assert!(summary["version"].as_str().unwrap().contains("commit"));
+}
