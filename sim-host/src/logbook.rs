@@ -423,8 +423,9 @@ pub fn export_csv(log: &Log) -> String {
 }
 
 /// The first difference between two logs, described; `None` when they are identical.
+/// Headers and records are compared by their bytes, so a NaN field equals itself.
 pub fn diff(a: &Log, b: &Log) -> Option<String> {
-    if a.header != b.header {
+    if a.header.encode() != b.header.encode() {
         return Some(format!(
             "headers differ:\n  a: {:?}\n  b: {:?}",
             a.header, b.header
@@ -542,6 +543,23 @@ mod tests {
             text.starts_with("first divergence at record 2 (tick 30"),
             "{text}"
         );
+    }
+
+    /// A header holding a NaN (a damaged or foreign writer's file: the header's CRC covers
+    /// the bytes, not their sense) does not make a log differ from itself (found by the
+    /// `log_reader` fuzz target: `diff` compared headers as values, and NaN ≠ NaN); a
+    /// header that differs by one field still differs.
+    #[test]
+    fn diff_of_a_nan_header_with_itself_is_none() {
+        let mut header = Header::new(&Config::default(), 0);
+        header.mu_m3_s2 = f64::NAN;
+        let mut b = header.encode().to_vec();
+        b.extend_from_slice(&sample()[0].encode());
+        let log = Log::parse(&b).unwrap();
+        assert_eq!(diff(&log, &log.clone()), None);
+        let mut other = log.clone();
+        other.header.tick_period_us += 1;
+        assert!(diff(&log, &other).unwrap().starts_with("headers differ"));
     }
 
     /// CSV export has a header with units and one line per record.
