@@ -112,31 +112,46 @@ impl Orbit {
     }
 }
 
-/// A telecommand; maneuver parameters from raw bits.
+/// A telecommand; maneuver parameters from raw bits, or (`in_range`) a reel length inside
+/// the tether range and a spin target below the spin limit, so the laws fly as often as
+/// they are refused.
 #[derive(Arbitrary, Debug, Clone, Copy)]
 enum Command {
     Idle,
     Hold,
     Abort,
     ClearSafe,
-    Engage { law: u8, bits: u32 },
+    Engage { law: u8, bits: u32, in_range: bool },
 }
 
 impl Command {
-    fn telecommand(self) -> Telecommand {
+    fn telecommand(self, c: &Config) -> Telecommand {
         match self {
             Self::Idle => Telecommand::Idle,
             Self::Hold => Telecommand::Hold,
             Self::Abort => Telecommand::Abort,
             Self::ClearSafe => Telecommand::ClearSafe,
-            Self::Engage { law, bits } => {
+            Self::Engage {
+                law,
+                bits,
+                in_range,
+            } => {
                 let x = f32::from_bits(bits);
+                let fraction = bits as f32 / u32::MAX as f32;
+                let (spin, length) = if in_range {
+                    (
+                        fraction * c.spin_rate_max_rad_s,
+                        c.tether_min_m + fraction * (c.tether_max_m - c.tether_min_m),
+                    )
+                } else {
+                    (x, x)
+                };
                 Telecommand::Engage(match law % 9 {
                     0 => Maneuver::SpinUp {
-                        target_rate_rad_s: x,
+                        target_rate_rad_s: spin,
                     },
                     1 => Maneuver::SpinDown {
-                        target_rate_rad_s: x,
+                        target_rate_rad_s: spin,
                     },
                     2 => Maneuver::RaiseApsides,
                     3 => Maneuver::LowerApsides,
@@ -144,7 +159,7 @@ impl Command {
                     5 => Maneuver::RegressPerigee,
                     6 => Maneuver::KeepForce { force_m_s2: x },
                     7 => Maneuver::Freeze { amplitude_m_s2: x },
-                    _ => Maneuver::ReelTo { length_m: x },
+                    _ => Maneuver::ReelTo { length_m: length },
                 })
             }
         }
@@ -254,7 +269,7 @@ fn check(u: &mut Unstructured<'_>) -> arbitrary::Result<()> {
             tether,
             tension_n: step.tension.map(RawReading::reading),
             orbit: step.orbit.map(|o| o.update(tick)),
-            telecommand: step.telecommand.map(Command::telecommand),
+            telecommand: step.telecommand.map(|t| t.telecommand(&c)),
         };
         let out = ctl.step(Tick::new(tick), &inputs);
 
