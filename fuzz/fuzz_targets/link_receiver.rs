@@ -102,13 +102,13 @@ fuzz_target!(|data: &[u8]| {
         verdicts += 1;
         let previous = runs.last().cloned();
         runs.push((this_run.clone(), verdict.is_ok()));
-        if let Some((previous_run, true)) = previous {
-            if previous_run == this_run {
-                assert!(
-                    matches!(verdict, Err(ReceiveError::Replayed { .. })),
-                    "a frame accepted twice in a row: {verdict:?}"
-                );
-            }
+        if let Some((previous_run, true)) = previous
+            && previous_run == this_run
+        {
+            assert!(
+                matches!(verdict, Err(ReceiveError::Replayed { .. })),
+                "a frame accepted twice in a row: {verdict:?}"
+            );
         }
         let Ok(received) = verdict else {
             continue;
