@@ -72,6 +72,9 @@ struct Snapshot {
     /// The orbit law active at the fault check and its longest length, m (computed
     /// once a step: a keeping law's costs a force inversion).
     longest: Option<(Maneuver, f32)>,
+    /// Whether the spin is fast enough for the averaging even referred to l_max (then it
+    /// is at every law's own longest length): computed once a step.
+    fast_at_max: bool,
 }
 
 fn same_direction(a: WinchCommand, b: WinchCommand) -> bool {
@@ -210,14 +213,21 @@ impl Controller {
             orbit,
             faults: Faults::default(),
             longest: None,
+            fast_at_max: false,
         };
         // Referred to l_max the spin is at its slowest: when it is fast enough there it is
         // fast enough at any shorter reference (the check is monotonic in the length,
         // under f32 rounding too), and the law's own longest length is not needed.
-        let fast_at_max = self.fast_at_max(&snap);
+        snap.fast_at_max = safety::spin_fast_enough(
+            snap.spin,
+            snap.tether.length_m,
+            self.cfg.config().tether_max_m,
+            snap.orbit,
+            &self.cfg,
+        );
         let epoch = self.orbit_epoch(&snap);
         snap.longest = match self.mode {
-            Mode::Maneuver(_) if fast_at_max => None,
+            Mode::Maneuver(_) if snap.fast_at_max => None,
             Mode::Maneuver(m) if m.is_orbit_law() => match self.longest {
                 Some(kept) if kept.maneuver == m && kept.orbit_epoch == epoch => {
                     Some((m, kept.length_m))
@@ -258,23 +268,11 @@ impl Controller {
         }
     }
 
-    /// Whether the spin is fast enough for the averaging even referred to l_max (then so
-    /// it is at every law's own longest length).
-    fn fast_at_max(&self, snap: &Snapshot) -> bool {
-        safety::spin_fast_enough(
-            snap.spin,
-            snap.tether.length_m,
-            self.cfg.config().tether_max_m,
-            snap.orbit,
-            &self.cfg,
-        )
-    }
-
     /// Computes the longest length of a maneuver about to be admitted once, for the
     /// admission and for this step's fault events (only when the spin is too slow at
     /// l_max: otherwise it is not needed).
     fn keep_longest(&mut self, maneuver: &Maneuver, snap: &Snapshot) {
-        if maneuver.is_orbit_law() && !self.fast_at_max(snap) {
+        if maneuver.is_orbit_law() && !snap.fast_at_max {
             self.longest = Some(Longest {
                 maneuver: *maneuver,
                 orbit_epoch: self.orbit_epoch(snap),
@@ -321,7 +319,7 @@ impl Controller {
     /// the averaging condition referred to this law's longest length).
     fn fault_stop(&self, maneuver: &Maneuver, snap: &Snapshot) -> Option<StopReason> {
         let averaging = maneuver.is_orbit_law()
-            && (self.fast_at_max(snap)
+            && (snap.fast_at_max
                 || safety::spin_fast_enough(
                     snap.spin,
                     snap.tether.length_m,

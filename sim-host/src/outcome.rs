@@ -175,7 +175,9 @@ pub struct ModeSpan {
 impl ModeSpan {
     /// Whether a law flew in this span (a maneuver mode).
     pub fn is_maneuver(&self) -> bool {
-        !matches!(self.mode.as_str(), "idle" | "hold" | "safe")
+        ModeKind::ALL
+            .iter()
+            .any(|k| k.name() == self.mode && k.is_maneuver())
     }
 }
 

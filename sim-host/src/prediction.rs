@@ -455,7 +455,7 @@ fn commanded_timeline(s: &Scenario) -> Vec<ModeSpan> {
 }
 
 /// The scenario name of a maneuver (`raise-apsides`, …), as the scenario file spells it.
-fn maneuver_name(m: Maneuver) -> String {
+pub fn maneuver_name(m: Maneuver) -> String {
     serde_json::to_value(m)
         .ok()
         .and_then(|v| v.as_str().map(str::to_owned))

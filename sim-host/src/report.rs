@@ -230,8 +230,7 @@ fn compared_law(s: &Scenario, flight: Option<&Flight>) -> Option<String> {
             .iter()
             .find_map(|tc| tc.mode)
             .filter(|m| !matches!(m, Maneuver::Idle | Maneuver::Hold))
-            .and_then(|m| serde_json::to_value(m).ok())
-            .and_then(|v| v.as_str().map(str::to_owned)),
+            .map(crate::prediction::maneuver_name),
     }
 }
 

@@ -275,7 +275,10 @@ pub fn fly_with<C: FlightComputer>(
 
 /// The plant a scenario flies: its parameters, its winch at the initial length, its
 /// initial state, at the runner's tolerance.
-fn plant_of(s: &Scenario) -> Result<Plant<Winch>, RunError> {
+///
+/// # Errors
+/// [`RunError::Plant`] when the plant refuses the scenario.
+pub fn plant_of(s: &Scenario) -> Result<Plant<Winch>, RunError> {
     let limits = WinchLimits {
         length_min_m: s.tether.length_min_m,
         length_max_m: s.tether.length_max_m,

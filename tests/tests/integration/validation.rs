@@ -8,8 +8,7 @@ use tether_controller::log::{Reason, Verdict};
 use tether_controller::mode::{Rejection, StopReason};
 use tether_controller::{Config, ConfigError};
 use tether_sim::scenario::{self, MAX_APOGEE_BODY_RADII, Scenario, mapping};
-use tether_sim::sil::{Flight, RUN_RTOL, RunOptions, fly};
-use tether_sim::{ParamError, Plant, Winch, WinchLimits};
+use tether_sim::sil::{Flight, RunOptions, fly};
 
 /// Sets the scenario key that `mapping::source` names for `field`.
 fn set(s: &mut Scenario, field: Field, v: f64) {
@@ -79,19 +78,6 @@ fn candidate(field: Field, base: f64, range: Range, choice: u8, wide: (bool, f64
     }
 }
 
-/// Whether the plant builds from the scenario (the checks `sil::fly` meets first).
-fn plant_accepts(s: &Scenario) -> Result<(), ParamError> {
-    let params = scenario::plant_params(s)?;
-    let limits = WinchLimits {
-        length_min_m: s.tether.length_min_m,
-        length_max_m: s.tether.length_max_m,
-        rate_max_m_s: s.winch.rate_max_m_s,
-        accel_max_m_s2: s.winch.accel_max_m_s2,
-    };
-    let winch = Winch::new(limits, s.tether.length_m, 0.0)?;
-    Plant::new(params, winch, scenario::initial_state(s), 0.0, RUN_RTOL).map(|_| ())
-}
-
 /// The scenario's own orbit rule (the orbit here is fixed, so only the tether's reach and
 /// the body's radius move it): the perigee radius less max(λ1, λ2)·l_max above the
 /// body's radius, and the apogee within `MAX_APOGEE_BODY_RADII` body radii.
@@ -141,7 +127,7 @@ proptest! {
         }
         let config: Config = mapping::controller_config(&s);
         let controller = config.validate().map(|_| ());
-        let plant = plant_accepts(&s);
+        let plant = tether_sim::sil::plant_of(&s).map(|_| ());
         let verdict = s.validate();
         let expected = controller.is_ok() && plant.is_ok() && orbit_physical(&s);
         prop_assert_eq!(
