@@ -9,7 +9,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use tether_sim::mean_elements::{Apsides, ApsidesSchedule, MeanElementPropagator, MeanElements};
+use tether_sim::averaged::mean_elements::{
+    Apsides, ApsidesSchedule, MeanElementPropagator, MeanElements,
+};
 use tether_sim::{ConstantLength, Plant, State, ValidParams};
 
 /// The benchmark case: perigee 6,778 km, e = 0.02, α = 0, spin 0.051 rad/s.

@@ -1,17 +1,17 @@
 //! What each `tether-sim` command does; `main.rs` only parses and reports errors.
 
+use crate::averaged::prediction::{self, Prediction};
 use crate::cli::{Command, LogCommand, ModelChoice, MonteCarloArgs, PilArgs, RunArgs};
-use crate::figures;
 use crate::logbook::{self, Log};
 use crate::montecarlo::{self, Shard, ShardResult};
 use crate::outcome::Outcome;
-use crate::output_folder::{OutputError, OutputFolder};
-use crate::plot;
-use crate::prediction::{self, Prediction};
-use crate::report::{self, Summary};
+use crate::output::figures;
+use crate::output::output_folder::{OutputError, OutputFolder};
+use crate::output::plot;
+use crate::output::report::{self, Summary};
+use crate::output::ulog;
 use crate::scenario::{self, Scenario};
 use crate::sil::{self, Flight, Row, RunOptions};
-use crate::ulog;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -481,7 +481,7 @@ fn pil(args: &PilArgs) -> Result<Finished, AppError> {
         progress: Some(&report),
         interrupt: Some(catch_signals()),
     };
-    let run = crate::pil::fly_on_qemu(&args.firmware, &s, &options, args.corrupt_every)?;
+    let run = sil::pil::fly_on_qemu(&args.firmware, &s, &options, args.corrupt_every)?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -738,7 +738,7 @@ fn write_shard(out: &Path, result: &ShardResult) -> Result<Finished, AppError> {
     let shard = result.shard;
     let path = out.join(format!("shard-{}-of-{}.json", shard.index, shard.count));
     let json = serde_json::to_string_pretty(result).map_err(encoding(&path))? + "\n";
-    crate::output_folder::write_atomically(&path, json.as_bytes()).map_err(io(&path))?;
+    crate::output::output_folder::write_atomically(&path, json.as_bytes()).map_err(io(&path))?;
     emit(&format!("shard result written to {}\n", path.display()))?;
     if shard == Shard::WHOLE {
         let summary = montecarlo::merge(std::slice::from_ref(result))?;

@@ -9,7 +9,7 @@
 //! the paper's normalized equations.
 //!
 //! Conventions: α is measured from the outward local radial to the vector from mass 1 to
-//! mass 2, counter-clockwise like φ (see [`state`] for why that matches Eq 4 although the
+//! mass 2, counter-clockwise like φ (see [`dynamics::state`] for why that matches Eq 4 although the
 //! paper's Fig. 1 draws its x axis toward the centre).
 //!
 //! ```
@@ -26,44 +26,19 @@
 
 // The plant: full dynamics (Eqs 4–8, 16–19) and the averaged model (Eqs 9–15, 22–29).
 
-/// The documented default case (400 km orbit, λ1 = 0.5, spin 0.051 rad/s, 20–180 km).
-pub mod default_case;
-/// Angular momentum, energy, spin momentum, tension.
-pub mod diagnostics;
-/// Osculating elements of the mass center.
-pub mod elements;
-/// Right-hand side of the full model (Eqs 4–6) and of the winch work.
-mod equations;
-/// Exact gravity on the end masses (right-hand sides of Eqs 4–6, 17).
-pub mod gravity;
-/// DOP853 with exact stops.
-pub mod integrator;
-/// Tether length profiles l(t) with their break times.
-pub mod length;
-/// Mean-element rates under a length schedule l(f) and their propagator (Eqs 27–29).
-pub mod mean_elements;
-/// Physical parameters, validated into a trusted type.
-pub mod params;
-/// The plant a runner advances tick by tick.
-pub mod plant;
-/// Reduced radial motion: V(ρ), turning points, apsidal angle, perigee drift (Eqs 11–15).
-pub mod radial;
-/// Plant state (ρ, ρ̇, φ, φ̇, α, α̇) and angle conventions.
-pub mod state;
-/// Averaged tidal force F_C, F_r and potential U (Eqs 9, 11, 22).
-pub mod tidal;
-/// Rate- and acceleration-limited winch.
-pub mod winch;
+/// The averaged model: tidal force, reduced radial motion, mean-element rates and the
+/// prediction of a scenario.
+pub mod averaged;
+/// The full model: state, parameters, gravity, equations of motion, integrator, length
+/// profiles, the plant and its diagnostics, the winch.
+pub mod dynamics;
 
-// Software in the loop: scenarios, sensors, the lockstep runner, the averaged prediction
-// beside it, reports and the command line.
+// Software in the loop: scenarios, the lockstep runner, its outputs and the command line.
 
 /// What each command does.
 pub mod app;
 /// The `tether-sim` command line.
 pub mod cli;
-/// The figures of a run and of a command log.
-pub mod figures;
 /// Reading winch command logs: inspect, export, plot, diff.
 pub mod logbook;
 /// Monte Carlo campaigns over dispersions, sharded for batch systems.
@@ -71,24 +46,13 @@ pub mod montecarlo;
 /// How a run ended (nominal, refused, stopped, safe, surface, interrupted) and the modes
 /// it flew.
 pub mod outcome;
-/// Output folders that are complete or absent: staged, then moved into place.
-pub mod output_folder;
-/// Processor in the loop: the SIL runner with the controller on QEMU behind the link.
-pub mod pil;
-/// SVG plots.
-pub mod plot;
-/// The averaged model's prediction of a scenario's mean elements and spin momentum.
-pub mod prediction;
-/// `timeseries.csv` rows, `summary.json`, secular rates.
-pub mod report;
+/// What a run leaves behind: time series, summary, figures, ULog, the output folder.
+pub mod output;
 /// Scenarios: what a run flies, as validated TOML; the built-in maneuvers of the paper.
 pub mod scenario;
-/// Sensor model: noisy, late, dropping α; quantized encoder; uplinked orbit elements.
-pub mod sensor;
-/// The lockstep SIL runner: plant → sensors → controller → winch, tick by tick.
+/// The lockstep SIL runner (plant → sensors → controller → winch, tick by tick) and the
+/// processor-in-the-loop runner beside it.
 pub mod sil;
-/// A run or a command log as a ULog file (PX4's log format: pyulog, PlotJuggler).
-pub mod ulog;
 
 /// The product's version and the commit it was built from, as `--version`, `summary.json`
 /// and Monte Carlo shards give it.
@@ -99,10 +63,10 @@ pub const VERSION: &str = concat!(
     ")"
 );
 
-pub use diagnostics::Diagnostics;
-pub use elements::Elements;
-pub use length::{ConstantLength, LengthProfile, LengthSample, SmoothChange};
-pub use params::{ParamError, PlantParams, ValidParams};
-pub use plant::{AdvanceError, EndMass, Plant, StepLimits};
-pub use state::{State, Turns};
-pub use winch::{Winch, WinchLimits};
+pub use dynamics::diagnostics::Diagnostics;
+pub use dynamics::elements::Elements;
+pub use dynamics::length::{ConstantLength, LengthProfile, LengthSample, SmoothChange};
+pub use dynamics::params::{ParamError, PlantParams, ValidParams};
+pub use dynamics::plant::{AdvanceError, EndMass, Plant, StepLimits};
+pub use dynamics::state::{State, Turns};
+pub use dynamics::winch::{Winch, WinchLimits};

@@ -9,7 +9,7 @@
 //! itself is left to the batch system (a Slurm job array, a Kubernetes indexed Job): each
 //! array task runs one shard.
 
-use crate::report::Summary;
+use crate::output::report::Summary;
 use crate::scenario::Scenario;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -231,7 +231,7 @@ impl RunStore {
             }
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
                 let text = serde_json::to_string_pretty(&id).unwrap_or_default();
-                crate::output_folder::write_atomically(&id_path, text.as_bytes())
+                crate::output::output_folder::write_atomically(&id_path, text.as_bytes())
                     .map_err(file_error(&id_path))?;
             }
             Err(e) => return Err(file_error(&id_path)(e)),
@@ -278,7 +278,7 @@ impl RunStore {
             path: path.clone(),
             message: e.to_string(),
         })?;
-        crate::output_folder::write_atomically(&path, text.as_bytes()).map_err(|e| {
+        crate::output::output_folder::write_atomically(&path, text.as_bytes()).map_err(|e| {
             StoreError::File {
                 path,
                 message: e.to_string(),
@@ -511,7 +511,7 @@ pub fn summarize(scenario: &str, runs: u32, seed: u64, results: &[&RunResult]) -
     for r in results {
         *outcomes.entry(r.kind().to_owned()).or_insert(0) += 1;
     }
-    let named: [(&str, crate::report::RateOf); 4] = [
+    let named: [(&str, crate::output::report::RateOf); 4] = [
         ("a_m_per_h", |r| r.a_m_per_h),
         ("e_per_day", |r| r.e_per_day),
         ("omega_deg_per_s", |r| r.omega_deg_per_s),
@@ -563,7 +563,7 @@ pub fn summarize(scenario: &str, runs: u32, seed: u64, results: &[&RunResult]) -
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::Rates;
+    use crate::output::report::Rates;
 
     #[test]
     fn shard_parsing_accepts_k_of_n_only() {

@@ -1,7 +1,7 @@
 //! The lockstep software-in-the-loop runner.
 //!
 //! At every controller tick k (time t_k = k·Δ):
-//! truth (plant state at t_k) → [`Sensors::measure`](crate::sensor::Sensors::measure) → scenario telecommands →
+//! truth (plant state at t_k) → [`Sensors::measure`](crate::sil::sensor::Sensors::measure) → scenario telecommands →
 //! the controller's step ([`FlightComputer`](crate::sil::FlightComputer): in process, or on a target) → log records → injected winch faults →
 //! `Winch::command` plans the reel motion over [t_k, t_k+1] → `Plant::advance_to(t_k+1)`.
 //!
@@ -9,15 +9,19 @@
 //! at its own tick time, and nothing depends on threads, wall time or machine load: the
 //! same scenario and seed give bit-identical outputs.
 
+use crate::dynamics::winch::Drive;
 use crate::outcome::{self, ModeSpan, Outcome};
 use crate::scenario::{Scenario, controller_config, initial_state, plant_params};
-use crate::sensor::Sensors;
-use crate::winch::Drive;
+use crate::sil::sensor::Sensors;
 use crate::{AdvanceError, Plant, Winch, WinchLimits};
 use std::sync::atomic::{AtomicBool, Ordering};
 
+/// Processor in the loop: the SIL runner with the controller on QEMU behind the link.
+pub mod pil;
 /// Rows, orbit means and the angular-momentum drift of a run.
 mod recorder;
+/// Sensor model: noisy, late, dropping α; quantized encoder; uplinked orbit elements.
+pub mod sensor;
 /// Telecommands and fault windows on the tick clock.
 mod timeline;
 /// The plant's truth as the sensors see it.

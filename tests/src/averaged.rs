@@ -4,7 +4,7 @@
 use differential_equations::methods::ExplicitRungeKutta;
 use differential_equations::ode::ODE;
 use differential_equations::prelude::IVP;
-use tether_sim::tidal::perturbation_force;
+use tether_sim::averaged::tidal::perturbation_force;
 use tether_sim::{Elements, State, ValidParams};
 
 /// Eqs 9–10 on [ρ, ρ̇, φ, φ̇]: ρ̈ = ρφ̇² − μ/ρ² + F_r(ρ, l), φ̈ = −2ρ̇φ̇/ρ.

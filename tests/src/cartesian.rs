@@ -80,7 +80,7 @@ impl<L: LengthProfile> ODE<f64, Masses> for TwoMasses<'_, L> {
 }
 
 /// The mass center and separation of polar `state` with tether sample (l, l̇)
-/// (`tether_sim::state` convention: d along θ = φ + α from the inertial X axis).
+/// (`tether_sim::dynamics::state` convention: d along θ = φ + α from the inertial X axis).
 pub fn masses(state: &State, length_m: f64, rate_m_s: f64) -> Masses {
     let (sp, cp) = state.phi_rad.sin_cos();
     let (st, ct) = (state.phi_rad + state.alpha_rad).sin_cos();

@@ -1,6 +1,6 @@
 //! Cross-crate tests of tidal-tether: shared fixtures of the integration tests.
 //!
-//! The default case is `tether_sim::default_case` (Earth, λ1 = 0.5, perigee radius
+//! The default case is `tether_sim::dynamics::default_case` (Earth, λ1 = 0.5, perigee radius
 //! 6,778 km, spin 0.051 rad/s, tether 20–180 km); the fixtures here vary its eccentricity
 //! and spin phase.
 
@@ -14,11 +14,11 @@ pub mod cartesian;
 pub mod switching;
 
 /// Perigee radius of the default case, m (400 km altitude).
-pub const PERIGEE_M: f64 = tether_sim::default_case::PERIGEE_RADIUS_M;
+pub const PERIGEE_M: f64 = tether_sim::dynamics::default_case::PERIGEE_RADIUS_M;
 /// Inertial spin rate of the default case, rad/s (paper Figs 11–13).
-pub const SPIN_RAD_S: f64 = tether_sim::default_case::SPIN_RATE_RAD_S;
+pub const SPIN_RAD_S: f64 = tether_sim::dynamics::default_case::SPIN_RATE_RAD_S;
 /// Relative tolerance of the product's runs.
-pub const RTOL: f64 = tether_sim::default_case::RTOL;
+pub const RTOL: f64 = tether_sim::dynamics::default_case::RTOL;
 
 /// Earth, equal masses.
 pub fn earth() -> ValidParams {

@@ -82,19 +82,19 @@ pub struct Scenario {
 #[serde(deny_unknown_fields, default)]
 pub struct Body {
     /// Gravitational parameter μ, m³/s² (the controller's `mu_m3_s2`). Default Earth,
-    /// [`EARTH_MU_M3_S2`](crate::params::EARTH_MU_M3_S2).
+    /// [`EARTH_MU_M3_S2`](crate::dynamics::params::EARTH_MU_M3_S2).
     pub mu_m3_s2: f64,
     /// Radius, m (the controller's `body_radius_m`): an end mass at or below it has hit
     /// the surface. Default Earth's equatorial radius,
-    /// [`EARTH_RADIUS_M`](crate::params::EARTH_RADIUS_M).
+    /// [`EARTH_RADIUS_M`](crate::dynamics::params::EARTH_RADIUS_M).
     pub radius_m: f64,
 }
 
 impl Default for Body {
     fn default() -> Self {
         Self {
-            mu_m3_s2: crate::params::EARTH_MU_M3_S2,
-            radius_m: crate::params::EARTH_RADIUS_M,
+            mu_m3_s2: crate::dynamics::params::EARTH_MU_M3_S2,
+            radius_m: crate::dynamics::params::EARTH_RADIUS_M,
         }
     }
 }

@@ -2,7 +2,7 @@
 //! injected fault windows active at each tick.
 
 use crate::scenario::{FaultKind, Scenario};
-use crate::sensor::SensorFaults;
+use crate::sil::sensor::SensorFaults;
 use tether_controller::Telecommand;
 
 /// A fault window [from, to) on the tick timeline.

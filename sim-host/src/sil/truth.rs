@@ -1,7 +1,7 @@
 //! What the sensors look at: the plant's true state at a tick, as the sensor model
 //! takes it (the orbit in elements and in inertial position and velocity).
 
-use crate::sensor::Truth;
+use crate::sil::sensor::Truth;
 use crate::{Diagnostics, LengthProfile, Plant};
 
 /// Mean anomaly of true anomaly `f` at eccentricity `e` (e < 1), rad in [0, 2π).

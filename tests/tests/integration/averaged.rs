@@ -3,8 +3,8 @@
 
 use core::f64::consts::PI;
 
-use tether_sim::mean_elements::{MeanElements, mean_rates};
-use tether_sim::radial::RadialMotion;
+use tether_sim::averaged::mean_elements::{MeanElements, mean_rates};
+use tether_sim::averaged::radial::RadialMotion;
 use tether_sim::{ConstantLength, Elements};
 use tether_tests::averaged::{integrate, orbit_means};
 use tether_tests::{RTOL, SPIN_RAD_S, earth, period_s, plant, rel, start};

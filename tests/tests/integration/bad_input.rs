@@ -2,7 +2,7 @@
 //! trajectory that reaches the surface ends with a clear event, not a NaN; a scenario the
 //! run would refuse is refused before the run, with its key, line, value and range.
 
-use tether_sim::params::{Field, Problem};
+use tether_sim::dynamics::params::{Field, Problem};
 use tether_sim::{AdvanceError, ConstantLength, Plant, SmoothChange, State, Winch, WinchLimits};
 use tether_tests::{PERIGEE_M, RTOL, SPIN_RAD_S, earth, start};
 

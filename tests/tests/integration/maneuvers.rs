@@ -10,9 +10,9 @@
 //! and orbit (`docs/physics.md`), which the averaged model leaves out: the bounds leave room for
 //! that, a few per cent, and no more.
 
-use tether_sim::prediction::of_scenario as predict;
-use tether_sim::report::summarize;
-use tether_sim::report::{Rates, Summary};
+use tether_sim::averaged::prediction::of_scenario as predict;
+use tether_sim::output::report::summarize;
+use tether_sim::output::report::{Rates, Summary};
 use tether_sim::scenario::{self, Maneuver, Scenario};
 use tether_sim::sil::{Flight, RunOptions, fly};
 

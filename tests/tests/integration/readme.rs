@@ -5,8 +5,8 @@
 //! ȧ 0.46 against 0.497 m/h, frozen-orbit ω̇ 8.8e-10 against 9.69e-10 deg/s). On a
 //! mismatch the test prints the rows the table should have.
 
-use tether_sim::prediction::of_scenario;
-use tether_sim::report::{Rates, Summary, summarize};
+use tether_sim::averaged::prediction::of_scenario;
+use tether_sim::output::report::{Rates, Summary, summarize};
 use tether_sim::scenario::{self, BUILTIN};
 use tether_sim::sil::{RunOptions, fly};
 

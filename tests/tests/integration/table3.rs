@@ -1,7 +1,7 @@
 //! Table 3 (a, e law): on the full model and with the mean-element propagator,
 //! ȧ/ė = 2ea/(1 − e²) and p = a(1 − e²) stays constant (Eqs 27–28).
 
-use tether_sim::mean_elements::{
+use tether_sim::averaged::mean_elements::{
     Apsides, ApsidesSchedule, MeanElementPropagator, MeanElements, MeanElementsError, mean_rates,
 };
 use tether_tests::averaged::orbit_means;

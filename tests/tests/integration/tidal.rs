@@ -1,11 +1,11 @@
 //! The averaged force F_C (Eq 9), its potential U (Eq 11) and the perturbation F_r
 //! (Eq 22) against a numerical average of the exact force of Eq 4 over the spin angle.
 
-use tether_sim::gravity::GravityTerms;
-use tether_sim::tidal::{
+use tether_sim::averaged::tidal::{
     averaged_potential, central_force, perturbation_force, perturbation_potential,
     ring_force_factor,
 };
+use tether_sim::dynamics::gravity::GravityTerms;
 use tether_sim::{PlantParams, ValidParams};
 use tether_tests::rel;
 

@@ -10,10 +10,10 @@
 //! - Tether tension τ = λ1λ2 [g_a − l̈ + l(φ̇ + α̇)²] from Eq 17 (N per kg of total mass;
 //!   multiply by the total mass for newtons, [`Diagnostics::tension_n`]).
 
-use crate::gravity::GravityTerms;
-use crate::length::LengthSample;
-use crate::params::ValidParams;
-use crate::state::State;
+use crate::dynamics::gravity::GravityTerms;
+use crate::dynamics::length::LengthSample;
+use crate::dynamics::params::ValidParams;
+use crate::dynamics::state::State;
 
 /// Diagnostics of the full model at one instant, per unit total mass.
 #[derive(Debug, Clone, Copy, PartialEq)]

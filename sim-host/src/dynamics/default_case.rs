@@ -10,12 +10,12 @@
 //! changes, so ω scales as 1/l². The paper gives 0.051 rad/s for its 20–180 km runs
 //! without saying at which length. At 180 km that is 4.1 rad/s at 20 km (tip speed
 //! 41 km/s); at 20 km it is 6.3e-4 rad/s at 180 km, slower than the orbit, where the
-//! averaging fails. This case therefore pairs 0.051 rad/s with [`crate::default_case::LENGTH_M`] = 20 km for
+//! averaging fails. This case therefore pairs 0.051 rad/s with [`crate::dynamics::default_case::LENGTH_M`] = 20 km for
 //! fixed-length runs (45 spins per orbit at 180 km, 0.051 rad/s too), and a length
 //! schedule over the whole range should state its own spin at l_max.
 
-use crate::params::ValidParams;
-use crate::state::State;
+use crate::dynamics::params::ValidParams;
+use crate::dynamics::state::State;
 
 /// Perigee radius of the default orbit, m (400 km altitude).
 pub const PERIGEE_RADIUS_M: f64 = 6_778_000.0;

@@ -26,9 +26,9 @@ use core::num::NonZeroUsize;
 
 use gauss_quad::GaussLegendre;
 
-use crate::params::ValidParams;
-use crate::state::wrap_angle;
-use crate::tidal::perturbation_force;
+use crate::averaged::tidal::perturbation_force;
+use crate::dynamics::params::ValidParams;
+use crate::dynamics::state::wrap_angle;
 
 /// Tether length as a function of the true anomaly of the mass center.
 pub trait LengthSchedule {

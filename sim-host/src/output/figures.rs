@@ -1,9 +1,9 @@
-//! The figures a run and a command log produce (SVG, drawn by [`crate::plot`]).
+//! The figures a run and a command log produce (SVG, drawn by [`crate::output::plot`]).
 
+use crate::averaged::mean_elements::MeanElements;
+use crate::averaged::prediction::Prediction;
 use crate::logbook::{self, Log};
-use crate::mean_elements::MeanElements;
-use crate::plot::{self, Panel, PlotError, Series};
-use crate::prediction::Prediction;
+use crate::output::plot::{self, Panel, PlotError, Series};
 use crate::sil::Row;
 use crate::sil::{self, Flight};
 use std::path::Path;

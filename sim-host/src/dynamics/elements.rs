@@ -5,7 +5,7 @@
 //! equations 23–29 are written in). From ρ, ρ̇, φ, φ̇: h = ρ²φ̇, p = h²/μ,
 //! e cos f = p/ρ − 1, e sin f = ρ̇ h/μ, a = p/(1 − e²), ω = φ − f.
 
-use crate::state::{State, wrap_angle};
+use crate::dynamics::state::{State, wrap_angle};
 
 /// Osculating elements of the mass center's orbit.
 #[derive(Debug, Clone, Copy, PartialEq)]

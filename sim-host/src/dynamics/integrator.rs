@@ -17,19 +17,19 @@
 //! size would make the accuracy depend on how many turns they carry (at rtol 1e-10, with α
 //! unbounded, that alone made the energy drift 2.6e-9 over 10 orbits at l = 180 km). The
 //! plant keeps them in [0, 2π) (`Integrator::restart` after a wrap, see
-//! [`crate::plant`]), so that absolute tolerance stays far above the spacing of `f64`.
+//! [`crate::dynamics::plant`]), so that absolute tolerance stays far above the spacing of `f64`.
 //!
 //! Bounded work: `Integrator::step_toward` gives up after a given number of rejections
-//! in a row ([`crate::integrator::StepError::Rejected`]) and when the step it would take
-//! next has collapsed below [`crate::integrator::min_step_s`]
-//! ([`crate::integrator::StepError::StepSize`]); the plant caps the steps of one call.
+//! in a row ([`crate::dynamics::integrator::StepError::Rejected`]) and when the step it would take
+//! next has collapsed below [`crate::dynamics::integrator::min_step_s`]
+//! ([`crate::dynamics::integrator::StepError::StepSize`]); the plant caps the steps of one call.
 
 use differential_equations::interpolate::Interpolation;
 use differential_equations::methods::{DormandPrince, ExplicitRungeKutta, Ordinary};
 use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
 use differential_equations::status::Status;
 
-use crate::state::{DIM, RATE_NAMES};
+use crate::dynamics::state::{DIM, RATE_NAMES};
 
 /// DOP853 on the plant's state vector.
 type Dop853 = ExplicitRungeKutta<Ordinary, DormandPrince, f64, [f64; DIM], 8, 12, 16>;
@@ -73,7 +73,7 @@ pub enum StepError {
         /// The step size the solver was down to, s.
         h_s: f64,
     },
-    /// More than [`crate::plant::StepLimits::rejections_in_a_row`] steps were rejected in a
+    /// More than [`crate::dynamics::plant::StepLimits::rejections_in_a_row`] steps were rejected in a
     /// row at `t_s`: the solution cannot be continued from there at this tolerance.
     #[error(
         "{rejections} steps rejected in a row at t = {t_s} s (step now {h_s:e} s, limit {limit}){}",

@@ -13,13 +13,13 @@
 //! over the fast spin); with them, and in idle or hold, the schedule is the constant
 //! initial length.
 
-use crate::mean_elements::{
+use crate::averaged::mean_elements::{
     LengthSchedule, MeanElementPropagator, MeanElements, MeanElementsError, mean_rates,
 };
+use crate::averaged::tidal::perturbation_force;
 use crate::outcome::ModeSpan;
 use crate::scenario::{CommandKind, Maneuver, Scenario};
 use crate::sil::Flight;
-use crate::tidal::perturbation_force;
 use crate::{ParamError, ValidParams};
 use serde::Deserialize;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};

@@ -4,7 +4,7 @@
 //! l̈. A [`LengthProfile`] gives all three and says where it stops being smooth, so the
 //! integrator can stop exactly there instead of stepping across a kink in l̈ (which
 //! would cost the high-order method its accuracy). Prescribed profiles for tests live
-//! here; the winch model, which is also a profile, is in [`crate::winch`].
+//! here; the winch model, which is also a profile, is in [`crate::dynamics::winch`].
 
 /// Tether length and its first two time derivatives at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -20,8 +20,8 @@
 //! integrates past the end of a tick without a new command, the winch plans the next tick
 //! with the same command and tick length ([`LengthProfile::reached_break`]).
 
-use crate::length::{LengthProfile, LengthSample};
-use crate::params::{Field, ParamError, Problem, positive};
+use crate::dynamics::length::{LengthProfile, LengthSample};
+use crate::dynamics::params::{Field, ParamError, Problem, positive};
 
 /// Hard limits of a winch.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,6 +1,6 @@
 //! Exact gravity on the two end masses, resolved as the paper's Eqs 4–6 and 17 need it.
 //!
-//! With û = cos α r̂ + sin α t̂ (see [`crate::state`] for the convention) the end masses
+//! With û = cos α r̂ + sin α t̂ (see [`crate::dynamics::state`] for the convention) the end masses
 //! are at distances |OS1| = √(ρ² − 2ρλ2 l cos α + (λ2 l)²) and
 //! |OS2| = √(ρ² + 2ρλ1 l cos α + (λ1 l)²) from the centre. The torque terms of Eqs 5, 6
 //! and the tether-axis term of Eq 17 contain 1/|OS1|³ − 1/|OS2|³, a difference of two

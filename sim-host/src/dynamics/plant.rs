@@ -4,7 +4,7 @@
 //! ([`Plant::length_mut`] and [`crate::Winch::command`]), calls [`Plant::advance_to`] with
 //! the next tick time and reads [`Plant::state`], [`Plant::tether`],
 //! [`Plant::diagnostics`] and [`Plant::elements`]. The integration stops exactly at the
-//! requested time and at every break of the length profile (see [`crate::length`]), so
+//! requested time and at every break of the length profile (see [`crate::dynamics::length`]), so
 //! no step spans a kink of the winch motion.
 //!
 //! Events: an end mass reaching the body's surface ends the run with
@@ -21,22 +21,22 @@
 //!
 //! Bounded work: a plant that cannot advance ends with an error naming the time, the step
 //! size and what was exceeded, never a hang. One call of [`Plant::advance_to`] takes at most
-//! [`crate::plant::StepLimits::steps_per_advance`] steps
+//! [`crate::dynamics::plant::StepLimits::steps_per_advance`] steps
 //! ([`crate::AdvanceError::TooManySteps`]); the integrator gives up after
-//! [`crate::plant::StepLimits::rejections_in_a_row`] rejected attempts in a row
-//! ([`crate::integrator::StepError::Rejected`], naming a derivative that is not finite
+//! [`crate::dynamics::plant::StepLimits::rejections_in_a_row`] rejected attempts in a row
+//! ([`crate::dynamics::integrator::StepError::Rejected`], naming a derivative that is not finite
 //! there) and when the step it proposes falls below
-//! [`crate::integrator::min_step_s`] ([`crate::integrator::StepError::StepSize`]); a
+//! [`crate::dynamics::integrator::min_step_s`] ([`crate::dynamics::integrator::StepError::StepSize`]); a
 //! non-finite state ends with [`AdvanceError::NonFinite`].
 
-use crate::diagnostics::Diagnostics;
-use crate::elements::Elements;
-use crate::equations::{FullModel, derivatives};
-use crate::gravity::GravityTerms;
-use crate::integrator::{Integrator, StepError, Tolerances, reached};
-use crate::length::{LengthProfile, LengthSample};
-use crate::params::{Field, ParamError, Problem, ValidParams, finite, positive};
-use crate::state::{DIM, RATE_NAMES, State, Turns};
+use crate::dynamics::diagnostics::Diagnostics;
+use crate::dynamics::elements::Elements;
+use crate::dynamics::equations::{FullModel, derivatives};
+use crate::dynamics::gravity::GravityTerms;
+use crate::dynamics::integrator::{Integrator, StepError, Tolerances, reached};
+use crate::dynamics::length::{LengthProfile, LengthSample};
+use crate::dynamics::params::{Field, ParamError, Problem, ValidParams, finite, positive};
+use crate::dynamics::state::{DIM, RATE_NAMES, State, Turns};
 
 /// Which end mass.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -156,7 +156,7 @@ pub struct Plant<L: LengthProfile> {
     y: [f64; DIM],
     /// Whole turns taken out of φ and α (`y` holds them in [0, 2π)).
     turns: Turns,
-    /// l̇ at the start, for W = W̃ + ½λ1λ2(l̇² − l̇₀²) (see [`crate::equations`]).
+    /// l̇ at the start, for W = W̃ + ½λ1λ2(l̇² − l̇₀²) (see [`crate::dynamics::equations`]).
     initial_rate_m_s: f64,
     limits: StepLimits,
     most_steps_per_advance: u64,
@@ -517,8 +517,8 @@ fn component_scales(params: &ValidParams, state: &State, length_m: f64) -> [f64;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::default_case;
-    use crate::length::ConstantLength;
+    use crate::dynamics::default_case;
+    use crate::dynamics::length::ConstantLength;
 
     /// A broken length source: 10 km until `fails_after_s`, NaN after.
     #[derive(Debug, Clone, Copy)]
@@ -608,7 +608,7 @@ mod tests {
             panic!("{err}");
         };
         assert!(
-            (t_s - 5.0).abs() < 1e-8 && h_s < crate::integrator::min_step_s(t_s),
+            (t_s - 5.0).abs() < 1e-8 && h_s < crate::dynamics::integrator::min_step_s(t_s),
             "{err}"
         );
         let stats = p.stats();

@@ -29,15 +29,15 @@
 //! the lines are in [`PilRun::defmt_log`] and in `pil.json` (`defmt_log`), and
 //! [`PilRun::write_defmt_log`] writes them to `pil-defmt.log`, one line per frame.
 //!
-//! [`PilRun::defmt_log`]: crate::pil::PilRun::defmt_log
-//! [`PilRun::write_defmt_log`]: crate::pil::PilRun::write_defmt_log
+//! [`PilRun::defmt_log`]: crate::sil::pil::PilRun::defmt_log
+//! [`PilRun::write_defmt_log`]: crate::sil::pil::PilRun::write_defmt_log
 //!
-//! [`TargetComputer`]: crate::pil::TargetComputer
-//! [`TargetComputer::finish`]: crate::pil::TargetComputer::finish
+//! [`TargetComputer`]: crate::sil::pil::TargetComputer
+//! [`TargetComputer::finish`]: crate::sil::pil::TargetComputer::finish
 //! [`FlightComputer`]: crate::sil::FlightComputer
 //! [`HostLink::exchange`]: tether_hil::host::HostLink::exchange
 //! [`Loopback`]: tether_hil::host::loopback::Loopback
-//! [`fly_on_qemu`]: crate::pil::fly_on_qemu
+//! [`fly_on_qemu`]: crate::sil::pil::fly_on_qemu
 //! [`controller_config`]: crate::scenario::controller_config
 //! [`sil::fly_with`]: crate::sil::fly_with
 //! [`HostError::WrongTick`]: tether_hil::host::HostError::WrongTick

@@ -5,10 +5,10 @@
 //! initial and final mean elements, the secular rates measured on the full model next to
 //! the averaged model's prediction, command and fault counts and the conservation errors.
 
+use crate::averaged::mean_elements::MeanElements as AveragedElements;
+use crate::averaged::prediction::Prediction;
 use crate::logbook;
-use crate::mean_elements::MeanElements as AveragedElements;
 use crate::outcome::{ModeSpan, Outcome};
-use crate::prediction::Prediction;
 use crate::scenario::{Maneuver, Scenario};
 use crate::sil::{self, Flight};
 use crate::{ParamError, ValidParams};
@@ -194,7 +194,7 @@ fn averaged_rates(
         let lengths = (s.tether.length_min_m, s.tether.length_max_m);
         let l = s.tether.length_m;
         let h_s = params.reduced_mass() * l * l * s.tether.spin_rate_rad_s;
-        sense * crate::prediction::spin_momentum_rate(params, a, e, lengths, h_s) * period
+        sense * crate::averaged::prediction::spin_momentum_rate(params, a, e, lengths, h_s) * period
     });
     Rates {
         a_m_per_h: Some(slope_of(|el| el.semi_major_axis_m).unwrap_or(a0) * 3_600.0),
@@ -230,7 +230,7 @@ fn compared_law(s: &Scenario, flight: Option<&Flight>) -> Option<String> {
             .iter()
             .find_map(|tc| tc.mode)
             .filter(|m| !matches!(m, Maneuver::Idle | Maneuver::Hold))
-            .map(crate::prediction::maneuver_name),
+            .map(crate::averaged::prediction::maneuver_name),
     }
 }
 

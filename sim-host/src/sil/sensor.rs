@@ -1,6 +1,6 @@
 //! Sensor model: what the controller would measure, given the truth.
 //!
-//! Each tick [`Sensors::measure`](crate::sensor::Sensors::measure) turns the plant's truth into the controller's
+//! Each tick [`Sensors::measure`](crate::sil::sensor::Sensors::measure) turns the plant's truth into the controller's
 //! [`Inputs`](tether_controller::Inputs):
 //! - α: truth + bias + Gaussian noise, delivered `alpha_latency_ticks` late (its age says
 //!   so), lost with probability `alpha_dropout_probability` per tick and during injected

@@ -11,10 +11,10 @@
 //!   toward the centre; with that axis Eq 4 would carry the opposite sign of cos α, so
 //!   the equations as printed use the outward radial.
 //! - Angles are bounded: the plant keeps φ and α in [0, 2π) and counts the whole turns it
-//!   takes out of them in [`crate::state::Turns`] (see [`crate::Plant::turns`]). An angle that grew without
+//!   takes out of them in [`crate::dynamics::state::Turns`] (see [`crate::Plant::turns`]). An angle that grew without
 //!   bound would lose precision with run length: at α ≈ 1e6 rad (a 30-day run at a fast spin)
 //!   the spacing of `f64` values is 1.2e-10 rad, the integrator's whole tolerance on α.
-//!   [`crate::state::wrap_angle`] wraps any other angle for display.
+//!   [`crate::dynamics::state::wrap_angle`] wraps any other angle for display.
 
 /// Number of integrated components: the six of [`State`] plus the winch work.
 pub(crate) const DIM: usize = 7;

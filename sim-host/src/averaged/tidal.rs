@@ -26,7 +26,7 @@
 //!
 //! Assumptions: planar motion, l < ρ (x < 1; the plant allows at most 10 % of perigee).
 
-use crate::params::ValidParams;
+use crate::dynamics::params::ValidParams;
 
 /// Complete elliptic integrals (K(m), E(m)) at parameter m < 1.
 fn elliptic_ke(m: f64) -> (f64, f64) {

@@ -11,7 +11,7 @@
 //!
 //! Drift sign: after one radial period the perigee has turned by 2Φ − 2π in the sense of
 //! the orbital motion, so the argument of perigee drifts at dω/dt = (Φ − π)/T_½, which
-//! [`crate::radial::RadialMotion::perigee_drift_rad_s`] returns. The paper's Eq 15 defines ν = (π − Φ)/T_½,
+//! [`crate::averaged::radial::RadialMotion::perigee_drift_rad_s`] returns. The paper's Eq 15 defines ν = (π − Φ)/T_½,
 //! the opposite sign, and calls Φ > π "clockwise": that holds for an orbit running
 //! clockwise in its figure; in this crate's frame (φ counter-clockwise) a longer tether,
 //! F_r < 0 growing as ρ⁻⁴, gives Φ > π and a prograde drift (dω/dt > 0).
@@ -25,9 +25,11 @@
 
 use gauss_quad::GaussLegendre;
 
-use crate::params::ValidParams;
-use crate::state::State;
-use crate::tidal::{perturbation_force, perturbation_force_gradient, perturbation_potential};
+use crate::averaged::tidal::{
+    perturbation_force, perturbation_force_gradient, perturbation_potential,
+};
+use crate::dynamics::params::ValidParams;
+use crate::dynamics::state::State;
 
 /// Why the radial motion has no bounded oscillation.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]

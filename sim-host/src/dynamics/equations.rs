@@ -17,10 +17,10 @@
 
 use differential_equations::ode::ODE;
 
-use crate::gravity::GravityTerms;
-use crate::length::LengthProfile;
-use crate::params::ValidParams;
-use crate::state::DIM;
+use crate::dynamics::gravity::GravityTerms;
+use crate::dynamics::length::LengthProfile;
+use crate::dynamics::params::ValidParams;
+use crate::dynamics::state::DIM;
 
 /// The full model with a given length profile, in the form the ODE solver takes.
 pub(crate) struct FullModel<'a, L: ?Sized> {

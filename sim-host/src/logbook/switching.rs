@@ -1,0 +1,85 @@
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use tether_controller::WinchCommand;
+use tether_controller::log::{Reason, Record};
+use tether_controller::mode::ModeKind;
+
+/// The ideal switching phases of a mode and which phase they refer to, if it has them:
+/// f = 0, π for Table 3; f = π/2, 3π/2 for Table 4; α = 0, α1 ≈ π/2, π, α2 ≈ 3π/2 for
+/// Table 2 (Eq 20's boundaries are within l/ρ of the quarter points).
+fn ideal_phases(mode_code: u8) -> Option<(&'static str, &'static [f64])> {
+    match ModeKind::from_code(mode_code)? {
+        ModeKind::SpinUp | ModeKind::SpinDown => {
+            Some(("alpha", &[0.0, FRAC_PI_2, PI, 3.0 * FRAC_PI_2]))
+        }
+        ModeKind::RaiseApsides | ModeKind::LowerApsides => Some(("f", &[0.0, PI])),
+        ModeKind::AdvancePerigee | ModeKind::RegressPerigee => {
+            Some(("f", &[FRAC_PI_2, 3.0 * FRAC_PI_2]))
+        }
+        ModeKind::Idle
+        | ModeKind::Hold
+        | ModeKind::KeepForce
+        | ModeKind::Freeze
+        | ModeKind::Safe
+        | ModeKind::ReelTo => None,
+    }
+}
+
+/// Signed distance from `phase` to the nearest of `ideal`, wrapped to (−π, π].
+fn phase_error(phase: f64, ideal: &[f64]) -> f64 {
+    ideal
+        .iter()
+        .map(|&p| (phase - p + PI).rem_euclid(TAU) - PI)
+        .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+        .unwrap_or(f64::NAN)
+}
+
+/// One length transition of a bang-bang law: where it started and ended, and the error of
+/// its midpoint against the nearest ideal switching phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Switch {
+    /// Tick the move started.
+    pub start_tick: u64,
+    /// Mode code.
+    pub mode_code: u8,
+    /// `alpha` or `f`.
+    pub phase: &'static str,
+    /// Midpoint phase of the transition, rad.
+    pub mid_rad: f64,
+    /// Midpoint minus the nearest ideal phase, rad.
+    pub error_rad: f64,
+}
+
+/// The transitions of the bang-bang laws (a move record followed by the law's hold).
+pub fn switches(records: &[Record]) -> Vec<Switch> {
+    let mut out = Vec::new();
+    for pair in records.windows(2) {
+        let (start, end) = (&pair[0], &pair[1]);
+        let moving = !matches!(start.command, WinchCommand::Hold);
+        let same_law = start.reason == Reason::Law
+            && end.reason == Reason::Law
+            && start.mode_code == end.mode_code;
+        let Some((phase, ideal)) = ideal_phases(start.mode_code) else {
+            continue;
+        };
+        if !(moving && same_law && matches!(end.command, WinchCommand::Hold)) {
+            continue;
+        }
+        let (a, b) = if phase == "f" {
+            (
+                f64::from(start.true_anomaly_rad),
+                f64::from(end.true_anomaly_rad),
+            )
+        } else {
+            (f64::from(start.alpha_rad), f64::from(end.alpha_rad))
+        };
+        let mid = (a + 0.5 * ((b - a + PI).rem_euclid(TAU) - PI)).rem_euclid(TAU);
+        out.push(Switch {
+            start_tick: start.tick.count(),
+            mode_code: start.mode_code,
+            phase,
+            mid_rad: mid,
+            error_rad: phase_error(mid, ideal),
+        });
+    }
+    out
+}
