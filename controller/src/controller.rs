@@ -21,13 +21,14 @@ use crate::input::{Inputs, OrbitUpdate, Reading, Telecommand};
 use crate::kepler::{Orbit, OrbitState};
 use crate::law::{self, LawInputs, LawOutput, LawResult, Sense};
 use crate::log::{CommandKind, CommandLog, Reason, Record, Verdict};
-use crate::mode::{Event, Maneuver, Mode, Rejection, StopReason, next_mode};
+use crate::maneuver::Maneuver;
+use crate::mode::{Event, Mode, Rejection, StopReason, next_mode};
 use crate::output::{Output, WinchCommand};
 use crate::safety::{self, Effect, Faults, SafetyInputs};
 use crate::tidal::TidalModel;
 use crate::time::Tick;
-use crate::tracking::WinchMonitor;
 use crate::winch::WinchLimiter;
+use crate::winch_monitor::WinchMonitor;
 
 /// The reference length of the averaging condition for each law.
 mod averaging;
@@ -82,7 +83,7 @@ fn same_direction(a: WinchCommand, b: WinchCommand) -> bool {
 }
 
 /// The record reason for newly raised fault bits while no law stops on them: the first
-/// of `safety::PRIORITY` among them.
+/// of `safety::FAULT_PRIORITY` among them.
 fn reason_for(bits: Faults) -> Option<Reason> {
     bits.first_effect().map(|effect| match effect {
         Effect::OverLimit(l) => Reason::OverLimit(l),

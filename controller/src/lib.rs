@@ -35,6 +35,7 @@
 //!   no approximation error had to be accepted.
 #![no_std]
 #![forbid(unsafe_code)]
+#![warn(unnameable_types)]
 // `!(x > y)` is deliberate throughout: it is true when x is NaN, so a NaN input takes the
 // refusing branch. The lint's suggested `partial_cmp` form hides that.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -56,43 +57,53 @@
 #[macro_use]
 extern crate std;
 /// Mission configuration and its validation.
-pub mod config;
+mod config;
 /// The controller step: estimator, modes, laws, limiter, log.
-pub mod controller;
+mod controller;
 /// Spin, tether and staleness estimates.
-pub mod estimator;
+mod estimator;
 /// Logging macros routed to defmt when enabled.
 mod fmt;
 /// One sensor and telecommand snapshot per step.
-pub mod input;
+mod input;
 /// Keplerian propagation of the mass-center orbit.
-pub mod kepler;
+mod kepler;
 /// The control laws of Tables 2–4 and Section V.B.
-pub mod law;
-/// Command log ring and its binary encoding.
+mod law;
+/// Command log ring and its binary encoding. The one public module: the log's bytes are an
+/// interface of their own (ground tools decode them with `log::RecordReader`), so its
+/// records, reasons and layout constants keep their own namespace.
 pub mod log;
 /// A maneuver: the law to fly and its target.
-pub mod maneuver;
+mod maneuver;
 /// Angle wrapping and guarded arithmetic.
-pub mod math;
+mod math;
 /// Modes and the exhaustive transition table.
-pub mod mode;
+mod mode;
 /// The winch command and the step's telemetry.
-pub mod output;
+mod output;
 /// Fault checks: stale, non-finite, over-limit, averaging.
-pub mod safety;
+mod safety;
 /// Averaged tidal force F_r(ρ, l) and its inverse.
-pub mod tidal;
+mod tidal;
 /// The integer tick clock.
-pub mod time;
-/// Winch stall and slip detection: measured against planned reel rate.
-pub mod tracking;
+mod time;
 /// Winch command limiter: length, rate and acceleration limits.
-pub mod winch;
+mod winch;
+/// Winch stall and slip detection: measured against planned reel rate.
+mod winch_monitor;
 
-pub use config::{Config, ConfigError, ValidConfig};
+pub use config::{
+    Config, ConfigError, Field, Problem, Range, SafeReaction, ValidConfig, WINCH_LIMIT_MAX,
+};
 pub use controller::Controller;
+pub use estimator::{Freshness, SETTLE_MEASUREMENTS, SpinEstimate};
 pub use input::{Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading};
-pub use mode::{Maneuver, Mode};
-pub use output::{Output, WinchCommand};
+pub use kepler::OrbitState;
+pub use law::switching::transition_time_s;
+pub use maneuver::Maneuver;
+pub use mode::{Limit, Mode, ModeKind, Rejection, StopReason};
+pub use output::{Limited, Output, WinchCommand};
+pub use safety::{Effect, FAULT_PRIORITY, Faults};
 pub use time::Tick;
+pub use winch::LENGTH_MARGIN_M;

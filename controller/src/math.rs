@@ -128,7 +128,8 @@ pub fn wrap_two_pi(x: f32) -> f32 {
     if r >= TAU { 0.0 } else { r }
 }
 
-/// `x` wrapped to [−π, π) rad (non-finite input returns 0).
+/// `x` wrapped to [−π, π) rad (non-finite input returns 0); tests compare angles with it.
+#[cfg(test)]
 pub fn wrap_pi(x: f32) -> f32 {
     let r = wrap_two_pi(x + PI) - PI;
     if r >= PI { r - TAU } else { r }

@@ -24,7 +24,7 @@
 
 use crate::input::Telecommand;
 
-pub use crate::maneuver::Maneuver;
+use crate::maneuver::Maneuver;
 
 impl Maneuver {
     /// The mode kind of this maneuver (its name and log code).

@@ -1,7 +1,7 @@
 //! Fault checks: stale, non-finite and over-limit inputs, and the averaging condition.
 //!
 //! Summary: each tick [`check`](crate::safety::check) sets one bit per condition in [`Faults`](crate::safety::Faults); the
-//! controller turns them into mode events in the one priority order of [`PRIORITY`](crate::safety::PRIORITY):
+//! controller turns them into mode events in the one priority order of [`FAULT_PRIORITY`](crate::safety::FAULT_PRIORITY):
 //! over-limit (tension, spin rate, winch off plan → safe), non-finite input (→ hold,
 //! flagged), stale α, stale length, stale orbit (→ hold). A law is then refused or stopped
 //! by [`stopping_fault`](crate::safety::stopping_fault): the stop bits of that table, then an α tracker
@@ -19,7 +19,7 @@
 //! command l_max; the keeping laws of Section V.B only the length their force needs at
 //! apogee (`controller/averaging.rs`). With no orbit law active the bit refers to l_max.
 //!
-//! A winch off plan (stalled or slipping, detected by `tracking.rs`) is an over-limit
+//! A winch off plan (stalled or slipping, detected by `winch_monitor.rs`) is an over-limit
 //! condition, not a law stop: the hardware does not do what it is told, so no law may be
 //! engaged until the ground clears safe mode (a stop would go to hold, from which any
 //! telecommand re-engages a law), and `ClearSafe` is refused while the winch is still
@@ -33,7 +33,8 @@ use crate::config::ValidConfig;
 use crate::estimator::{Freshness, SpinEstimate, TetherEstimate};
 use crate::input::{Inputs, OrbitUpdate};
 use crate::kepler::OrbitState;
-use crate::mode::{Limit, Maneuver, StopReason};
+use crate::maneuver::Maneuver;
+use crate::mode::{Limit, StopReason};
 
 /// Active fault conditions, one bit each (stable: stored in every log record).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -55,7 +56,7 @@ impl Faults {
     pub const SPIN_RATE: u16 = 1 << 5;
     /// |α̇| not ≫ |ḟ|: orbit laws refused.
     pub const SPIN_TOO_SLOW: u16 = 1 << 6;
-    /// The winch does not follow the planned reel rate (`tracking.rs`).
+    /// The winch does not follow the planned reel rate (`winch_monitor.rs`).
     pub const WINCH_TRACKING: u16 = 1 << 7;
     /// Every defined bit: a log record with any other bit set was not written by this
     /// controller.
@@ -78,9 +79,9 @@ impl Faults {
         Faults(self.0 & !before.0)
     }
 
-    /// The first entry of [`PRIORITY`] whose bit is set.
+    /// The first entry of [`FAULT_PRIORITY`] whose bit is set.
     pub fn first_effect(self) -> Option<Effect> {
-        PRIORITY
+        FAULT_PRIORITY
             .iter()
             .find(|(bit, _)| self.contains(*bit))
             .map(|&(_, effect)| effect)
@@ -88,10 +89,12 @@ impl Faults {
 
     /// The highest-priority over-limit condition among these faults.
     pub fn over_limit(self) -> Option<Limit> {
-        PRIORITY.iter().find_map(|&(bit, effect)| match effect {
-            Effect::OverLimit(l) if self.contains(bit) => Some(l),
-            Effect::OverLimit(_) | Effect::Stop(_) => None,
-        })
+        FAULT_PRIORITY
+            .iter()
+            .find_map(|&(bit, effect)| match effect {
+                Effect::OverLimit(l) if self.contains(bit) => Some(l),
+                Effect::OverLimit(_) | Effect::Stop(_) => None,
+            })
     }
 }
 
@@ -107,8 +110,8 @@ pub enum Effect {
 
 /// Every fault bit that is a mode event, with its effect, highest priority first: the one
 /// table the controller reads. [`Faults::SPIN_TOO_SLOW`] is not an event but a law
-/// admission condition (see [`stopping_fault`]).
-pub const PRIORITY: [(u16, Effect); 7] = [
+/// admission condition, checked after these when a law is admitted or flown.
+pub const FAULT_PRIORITY: [(u16, Effect); 7] = [
     (Faults::TENSION, Effect::OverLimit(Limit::Tension)),
     (Faults::SPIN_RATE, Effect::OverLimit(Limit::SpinRate)),
     (
@@ -122,7 +125,7 @@ pub const PRIORITY: [(u16, Effect); 7] = [
 ];
 
 /// The first reason that stops (or refuses) `maneuver`, if any, in priority order: the
-/// stop bits of [`PRIORITY`] among `faults`; then, for a law that uses α or α̇, a spin
+/// stop bits of [`FAULT_PRIORITY`] among `faults`; then, for a law that uses α or α̇, a spin
 /// estimate still settling ([`StopReason::NotConverged`]); then, for an orbit law,
 /// `averaging` false ([`StopReason::SpinTooSlow`], see [`spin_fast_enough`]).
 /// A reel-to uses neither α nor α̇: it flies while the tracker settles.
@@ -132,10 +135,12 @@ pub fn stopping_fault(
     spin: Freshness,
     averaging: bool,
 ) -> Option<StopReason> {
-    let generic = PRIORITY.iter().find_map(|&(bit, effect)| match effect {
-        Effect::Stop(r) if faults.contains(bit) => Some(r),
-        Effect::Stop(_) | Effect::OverLimit(_) => None,
-    });
+    let generic = FAULT_PRIORITY
+        .iter()
+        .find_map(|&(bit, effect)| match effect {
+            Effect::Stop(r) if faults.contains(bit) => Some(r),
+            Effect::Stop(_) | Effect::OverLimit(_) => None,
+        });
     let settling = (maneuver.uses_spin_estimate() && spin == Freshness::Settling)
         .then_some(StopReason::NotConverged);
     let slow = (maneuver.is_orbit_law() && !averaging).then_some(StopReason::SpinTooSlow);
@@ -198,7 +203,7 @@ pub struct SafetyInputs<'a> {
     pub tether: TetherEstimate,
     /// Orbit now, if a fresh one exists.
     pub orbit: Option<OrbitState>,
-    /// Whether the winch monitor finds the winch off plan (`tracking.rs`).
+    /// Whether the winch monitor finds the winch off plan (`winch_monitor.rs`).
     pub winch_off_plan: bool,
     /// The longest length the active orbit law commands, m (l_max when none is
     /// active): the reference of the averaging condition.

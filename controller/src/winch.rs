@@ -163,7 +163,8 @@ impl WinchLimiter {
     }
 
     /// One tick with a reading taken this tick (age 0), if any: the command of
-    /// [`WinchLimiter::step`].
+    /// [`WinchLimiter::step`]; the law tests drive the limiter with it.
+    #[cfg(test)]
     pub fn command(
         &mut self,
         measured_now_m: Option<f32>,

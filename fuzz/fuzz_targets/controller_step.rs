@@ -25,8 +25,8 @@
 
 use arbitrary::{Arbitrary, Unstructured};
 use libfuzzer_sys::fuzz_target;
-use tether_controller::input::{Elements, OrbitUpdate, Reading, StateFix, TetherReading};
-use tether_controller::winch::LENGTH_MARGIN_M;
+use tether_controller::{Elements, OrbitUpdate, Reading, StateFix, TetherReading};
+use tether_controller::LENGTH_MARGIN_M;
 use tether_controller::{Config, Controller, Inputs, Maneuver, Telecommand, Tick, WinchCommand};
 
 /// Most steps of one case (a few seconds of flight at the default 10 Hz tick).

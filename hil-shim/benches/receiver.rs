@@ -4,10 +4,10 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
+use tether_controller::Tick;
 use tether_controller::WinchCommand;
-use tether_controller::input::{Elements, Inputs, OrbitUpdate, Reading, TetherReading};
-use tether_controller::mode::{Maneuver, Mode};
-use tether_controller::time::Tick;
+use tether_controller::{Elements, Inputs, OrbitUpdate, Reading, TetherReading};
+use tether_controller::{Maneuver, Mode};
 use tether_hil::link::{
     CommandMessage, Direction, ENCODED_LEN_MAX, Health, LinkState, Message, Receiver, RxCounters,
     SensorMessage, Transmitter,

@@ -14,11 +14,11 @@
 use std::error::Error;
 use std::path::Path;
 use std::time::{Duration, Instant};
-use tether_controller::input::{
-    Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading,
-};
 use tether_controller::log::Record;
 use tether_controller::{Config, Controller, Maneuver, Mode, Tick, WinchCommand};
+use tether_controller::{
+    Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading,
+};
 use tether_hil::host::{HostLink, Qemu, defmt_log};
 use tether_hil::link::records::records;
 

@@ -37,8 +37,8 @@ use std::net::{TcpListener, TcpStream};
 use std::process::{Child, Command, Stdio};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
-use tether_controller::config::Problem;
-use tether_controller::input::Inputs;
+use tether_controller::Inputs;
+use tether_controller::Problem;
 use tether_controller::log::{DecodeError, Record};
 use tether_controller::{Config, Tick};
 

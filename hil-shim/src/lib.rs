@@ -19,8 +19,8 @@
 //! optimised away. The host side (the simulator's HIL runner) uses the same code.
 //!
 //! ```
-//! use tether_controller::input::{Inputs, Reading};
-//! use tether_controller::time::Tick;
+//! use tether_controller::{Inputs, Reading};
+//! use tether_controller::Tick;
 //! use tether_hil::link::{
 //!     Direction, ENCODED_LEN_MAX, Message, Receiver, SensorMessage, Transmitter,
 //! };

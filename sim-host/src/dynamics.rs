@@ -1,30 +1,30 @@
 //! The full model of the paper (Eqs 4–8, 16–19): two end masses on a rigid massless tether
 //! of prescribed length around a point-mass Earth, integrated with DOP853.
 //!
-//! Data flows one way: [`params`] and [`state`] describe the system, [`gravity`] and
-//! [`equations`] give its right-hand side, [`integrator`] advances it, [`length`] prescribes
-//! l(t), [`plant`] ties them together for a runner, [`diagnostics`] and [`elements`] read it,
-//! and [`winch`] turns the controller's commands into l(t).
+//! Data flows one way through its modules:
+//! - [`params`](crate::dynamics::params) (physical parameters, validated into a trusted
+//!   type) and [`state`](crate::dynamics::state) (ρ, ρ̇, φ, φ̇, α, α̇ and the angle
+//!   conventions) describe the system;
+//! - [`gravity`](crate::dynamics::gravity) (exact gravity on the end masses) and
+//!   `equations` (the right-hand side of Eqs 4–6 and of the winch work) give its motion;
+//! - [`integrator`](crate::dynamics::integrator) (DOP853 with exact stops) advances it;
+//! - [`length`](crate::dynamics::length) (l(t) profiles with their break times) and
+//!   [`winch`](crate::dynamics::winch) (the rate- and acceleration-limited winch) prescribe
+//!   the tether;
+//! - [`plant`](crate::dynamics::plant) ties them together for a runner;
+//! - [`diagnostics`](crate::dynamics::diagnostics) (angular momentum, energy, spin
+//!   momentum, tension) and [`elements`](crate::dynamics::elements) (osculating elements of
+//!   the mass center) read it;
+//! - [`default_case`](crate::dynamics::default_case) is the documented case of Section V.A.
 
-/// The documented default case (400 km orbit, λ1 = 0.5, spin 0.051 rad/s, 20–180 km).
 pub mod default_case;
-/// Angular momentum, energy, spin momentum, tension.
 pub mod diagnostics;
-/// Osculating elements of the mass center.
 pub mod elements;
-/// Right-hand side of the full model (Eqs 4–6) and of the winch work.
 mod equations;
-/// Exact gravity on the end masses (right-hand sides of Eqs 4–6, 17).
 pub mod gravity;
-/// DOP853 with exact stops.
 pub mod integrator;
-/// Tether length profiles l(t) with their break times.
 pub mod length;
-/// Physical parameters, validated into a trusted type.
 pub mod params;
-/// The plant a runner advances tick by tick.
 pub mod plant;
-/// Plant state (ρ, ρ̇, φ, φ̇, α, α̇) and angle conventions.
 pub mod state;
-/// Rate- and acceleration-limited winch.
 pub mod winch;

@@ -16,7 +16,7 @@
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use tether_controller::log::{CommandKind, Reason, Record, Verdict};
-use tether_controller::mode::{ModeKind, Rejection};
+use tether_controller::{ModeKind, Rejection};
 
 use crate::logbook::mode_name;
 
@@ -263,8 +263,8 @@ fn rejection_text(why: Rejection) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use tether_controller::mode::{Limit, StopReason};
-    use tether_controller::safety::Faults;
+    use tether_controller::Faults;
+    use tether_controller::{Limit, StopReason};
     use tether_controller::{Tick, WinchCommand};
 
     fn record(tick: u64, mode_code: u8, reason: Reason) -> Record {

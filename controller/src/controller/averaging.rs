@@ -19,8 +19,8 @@
 
 use crate::config::ValidConfig;
 use crate::kepler::OrbitState;
+use crate::maneuver::Maneuver;
 use crate::math::clamp;
-use crate::mode::Maneuver;
 use crate::tidal::TidalModel;
 
 /// The longest length `maneuver` commands on `orbit`, m (module doc).

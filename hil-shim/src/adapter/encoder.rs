@@ -16,9 +16,9 @@
 //! below 2²⁵ counts).
 //!
 //! [`Encoder::update`]: crate::adapter::Encoder::update
-//! [`TetherReading`]: tether_controller::input::TetherReading
+//! [`TetherReading`]: tether_controller::TetherReading
 
-use tether_controller::input::TetherReading;
+use tether_controller::TetherReading;
 
 /// Encoder scale and reference; checked once by [`EncoderConfig::validate`].
 #[derive(Clone, Copy, Debug, PartialEq)]

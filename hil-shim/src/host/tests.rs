@@ -3,8 +3,8 @@
 
 use super::loopback::Loopback;
 use super::*;
-use tether_controller::input::{Reading, Telecommand, TetherReading};
 use tether_controller::{Config, Controller, Maneuver, WinchCommand};
+use tether_controller::{Reading, Telecommand, TetherReading};
 
 /// A host link to a loopback target configured with the defaults and 5 km of tether.
 fn configured_link() -> HostLink<Loopback> {

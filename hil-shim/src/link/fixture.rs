@@ -2,12 +2,10 @@
 
 use super::health::{Health, LinkState, RxCounters};
 use super::message::{CommandMessage, Message, SensorMessage};
+use tether_controller::Tick;
 use tether_controller::WinchCommand;
-use tether_controller::input::{
-    Elements, Inputs, OrbitUpdate, Reading, Telecommand, TetherReading,
-};
-use tether_controller::mode::{Maneuver, Mode};
-use tether_controller::time::Tick;
+use tether_controller::{Elements, Inputs, OrbitUpdate, Reading, Telecommand, TetherReading};
+use tether_controller::{Maneuver, Mode};
 
 /// Typical inputs: every measurement valid, elements uplinked, a maneuver engaged.
 pub fn inputs() -> Inputs {

@@ -18,7 +18,7 @@
 //! the wire format: changing them changes [`VERSION`].
 //!
 //! The bodies carry the controller's own types ([`Inputs`], [`Mode`], [`WinchCommand`])
-//! through the serde mirrors of [`wire`], bit for bit.
+//! through the serde mirrors of [`mirror`], bit for bit.
 //!
 //! [`SensorMessage`]: crate::link::SensorMessage
 //! [`CommandMessage`]: crate::link::CommandMessage
@@ -28,18 +28,18 @@
 //! [`Message`]: crate::link::Message
 //! [`Kind`]: crate::link::Kind
 //! [`VERSION`]: crate::link::frame::VERSION
-//! [`Inputs`]: tether_controller::input::Inputs
-//! [`Mode`]: tether_controller::mode::Mode
+//! [`Inputs`]: tether_controller::Inputs
+//! [`Mode`]: tether_controller::Mode
 //! [`WinchCommand`]: tether_controller::WinchCommand
-//! [`wire`]: crate::link::wire
+//! [`mirror`]: crate::link::mirror
 
 use super::health::Health;
-use super::wire;
+use super::mirror;
 use serde::{Deserialize, Serialize};
-use tether_controller::config::Problem;
-use tether_controller::input::Inputs;
-use tether_controller::mode::Mode;
-use tether_controller::time::Tick;
+use tether_controller::Inputs;
+use tether_controller::Mode;
+use tether_controller::Problem;
+use tether_controller::Tick;
 use tether_controller::{Config, ConfigError, WinchCommand};
 
 /// Most controller log records one command message carries (more wait in the
@@ -129,11 +129,11 @@ impl From<Kind> for u8 {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SensorMessage {
     /// Host tick these inputs belong to (the tick the target steps the controller at).
-    #[serde(with = "wire::tick")]
+    #[serde(with = "mirror::tick")]
     pub tick: Tick,
     /// The controller's inputs of that tick: α, tether length and rate, tension, orbit
     /// knowledge, telecommand, each with validity and age.
-    #[serde(with = "wire::inputs")]
+    #[serde(with = "mirror::inputs")]
     pub inputs: Inputs,
 }
 
@@ -141,13 +141,13 @@ pub struct SensorMessage {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CommandMessage {
     /// Tick of the sensor message this answers.
-    #[serde(with = "wire::tick")]
+    #[serde(with = "mirror::tick")]
     pub tick: Tick,
     /// The winch command sent to the winch.
-    #[serde(with = "wire::winch_command")]
+    #[serde(with = "mirror::winch_command")]
     pub winch: WinchCommand,
     /// The controller mode after this tick.
-    #[serde(with = "wire::mode")]
+    #[serde(with = "mirror::mode")]
     pub mode: Mode,
     /// Link health of the target.
     pub health: Health,
@@ -161,7 +161,7 @@ pub struct CommandMessage {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ConfigureMessage {
     /// The controller's configuration, every field.
-    #[serde(with = "wire::config")]
+    #[serde(with = "mirror::config")]
     pub config: Config,
     /// Tether length the controller starts from, m.
     pub initial_length_m: f32,
@@ -178,7 +178,7 @@ pub enum Verdict {
         /// Name of the refused field.
         field: heapless::String<FIELD_NAME_LEN_MAX>,
         /// What is wrong with it.
-        #[serde(with = "wire::problem")]
+        #[serde(with = "mirror::problem")]
         problem: Problem,
     },
 }
@@ -314,8 +314,8 @@ mod tests {
     use super::*;
     use crate::link::fixture;
     use crate::link::health::RxCounters;
-    use tether_controller::input::{OrbitUpdate, Reading, StateFix, Telecommand};
-    use tether_controller::mode::Maneuver;
+    use tether_controller::Maneuver;
+    use tether_controller::{OrbitUpdate, Reading, StateFix, Telecommand};
 
     fn round_trip(message: &Message) -> Message {
         let mut buffer = [0_u8; PAYLOAD_LEN_MAX];

@@ -28,6 +28,8 @@ pub mod frame;
 pub mod health;
 /// The messages and their payload encoding.
 pub mod message;
+/// Serde mirrors of the controller's types that cross the link (the byte layer is `frame`).
+pub mod mirror;
 /// Link staleness and the hold it forces.
 pub mod monitor;
 /// Byte-at-a-time receiver with error counters.
@@ -38,8 +40,6 @@ pub mod records;
 pub mod target_link;
 /// Frame encoding and the sending sequence counter.
 pub mod transmitter;
-/// Serde mirrors of the controller's types that cross the link.
-pub mod wire;
 
 #[cfg(test)]
 mod fixture;

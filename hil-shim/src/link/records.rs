@@ -43,10 +43,10 @@ pub fn records(bytes: &[u8]) -> impl Iterator<Item = Result<Record, DecodeError>
 mod tests {
     use super::*;
     use crate::link::message::{LOG_BYTES_MAX, LOG_RECORDS_MAX};
+    use tether_controller::Faults;
+    use tether_controller::Tick;
     use tether_controller::WinchCommand;
     use tether_controller::log::Reason;
-    use tether_controller::safety::Faults;
-    use tether_controller::time::Tick;
 
     fn record(tick: u64) -> Record {
         Record {

@@ -36,7 +36,7 @@ use super::monitor::LinkMonitor;
 use super::receiver::Receiver;
 use super::records::drain_records;
 use super::transmitter::{EncodeError, Transmitter};
-use tether_controller::config::Problem;
+use tether_controller::Problem;
 use tether_controller::{ConfigError, Controller, Mode, Tick, WinchCommand};
 
 /// Receiver, transmitter, staleness monitor and (once configured) the controller of the

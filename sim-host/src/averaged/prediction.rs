@@ -18,7 +18,7 @@ use crate::averaged::mean_elements::{
 };
 use crate::averaged::tidal::perturbation_force;
 use crate::outcome::ModeSpan;
-use crate::scenario::{CommandKind, Maneuver, Scenario};
+use crate::scenario::{Scenario, SelectableMode, TelecommandKind};
 use crate::sil::Flight;
 use crate::{ParamError, ValidParams};
 use serde::Deserialize;
@@ -183,7 +183,7 @@ fn transition_time_s(delta_m: f64, rate_m_s: f64, accel_m_s2: f64) -> f64 {
 pub fn schedule_for(
     s: &Scenario,
     params: ValidParams,
-    law: Option<(Maneuver, f64)>,
+    law: Option<(SelectableMode, f64)>,
     length_m: f64,
 ) -> Schedule {
     let t = &s.tether;
@@ -208,19 +208,19 @@ pub fn schedule_for(
     let perigee_arc = [FRAC_PI_2, 3.0 * FRAC_PI_2];
     match law {
         // Table 3 raise: short on (0, π), where sin f > 0 (Eq 27); lower: long there.
-        Some((Maneuver::RaiseApsides, _)) => bang([0.0, PI], false),
-        Some((Maneuver::LowerApsides, _)) => bang([0.0, PI], true),
+        Some((SelectableMode::RaiseApsides, _)) => bang([0.0, PI], false),
+        Some((SelectableMode::LowerApsides, _)) => bang([0.0, PI], true),
         // Table 4 advance: short on (π/2, 3π/2), where cos f < 0 (Eq 29); regress: long.
-        Some((Maneuver::AdvancePerigee, _)) => bang(perigee_arc, false),
-        Some((Maneuver::RegressPerigee, _)) => bang(perigee_arc, true),
-        Some((Maneuver::HoldApsides, target)) => force(target, 0),
-        Some((Maneuver::FrozenOrbit, target)) => force(target, 2),
+        Some((SelectableMode::AdvancePerigee, _)) => bang(perigee_arc, false),
+        Some((SelectableMode::RegressPerigee, _)) => bang(perigee_arc, true),
+        Some((SelectableMode::HoldApsides, target)) => force(target, 0),
+        Some((SelectableMode::FrozenOrbit, target)) => force(target, 2),
         Some((
-            Maneuver::Idle
-            | Maneuver::Hold
-            | Maneuver::SpinUp
-            | Maneuver::SpinDown
-            | Maneuver::ReelTo,
+            SelectableMode::Idle
+            | SelectableMode::Hold
+            | SelectableMode::SpinUp
+            | SelectableMode::SpinDown
+            | SelectableMode::ReelTo,
             _,
         ))
         | None => Schedule::Constant(length_m),
@@ -437,8 +437,8 @@ fn commanded_timeline(s: &Scenario) -> Vec<ModeSpan> {
     }];
     for tc in &s.telecommands {
         let mode = match (tc.command, tc.mode) {
-            (CommandKind::Abort, _) | (CommandKind::Select, None) => "hold".to_owned(),
-            (CommandKind::Select, Some(m)) => maneuver_name(m),
+            (TelecommandKind::Abort, _) | (TelecommandKind::Select, None) => "hold".to_owned(),
+            (TelecommandKind::Select, Some(m)) => maneuver_name(m),
         };
         if let Some(last) = spans.last_mut() {
             last.to_s = tc.at_s;
@@ -455,7 +455,7 @@ fn commanded_timeline(s: &Scenario) -> Vec<ModeSpan> {
 }
 
 /// The scenario name of a maneuver (`raise-apsides`, …), as the scenario file spells it.
-pub fn maneuver_name(m: Maneuver) -> String {
+pub fn maneuver_name(m: SelectableMode) -> String {
     serde_json::to_value(m)
         .ok()
         .and_then(|v| v.as_str().map(str::to_owned))
@@ -463,11 +463,11 @@ pub fn maneuver_name(m: Maneuver) -> String {
 }
 
 /// The maneuver a mode name stands for (`None` for idle, hold and safe).
-fn maneuver_of(mode: &str) -> Option<Maneuver> {
+fn maneuver_of(mode: &str) -> Option<SelectableMode> {
     use serde::de::IntoDeserializer;
     let de: serde::de::value::StrDeserializer<'_, serde::de::value::Error> =
         mode.into_deserializer();
-    Maneuver::deserialize(de).ok()
+    SelectableMode::deserialize(de).ok()
 }
 
 /// The schedule of one span: the law's, with the target of the telecommand that engaged

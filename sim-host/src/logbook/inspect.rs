@@ -1,8 +1,8 @@
 use super::{Completeness, Gap, Log, gaps, mode_name, reason_name, switches, tick_steps_back};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
+use tether_controller::StopReason;
 use tether_controller::log::{RECORD_LEN, Reason, Record};
-use tether_controller::mode::StopReason;
 
 /// The `log inspect` report as text.
 pub fn inspect(log: &Log) -> String {

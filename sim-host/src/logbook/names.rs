@@ -1,5 +1,5 @@
 use tether_controller::log::{CommandKind, Reason, Verdict};
-use tether_controller::mode::{ModeKind, Rejection};
+use tether_controller::{ModeKind, Rejection};
 
 /// Stable short name of a mode code (`ModeKind::name`), `unknown` for a code no writer
 /// produces.

@@ -1,7 +1,7 @@
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use tether_controller::ModeKind;
 use tether_controller::WinchCommand;
 use tether_controller::log::{Reason, Record};
-use tether_controller::mode::ModeKind;
 
 /// The ideal switching phases of a mode and which phase they refer to, if it has them:
 /// f = 0, π for Table 3; f = π/2, 3π/2 for Table 4; α = 0, α1 ≈ π/2, π, α2 ≈ 3π/2 for

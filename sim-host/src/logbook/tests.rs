@@ -1,13 +1,13 @@
 use super::*;
 use std::f64::consts::{PI, TAU};
 use tether_controller::Config;
+use tether_controller::Faults;
 use tether_controller::Tick;
 use tether_controller::WinchCommand;
 use tether_controller::log::{
     CommandKind, HEADER_LEN, Header, RECORD_LEN, Reason, Record, Verdict,
 };
-use tether_controller::mode::{Rejection, StopReason};
-use tether_controller::safety::Faults;
+use tether_controller::{Rejection, StopReason};
 
 fn record(tick: u64, sequence: u32, command: WinchCommand, f: f32) -> Record {
     Record {

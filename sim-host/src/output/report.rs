@@ -9,7 +9,7 @@ use crate::averaged::mean_elements::MeanElements as AveragedElements;
 use crate::averaged::prediction::Prediction;
 use crate::logbook;
 use crate::outcome::{ModeSpan, Outcome};
-use crate::scenario::{Maneuver, Scenario};
+use crate::scenario::{Scenario, SelectableMode};
 use crate::sil::{self, Flight};
 use crate::{ParamError, ValidParams};
 use serde::{Deserialize, Serialize};
@@ -229,7 +229,7 @@ fn compared_law(s: &Scenario, flight: Option<&Flight>) -> Option<String> {
             .telecommands
             .iter()
             .find_map(|tc| tc.mode)
-            .filter(|m| !matches!(m, Maneuver::Idle | Maneuver::Hold))
+            .filter(|m| !matches!(m, SelectableMode::Idle | SelectableMode::Hold))
             .map(crate::averaged::prediction::maneuver_name),
     }
 }

@@ -20,8 +20,8 @@
 //! Timestamps are the simulated time since the start, in µs.
 
 use crate::logbook::{mode_name, reason_name};
+use tether_controller::ModeKind;
 use tether_controller::log::{Header, Reason, Record, Verdict};
-use tether_controller::mode::ModeKind;
 
 use crate::sil::Row;
 

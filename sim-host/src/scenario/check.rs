@@ -6,10 +6,10 @@
 //! controller gets, in `f32`), the plant's and the orbit's conditions, and the ranges of
 //! the keys only the simulator reads (sensors, timeline, dispersions).
 
-use super::{CommandKind, FaultKind, Maneuver, Scenario, mapping};
+use super::{FaultKind, Scenario, SelectableMode, TelecommandKind, mapping};
 use crate::Elements;
 use std::fmt;
-use tether_controller::config::{Field, Range};
+use tether_controller::{Field, Range};
 
 /// Why a scenario was refused.
 #[derive(Debug, Clone, PartialEq)]
@@ -394,20 +394,20 @@ impl Scenario {
         let within_run = Range::closed(0.0, self.duration_s);
         for (i, tc) in self.telecommands.iter().enumerate() {
             c.num(format!("telecommand[{i}].at_s"), tc.at_s, within_run);
-            if tc.command == CommandKind::Select && tc.mode.is_none() {
+            if tc.command == TelecommandKind::Select && tc.mode.is_none() {
                 c.missing(
                     format!("telecommand[{i}].mode"),
                     "a mode name for `select`".to_owned(),
                 );
             }
             let field = format!("telecommand[{i}].target");
-            let selected = (tc.command == CommandKind::Select)
+            let selected = (tc.command == TelecommandKind::Select)
                 .then_some(tc.mode)
                 .flatten();
             match (target_of(selected), tc.target) {
                 (Some(needs), None) => c.missing(field, needs.to_owned()),
                 (Some(_), Some(target)) => {
-                    let allowed = if selected == Some(Maneuver::ReelTo) {
+                    let allowed = if selected == Some(SelectableMode::ReelTo) {
                         Range::closed(self.tether.length_min_m, self.tether.length_max_m)
                     } else {
                         Range::closed(-100.0, 100.0)
@@ -446,20 +446,20 @@ pub const MAX_ENCODER_LATE_TICKS: u32 = 1_000;
 
 /// What the target of a selected mode is, for the modes that take one (`None` for the
 /// others and for no mode at all).
-fn target_of(mode: Option<Maneuver>) -> Option<&'static str> {
+fn target_of(mode: Option<SelectableMode>) -> Option<&'static str> {
     match mode? {
-        Maneuver::SpinUp | Maneuver::SpinDown => {
+        SelectableMode::SpinUp | SelectableMode::SpinDown => {
             Some("a target spin rate (referred to l_max), rad/s, in [-100, 100]")
         }
-        Maneuver::HoldApsides => Some("a target F_r, m/s², in [-100, 100]"),
-        Maneuver::FrozenOrbit => Some("a target amplitude A, m/s², in [-100, 100]"),
-        Maneuver::ReelTo => Some("a target length, m, within the tether's range"),
-        Maneuver::Idle
-        | Maneuver::Hold
-        | Maneuver::RaiseApsides
-        | Maneuver::LowerApsides
-        | Maneuver::AdvancePerigee
-        | Maneuver::RegressPerigee => None,
+        SelectableMode::HoldApsides => Some("a target F_r, m/s², in [-100, 100]"),
+        SelectableMode::FrozenOrbit => Some("a target amplitude A, m/s², in [-100, 100]"),
+        SelectableMode::ReelTo => Some("a target length, m, within the tether's range"),
+        SelectableMode::Idle
+        | SelectableMode::Hold
+        | SelectableMode::RaiseApsides
+        | SelectableMode::LowerApsides
+        | SelectableMode::AdvancePerigee
+        | SelectableMode::RegressPerigee => None,
     }
 }
 

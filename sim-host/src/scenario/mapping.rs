@@ -3,10 +3,10 @@
 //! controller's telecommands. The runners (SIL, PIL, reports, the averaged prediction)
 //! all map a scenario through here.
 
-use super::{CommandKind, ControllerSettings, Maneuver, SafeReaction, Scenario};
+use super::{ControllerSettings, SafeReactionSetting, Scenario, SelectableMode, TelecommandKind};
 use crate::{PlantParams, State};
-use tether_controller::config::{Field, SafeReaction as FlightSafeReaction};
-use tether_controller::{Config, Maneuver as FlightManeuver, Telecommand};
+use tether_controller::{Config, Maneuver, Telecommand};
+use tether_controller::{Field, SafeReaction};
 
 impl Scenario {
     /// Controller tick, s (`controller.tick_period_us`).
@@ -64,8 +64,8 @@ pub fn controller_config(s: &Scenario) -> Config {
         spin_rate_max_rad_s: k.spin_rate_max_rad_s as f32,
         tension_max_n: k.tension_max_n as f32,
         safe_reaction: match k.safe_reaction {
-            SafeReaction::HoldLength => FlightSafeReaction::HoldLength,
-            SafeReaction::DeployToMax => FlightSafeReaction::DeployToMax,
+            SafeReactionSetting::HoldLength => SafeReaction::HoldLength,
+            SafeReactionSetting::DeployToMax => SafeReaction::DeployToMax,
         },
         alpha_timeout_ticks: k.alpha_timeout_ticks,
         length_timeout_ticks: k.length_timeout_ticks,
@@ -142,8 +142,8 @@ pub fn settings_of(c: &Config) -> ControllerSettings {
         spin_rate_max_rad_s: widen(c.spin_rate_max_rad_s),
         tension_max_n: widen(c.tension_max_n),
         safe_reaction: match c.safe_reaction {
-            FlightSafeReaction::HoldLength => SafeReaction::HoldLength,
-            FlightSafeReaction::DeployToMax => SafeReaction::DeployToMax,
+            SafeReaction::HoldLength => SafeReactionSetting::HoldLength,
+            SafeReaction::DeployToMax => SafeReactionSetting::DeployToMax,
         },
         alpha_timeout_ticks: c.alpha_timeout_ticks,
         length_timeout_ticks: c.length_timeout_ticks,
@@ -173,32 +173,32 @@ fn widen(x: f32) -> f64 {
 /// reaches here from a validated scenario; a scenario built in code without them selects
 /// hold, or a target of 0.
 pub fn telecommand(
-    command: CommandKind,
-    mode: Option<Maneuver>,
+    command: TelecommandKind,
+    mode: Option<SelectableMode>,
     target: Option<f64>,
 ) -> Telecommand {
     let target = target.unwrap_or(0.0) as f32;
     match (command, mode) {
-        (CommandKind::Abort, _) => Telecommand::Abort,
-        (CommandKind::Select, None | Some(Maneuver::Hold)) => Telecommand::Hold,
-        (CommandKind::Select, Some(Maneuver::Idle)) => Telecommand::Idle,
-        (CommandKind::Select, Some(m)) => Telecommand::Engage(match m {
-            Maneuver::SpinUp => FlightManeuver::SpinUp {
+        (TelecommandKind::Abort, _) => Telecommand::Abort,
+        (TelecommandKind::Select, None | Some(SelectableMode::Hold)) => Telecommand::Hold,
+        (TelecommandKind::Select, Some(SelectableMode::Idle)) => Telecommand::Idle,
+        (TelecommandKind::Select, Some(m)) => Telecommand::Engage(match m {
+            SelectableMode::SpinUp => Maneuver::SpinUp {
                 target_rate_rad_s: target,
             },
-            Maneuver::SpinDown => FlightManeuver::SpinDown {
+            SelectableMode::SpinDown => Maneuver::SpinDown {
                 target_rate_rad_s: target,
             },
-            Maneuver::RaiseApsides => FlightManeuver::RaiseApsides,
-            Maneuver::LowerApsides => FlightManeuver::LowerApsides,
-            Maneuver::AdvancePerigee => FlightManeuver::AdvancePerigee,
-            Maneuver::RegressPerigee => FlightManeuver::RegressPerigee,
-            Maneuver::HoldApsides => FlightManeuver::KeepForce { force_m_s2: target },
-            Maneuver::FrozenOrbit => FlightManeuver::Freeze {
+            SelectableMode::RaiseApsides => Maneuver::RaiseApsides,
+            SelectableMode::LowerApsides => Maneuver::LowerApsides,
+            SelectableMode::AdvancePerigee => Maneuver::AdvancePerigee,
+            SelectableMode::RegressPerigee => Maneuver::RegressPerigee,
+            SelectableMode::HoldApsides => Maneuver::KeepForce { force_m_s2: target },
+            SelectableMode::FrozenOrbit => Maneuver::Freeze {
                 amplitude_m_s2: target,
             },
-            Maneuver::ReelTo => FlightManeuver::ReelTo { length_m: target },
-            Maneuver::Idle | Maneuver::Hold => return Telecommand::Hold,
+            SelectableMode::ReelTo => Maneuver::ReelTo { length_m: target },
+            SelectableMode::Idle | SelectableMode::Hold => return Telecommand::Hold,
         }),
     }
 }

@@ -55,17 +55,17 @@ pub struct Scenario {
     #[serde(default)]
     pub body: Body,
     /// Initial osculating orbit of the mass center.
-    pub orbit: Orbit,
+    pub orbit: OrbitSettings,
     /// The tethered pair and its initial spin.
-    pub tether: Tether,
+    pub tether: TetherSettings,
     /// Winch hardware.
-    pub winch: Winch,
+    pub winch: WinchSettings,
     /// The controller's tick, limits, timeouts, gains and law bounds.
     #[serde(default)]
     pub controller: ControllerSettings,
     /// Sensor errors.
     #[serde(default)]
-    pub sensors: Sensors,
+    pub sensors: SensorSettings,
     /// Telecommands on the timeline, in time order.
     #[serde(default, rename = "telecommand", skip_serializing_if = "Vec::is_empty")]
     pub telecommands: Vec<TimedTelecommand>,
@@ -102,7 +102,7 @@ impl Default for Body {
 /// Initial osculating elements of the mass center (planar orbit).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Orbit {
+pub struct OrbitSettings {
     /// Perigee altitude above the body's radius, m.
     pub perigee_altitude_m: f64,
     /// Eccentricity.
@@ -118,7 +118,7 @@ pub struct Orbit {
 /// The tethered pair.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Tether {
+pub struct TetherSettings {
     /// Normalized mass λ1 of end body 1 (λ2 = 1 − λ1); the controller's `lambda1`.
     pub lambda1: f64,
     /// Total mass of the pair, kg (turns specific tension into newtons).
@@ -139,7 +139,7 @@ pub struct Tether {
 /// Winch hardware.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Winch {
+pub struct WinchSettings {
     /// Largest reel rate, m/s; the controller's `winch_rate_max_m_s`.
     pub rate_max_m_s: f64,
     /// Largest reel acceleration, m/s²; the controller's `winch_accel_max_m_s2`.
@@ -165,7 +165,7 @@ pub struct ControllerSettings {
     /// Largest tolerated tether tension, N (above it: safe mode).
     pub tension_max_n: f64,
     /// What safe mode does.
-    pub safe_reaction: SafeReaction,
+    pub safe_reaction: SafeReactionSetting,
     /// Ticks without an α measurement before α is stale.
     pub alpha_timeout_ticks: u32,
     /// Ticks without a tether length reading before it is stale.
@@ -205,7 +205,7 @@ impl Default for ControllerSettings {
 /// What the controller does in safe mode (the controller's `SafeReaction`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum SafeReaction {
+pub enum SafeReactionSetting {
     /// Stop the winch and keep the length.
     HoldLength,
     /// Deploy to the longest length, where spin rate and tension are lowest.
@@ -215,7 +215,7 @@ pub enum SafeReaction {
 /// Sensor errors. All default to a perfect sensor.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct Sensors {
+pub struct SensorSettings {
     /// Standard deviation of the α measurement noise, rad.
     pub alpha_noise_rad: f64,
     /// Constant bias of the α measurement, rad.
@@ -251,7 +251,7 @@ pub enum OrbitSource {
 /// A maneuver mode a telecommand can select.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum Maneuver {
+pub enum SelectableMode {
     /// Winch idle (brake on).
     Idle,
     /// Hold the current length.
@@ -279,7 +279,7 @@ pub enum Maneuver {
 /// What a telecommand does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum CommandKind {
+pub enum TelecommandKind {
     /// Select a mode (`mode`, and `target` where the mode takes one).
     Select,
     /// Abort: stop the winch and go to hold.
@@ -293,10 +293,10 @@ pub struct TimedTelecommand {
     /// Time after the start, s.
     pub at_s: f64,
     /// What it does.
-    pub command: CommandKind,
+    pub command: TelecommandKind,
     /// The mode selected (for `select`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mode: Option<Maneuver>,
+    pub mode: Option<SelectableMode>,
     /// The mode's target, required by the modes that take one and refused by the others:
     /// the spin rate of `spin-up` and `spin-down`, rad/s; the constant F_r of
     /// `hold-apsides` or the amplitude A of `frozen-orbit`, m/s²; the tether length of

@@ -15,15 +15,15 @@
 //! Every draw comes from one ChaCha8 stream seeded by the scenario's seed, in a fixed
 //! order per tick, so a run is bit-for-bit repeatable on any machine.
 
-use crate::scenario::{OrbitSource, Sensors as SensorSettings};
+use crate::scenario::{OrbitSource, SensorSettings};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal, StandardUniform};
 use std::collections::VecDeque;
-use tether_controller::input::{
+use tether_controller::Tick;
+use tether_controller::{
     Elements as UplinkElements, Inputs, OrbitUpdate, Reading, StateFix, TetherReading,
 };
-use tether_controller::time::Tick;
 
 /// The truth a sensor sees at one tick.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -13,11 +13,11 @@
 use tether_sim::averaged::prediction::of_scenario as predict;
 use tether_sim::output::report::summarize;
 use tether_sim::output::report::{Rates, Summary};
-use tether_sim::scenario::{self, Maneuver, Scenario};
+use tether_sim::scenario::{self, Scenario, SelectableMode};
 use tether_sim::sil::{Flight, RunOptions, fly};
 
 /// Runs a built-in scenario for `duration_s`, optionally switching its law.
-fn run(name: &str, duration_s: f64, law: Option<Maneuver>) -> (Flight, Summary) {
+fn run(name: &str, duration_s: f64, law: Option<SelectableMode>) -> (Flight, Summary) {
     let mut s = scenario::builtin(name).expect("built-in scenario");
     s.duration_s = duration_s;
     if let Some(m) = law {
@@ -85,7 +85,11 @@ fn raise_apsides_raises_a_and_e_at_the_averaged_rate() {
 /// Table 3, [ȧ]min: the reverse schedule lowers a and e at the averaged rate (10 %).
 #[test]
 fn lower_apsides_lowers_a_and_e() {
-    let (_, summary) = run("raise-apsides", FOUR_ORBITS_S, Some(Maneuver::LowerApsides));
+    let (_, summary) = run(
+        "raise-apsides",
+        FOUR_ORBITS_S,
+        Some(SelectableMode::LowerApsides),
+    );
     let (full, avg) = rates(&summary);
     assert!(
         full.a_m_per_h.unwrap() < 0.0 && full.e_per_day.unwrap() < 0.0,
@@ -119,7 +123,7 @@ fn regress_perigee_regresses_omega() {
     let (_, summary) = run(
         "advance-perigee",
         FOUR_ORBITS_S,
-        Some(Maneuver::RegressPerigee),
+        Some(SelectableMode::RegressPerigee),
     );
     let (full, avg) = rates(&summary);
     let r = ratio(full.omega_deg_per_s, avg.omega_deg_per_s);

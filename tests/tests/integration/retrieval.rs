@@ -1,8 +1,8 @@
 //! The energy jump of a retrieval (paper Fig 6, Eqs 16–19) flown by the controller's
 //! reel-to maneuver on the full dynamics.
 
-use tether_controller::law::switching::transition_time_s;
 use tether_controller::log::Reason;
+use tether_controller::transition_time_s;
 use tether_sim::scenario;
 use tether_sim::sil::{Flight, RunOptions, fly};
 

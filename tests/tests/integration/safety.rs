@@ -3,7 +3,7 @@
 //! damaged log is read up to its last valid record.
 
 use tether_controller::log::{HEADER_LEN, RECORD_LEN, Reason};
-use tether_controller::mode::{Limit, StopReason};
+use tether_controller::{Limit, StopReason};
 use tether_sim::logbook::{Completeness, Log};
 use tether_sim::scenario::{self, FaultKind, Scenario, TimedFault};
 use tether_sim::sil::{Flight, RunOptions, fly};

@@ -3,10 +3,10 @@
 //! derived from Table 2 flies the paper's regime.
 
 use proptest::prelude::*;
-use tether_controller::config::{Field, Range};
 use tether_controller::log::{Reason, Verdict};
-use tether_controller::mode::{Rejection, StopReason};
 use tether_controller::{Config, ConfigError};
+use tether_controller::{Field, Range};
+use tether_controller::{Rejection, StopReason};
 use tether_sim::scenario::{self, MAX_APOGEE_BODY_RADII, Scenario, mapping};
 use tether_sim::sil::{Flight, RunOptions, fly};
 

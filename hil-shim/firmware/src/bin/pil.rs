@@ -35,7 +35,7 @@ use defmt_rtt as _;
 #[cfg(not(feature = "rtt"))]
 use defmt_semihosting as _;
 use panic_semihosting as _;
-use tether_controller::config::Problem;
+use tether_controller::Problem;
 use tether_controller::{Config, Mode};
 use tether_hil::link::{ENCODED_LEN_MAX, LinkState, TargetLink};
 use tether_hil_firmware::{exit::exit, stack, uart::Uart};

@@ -25,7 +25,7 @@ use core::fmt::Write;
 use core::hint::black_box;
 use cortex_m_rt::entry;
 use panic_semihosting as _;
-use tether_controller::input::{
+use tether_controller::{
     Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading,
 };
 use tether_controller::{Config, Controller, Maneuver, Tick};

@@ -9,12 +9,10 @@ use crate::link::records::records;
 use crate::link::{
     ConfigureMessage, ConfiguredMessage, ENCODED_LEN_MAX, Received, SensorMessage, Verdict,
 };
-use tether_controller::config::Problem;
-use tether_controller::input::{
-    Elements, Inputs, OrbitUpdate, Reading, Telecommand, TetherReading,
-};
+use tether_controller::Problem;
 use tether_controller::log::Record;
 use tether_controller::{Config, Maneuver, Mode, Tick};
+use tether_controller::{Elements, Inputs, OrbitUpdate, Reading, Telecommand, TetherReading};
 
 /// Stale after more than 3 target ticks without a good frame.
 const TIMEOUT_TICKS: u64 = 3;
@@ -349,7 +347,7 @@ fn every_config_field_round_trips() {
         perigee_floor_altitude_m: 50_000.0,
         spin_rate_max_rad_s: 0.125,
         tension_max_n: 321.0,
-        safe_reaction: tether_controller::config::SafeReaction::HoldLength,
+        safe_reaction: tether_controller::SafeReaction::HoldLength,
         alpha_timeout_ticks: 7,
         length_timeout_ticks: 8,
         tension_timeout_ticks: 9,

@@ -15,22 +15,22 @@
 //! [`VERSION`]. A `serde` feature in the controller would
 //! make this module unnecessary.
 //!
-//! [`tick`]: crate::link::wire::tick
-//! [`inputs`]: crate::link::wire::inputs
-//! [`mode`]: crate::link::wire::mode
-//! [`winch_command`]: crate::link::wire::winch_command
-//! [`config`]: crate::link::wire::config
-//! [`problem`]: crate::link::wire::problem
+//! [`tick`]: crate::link::mirror::tick
+//! [`inputs`]: crate::link::mirror::inputs
+//! [`mode`]: crate::link::mirror::mode
+//! [`winch_command`]: crate::link::mirror::winch_command
+//! [`config`]: crate::link::mirror::config
+//! [`problem`]: crate::link::mirror::problem
 //! [`VERSION`]: crate::link::frame::VERSION
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
-use tether_controller::config::{Problem, SafeReaction};
-use tether_controller::input::{
+use tether_controller::Tick;
+use tether_controller::{Config, WinchCommand};
+use tether_controller::{
     Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading,
 };
-use tether_controller::mode::{Maneuver, Mode};
-use tether_controller::time::Tick;
-use tether_controller::{Config, WinchCommand};
+use tether_controller::{Maneuver, Mode};
+use tether_controller::{Problem, SafeReaction};
 
 #[derive(Serialize, Deserialize)]
 struct ReadingWire<T> {

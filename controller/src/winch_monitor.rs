@@ -3,7 +3,7 @@
 //!
 //! Summary: the limiter plans one rate per tick ([`crate::winch::WinchLimiter`]), inside
 //! the acceleration limit, so a healthy winch reaches the rate planned at tick k by tick
-//! k + 1. [`WinchMonitor`](crate::tracking::WinchMonitor) compares every fresh encoder
+//! k + 1. [`WinchMonitor`](crate::winch_monitor::WinchMonitor) compares every fresh encoder
 //! rate with the rate planned one tick before the reading was taken; when
 //! |measured − planned| exceeds the band for more than `winch_tracking_ticks`
 //! consecutive readings, the winch is off plan (a stalled drum reads too slow, a slipping
@@ -15,7 +15,7 @@
 //! (l + v²/2a) leaves the limiter's whole-tick profile by up to a·Δt/2 on the last ticks
 //! (measured in SIL: 0.77·a·Δt with the raise-apsides winch, 0.50·a·Δt with the spin-up
 //! one). The tolerance covers motor lag and tachometer noise. Planned rates are kept for
-//! the last [`HISTORY`](crate::tracking::HISTORY) ticks with their tick, so a reading of
+//! the last [`HISTORY`](crate::winch_monitor::HISTORY) ticks with their tick, so a reading of
 //! age a is compared with the plan of tick now − a − 1; an older reading, a missing or
 //! non-finite one, or a tick without a stored plan is no evidence either way and leaves
 //! the count unchanged. The stale-length fault covers a silent encoder.
