@@ -1,14 +1,19 @@
 //! What each `tether-sim` command does; `main.rs` only parses and reports errors.
 
-use crate::averaged::prediction::{self, Prediction};
-use crate::cli::{Command, LogCommand, ModelChoice, MonteCarloArgs, PilArgs, RunArgs};
+use crate::averaged::prediction;
+use crate::cli::{
+    CampaignArgs, Command, LogCommand, MergeArgs, ModelChoice, MonteCarloArgs, MonteCarloCommand,
+    PilArgs, RunArgs, Verbosity,
+};
 use crate::logbook::{self, Log};
 use crate::montecarlo::{self, Shard, ShardResult};
 use crate::outcome::Outcome;
-use crate::output::figures;
+use crate::output::events;
+use crate::output::figures::{self, RunData};
 use crate::output::output_folder::{OutputError, OutputFolder};
 use crate::output::plot;
 use crate::output::report::{self, Summary};
+use crate::output::report_page::{self, ReportError};
 use crate::output::ulog;
 use crate::scenario::{self, Scenario};
 use crate::sil::{self, Flight, Row, RunOptions};
@@ -167,6 +172,9 @@ pub enum AppError {
     /// The output folder could not be prepared or put in place.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// `report.html` could not be built.
+    #[error(transparent)]
+    Report(#[from] ReportError),
 }
 
 impl AppError {
@@ -196,6 +204,10 @@ impl AppError {
             Self::Store(e) => match e {
                 montecarlo::StoreError::OtherCampaign(_) => INVALID_INPUT,
                 montecarlo::StoreError::File { .. } => IO,
+            },
+            Self::Report(e) => match e {
+                ReportError::Io { .. } => IO,
+                ReportError::Summary { .. } => INVALID_INPUT,
             },
             Self::Encode { .. } => INTERNAL,
         }
@@ -234,13 +246,13 @@ fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), AppError
     write(path, json + "\n")
 }
 
-/// Runs one command.
+/// Runs one command, printing as much as `verbosity` asks.
 ///
 /// # Errors
 /// [`AppError`] with the context of the failure.
-pub fn execute(command: &Command) -> Result<Finished, AppError> {
+pub fn execute(command: &Command, verbosity: Verbosity) -> Result<Finished, AppError> {
     match command {
-        Command::Run(args) => run(args),
+        Command::Run(args) => run(args, verbosity),
         Command::Scenarios { json } => {
             let list: Vec<(&str, String)> = scenario::BUILTIN
                 .iter()
@@ -277,8 +289,22 @@ pub fn execute(command: &Command) -> Result<Finished, AppError> {
             Ok(Finished::Nominal)
         }
         Command::Log(cmd) => log(cmd),
-        Command::Montecarlo(args) => montecarlo_command(args),
-        Command::Pil(args) => pil(args),
+        Command::Montecarlo(args) => montecarlo_command(args, verbosity),
+        Command::Pil(args) => pil(args, verbosity),
+        Command::Report { dir } => {
+            let path = report_page::rebuild(dir)?;
+            if verbosity > Verbosity::Quiet {
+                emit(&format!("report written to {}\n", path.display()))?;
+            }
+            Ok(Finished::Nominal)
+        }
+        Command::Completions { shell } => {
+            let mut script = Vec::new();
+            let mut cli = <crate::cli::Cli as clap::CommandFactory>::command();
+            clap_complete::generate(*shell, &mut cli, "tether-sim", &mut script);
+            emit_bytes(&script)?;
+            Ok(Finished::Nominal)
+        }
     }
 }
 
@@ -311,6 +337,7 @@ fn with_overrides(
     mut s: Scenario,
     duration_s: Option<f64>,
     seed: Option<u64>,
+    verbosity: Verbosity,
 ) -> Result<(Scenario, Vec<f64>), AppError> {
     let mut dropped = Vec::new();
     if let Some(d) = duration_s {
@@ -331,7 +358,7 @@ fn with_overrides(
         source_name: s.name.clone(),
         error,
     })?;
-    if !dropped.is_empty() {
+    if !dropped.is_empty() && verbosity > Verbosity::Quiet {
         eprintln!(
             "note: {} telecommand(s) after the end of the run (at {dropped:?} s) not sent",
             dropped.len()
@@ -371,9 +398,9 @@ fn check_sample(asked: Option<f64>) -> Result<(), AppError> {
     }
 }
 
-fn progress_bar(s: &Scenario) -> Option<indicatif::ProgressBar> {
+fn progress_bar(s: &Scenario, verbosity: Verbosity) -> Option<indicatif::ProgressBar> {
     // Runs longer than a few seconds of wall time: about 2 simulated hours and up.
-    (s.duration_s > 7_200.0).then(|| {
+    (s.duration_s > 7_200.0 && verbosity > Verbosity::Quiet).then(|| {
         let bar = indicatif::ProgressBar::new(1000);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
@@ -388,11 +415,11 @@ fn progress_bar(s: &Scenario) -> Option<indicatif::ProgressBar> {
 
 /// The scenario a `run` flies: as given, or run K of a campaign (`--campaign-seed`,
 /// `--campaign-run`) with that run's dispersions, bit for bit as the campaign flew it.
-fn scenario_of_run(args: &RunArgs) -> Result<(Scenario, Vec<f64>), AppError> {
+fn scenario_of_run(args: &RunArgs, verbosity: Verbosity) -> Result<(Scenario, Vec<f64>), AppError> {
     let base = load(&args.scenario)?;
     match (args.campaign_seed, args.campaign_run) {
         (Some(seed), Some(run)) => {
-            let (base, dropped) = with_overrides(base, args.duration_s, None)?;
+            let (base, dropped) = with_overrides(base, args.duration_s, None, verbosity)?;
             let s = montecarlo::dispersed(&base, seed, run);
             s.validate().map_err(|error| AppError::Scenario {
                 source_name: format!("{} run {run} of campaign seed {seed}", s.name),
@@ -400,41 +427,117 @@ fn scenario_of_run(args: &RunArgs) -> Result<(Scenario, Vec<f64>), AppError> {
             })?;
             Ok((s, dropped))
         }
-        _ => with_overrides(base, args.duration_s, args.seed),
+        _ => with_overrides(base, args.duration_s, args.seed, verbosity),
     }
 }
 
+/// A progress line on stderr under `-v`.
+fn say(verbosity: Verbosity, text: &str) {
+    if verbosity == Verbosity::Verbose {
+        eprintln!("{text}");
+    }
+}
+
+/// Under `-v`: the controller's decisions, one line each, on stderr.
+fn say_decisions(verbosity: Verbosity, flight: &Flight) {
+    if verbosity < Verbosity::Verbose {
+        return;
+    }
+    let decisions = events::of_records(&flight.records, flight.tick_s);
+    eprintln!(
+        "{} log records, {} decisions (mode changes, refusals, faults, safe mode):",
+        flight.records.len(),
+        decisions.len()
+    );
+    for e in &decisions {
+        eprintln!(
+            "  t = {:>12} s  {:<11}  {}",
+            report::round_us(e.t_s),
+            e.kind.name(),
+            e.text
+        );
+    }
+}
+
+/// Flies the full model with a progress bar (and `-v`'s progress lines).
+fn fly_full(
+    s: &Scenario,
+    args: &RunArgs,
+    verbosity: Verbosity,
+    interrupt: &'static AtomicBool,
+) -> Result<Flight, AppError> {
+    let sample_s = sample_period_s(s, args.sample_s);
+    say(
+        verbosity,
+        &format!(
+            "flying {}: {} s in ticks of {} s, one time-series row every {} s",
+            s.name,
+            s.duration_s,
+            s.tick_s(),
+            sample_s.max(s.tick_s())
+        ),
+    );
+    let started = Instant::now();
+    let bar = progress_bar(s, verbosity);
+    let report = |x: f64| {
+        if let Some(b) = &bar {
+            b.set_position((x * 1000.0) as u64);
+        }
+    };
+    let options = RunOptions {
+        sample_period_s: sample_s,
+        progress: Some(&report),
+        interrupt: Some(interrupt),
+    };
+    let flight = sil::fly(s, &options)?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let wall = started.elapsed().as_secs_f64();
+    say(
+        verbosity,
+        &format!("flown in {wall:.1} s: {} ticks", flight.ticks),
+    );
+    say_decisions(verbosity, &flight);
+    Ok(flight)
+}
+
+/// Prints a run's summary: the table, its outcome line alone (`-q`), or JSON.
+fn print_summary(
+    summary: &Summary,
+    out: &Path,
+    json: bool,
+    verbosity: Verbosity,
+) -> Result<(), AppError> {
+    if json {
+        let json = serde_json::to_string_pretty(summary).map_err(encoding(out))?;
+        return emit(&(json + "\n"));
+    }
+    let table = report::summary_table(summary);
+    if verbosity == Verbosity::Quiet {
+        let outcome = table.lines().next().unwrap_or_default();
+        return emit(&format!("{outcome}\n"));
+    }
+    emit(&table)?;
+    emit(&format!("report written to {}\n", out.display()))
+}
+
 /// `tether-sim run`.
-fn run(args: &RunArgs) -> Result<Finished, AppError> {
+fn run(args: &RunArgs, verbosity: Verbosity) -> Result<Finished, AppError> {
     check_sample(args.sample_s)?;
-    let (s, dropped) = scenario_of_run(args)?;
+    let (s, dropped) = scenario_of_run(args, verbosity)?;
     // Before anything is simulated: the folder must be writable and replaceable.
     let folder = OutputFolder::prepare(&args.out, args.replace)?;
     let interrupt = catch_signals();
     let started = Instant::now();
-    let flight = if args.model == ModelChoice::Averaged {
-        None
-    } else {
-        let bar = progress_bar(&s);
-        let report = |x: f64| {
-            if let Some(b) = &bar {
-                b.set_position((x * 1000.0) as u64);
-            }
-        };
-        let options = RunOptions {
-            sample_period_s: sample_period_s(&s, args.sample_s),
-            progress: Some(&report),
-            interrupt: Some(interrupt),
-        };
-        let flight = sil::fly(&s, &options)?;
-        if let Some(b) = bar {
-            b.finish_and_clear();
-        }
-        Some(flight)
+    let flight = match args.model {
+        ModelChoice::Averaged => None,
+        ModelChoice::Full | ModelChoice::Both => Some(fly_full(&s, args, verbosity, interrupt)?),
     };
     let prediction = if args.model == ModelChoice::Full {
         None
     } else {
+        say(verbosity, "averaged model: propagating the modes flown");
         Some(prediction::of_scenario(&s, flight.as_ref())?)
     };
     let mut summary = report::summarize(
@@ -444,21 +547,18 @@ fn run(args: &RunArgs) -> Result<Finished, AppError> {
         started.elapsed().as_secs_f64(),
     )?;
     summary.telecommands_not_sent = dropped;
-    write_outputs(
-        folder.path(),
-        &s,
-        flight.as_ref(),
-        prediction.as_ref(),
-        &summary,
-    )?;
+    say(
+        verbosity,
+        &format!("writing the output folder {}", args.out.display()),
+    );
+    let run = RunData {
+        scenario: &s,
+        flight: flight.as_ref(),
+        prediction: prediction.as_ref(),
+    };
+    write_outputs(folder.path(), run, &summary)?;
     let out = folder.commit()?;
-    if args.json {
-        let json = serde_json::to_string_pretty(&summary).map_err(encoding(&out))?;
-        emit(&(json + "\n"))?;
-    } else {
-        emit(&report::summary_table(&summary))?;
-        emit(&format!("report written to {}\n", out.display()))?;
-    }
+    print_summary(&summary, &out, args.json, verbosity)?;
     Ok(Finished::of(&summary.outcome))
 }
 
@@ -466,11 +566,12 @@ fn run(args: &RunArgs) -> Result<Finished, AppError> {
 /// of `run --model full` plus `pil.json` (the target's link health, the corruption
 /// injected, the drained records, the lockstep rate) and `pil-defmt.log` (the firmware's
 /// defmt log, decoded against the ELF's defmt table).
-fn pil(args: &PilArgs) -> Result<Finished, AppError> {
+fn pil(args: &PilArgs, verbosity: Verbosity) -> Result<Finished, AppError> {
     check_sample(args.sample_s)?;
-    let (s, dropped) = with_overrides(load(&args.scenario)?, args.duration_s, args.seed)?;
+    let (s, dropped) =
+        with_overrides(load(&args.scenario)?, args.duration_s, args.seed, verbosity)?;
     let folder = OutputFolder::prepare(&args.out, args.replace)?;
-    let bar = progress_bar(&s);
+    let bar = progress_bar(&s, verbosity);
     let report = |x: f64| {
         if let Some(b) = &bar {
             b.set_position((x * 1000.0) as u64);
@@ -488,11 +589,20 @@ fn pil(args: &PilArgs) -> Result<Finished, AppError> {
     let mut summary = report::summarize(&s, Some(&run.flight), None, run.link.wall_s)?;
     summary.telecommands_not_sent = dropped;
     let dir = folder.path();
-    write_outputs(dir, &s, Some(&run.flight), None, &summary)?;
+    let data = RunData {
+        scenario: &s,
+        flight: Some(&run.flight),
+        prediction: None,
+    };
+    write_outputs(dir, data, &summary)?;
     write_json(&dir.join("pil.json"), &run.link)?;
     let defmt_log = dir.join("pil-defmt.log");
     run.write_defmt_log(dir).map_err(io(&defmt_log))?;
     let out = folder.commit()?;
+    if verbosity == Verbosity::Quiet {
+        print_summary(&summary, &out, false, verbosity)?;
+        return Ok(Finished::of(&summary.outcome));
+    }
     emit(&report::summary_table(&summary))?;
     let (link, rx) = (&run.link, &run.link.end.health.rx);
     emit(&format!(
@@ -509,18 +619,13 @@ fn pil(args: &PilArgs) -> Result<Finished, AppError> {
     Ok(Finished::of(&summary.outcome))
 }
 
-/// Writes scenario.toml, timeseries.csv, averaged.csv, summary.json, commands.log and
-/// the plots into `dir`.
+/// Writes scenario.toml, timeseries.csv, averaged.csv, commands.log, run.ulg, the plots,
+/// report.html and (last) summary.json into `dir`.
 ///
 /// # Errors
-/// [`AppError::Io`] or [`AppError::Plot`].
-pub fn write_outputs(
-    dir: &Path,
-    s: &Scenario,
-    flight: Option<&Flight>,
-    prediction: Option<&Prediction>,
-    summary: &Summary,
-) -> Result<(), AppError> {
+/// [`AppError::Io`], [`AppError::Plot`] or [`AppError::Report`].
+pub fn write_outputs(dir: &Path, run: RunData<'_>, summary: &Summary) -> Result<(), AppError> {
+    let (s, flight, prediction) = (run.scenario, run.flight, run.prediction);
     let toml_path = dir.join("scenario.toml");
     let toml = s.to_toml().map_err(encoding(&toml_path))?;
     write(&toml_path, toml)?;
@@ -549,7 +654,8 @@ pub fn write_outputs(
         }
         write(&dir.join("averaged.csv"), text)?;
     }
-    figures::of_run(dir, flight, prediction)?;
+    figures::of_run(dir, run)?;
+    report_page::write(dir, summary)?;
     // Last: a summary on disk means every other file was written.
     write_json(&dir.join("summary.json"), summary)
 }
@@ -611,10 +717,10 @@ fn log(cmd: &LogCommand) -> Result<Finished, AppError> {
     Ok(Finished::Nominal)
 }
 
-/// `tether-sim montecarlo merge FILES`.
-fn merge_command(shard_files: &[PathBuf], out: &Path) -> Result<Finished, AppError> {
+/// `tether-sim montecarlo merge FILES --out DIR`.
+fn merge_command(args: &MergeArgs, verbosity: Verbosity) -> Result<Finished, AppError> {
     let mut shards = Vec::new();
-    for path in shard_files {
+    for path in &args.shards {
         let text = std::fs::read_to_string(path).map_err(io(path))?;
         let shard: ShardResult = serde_json::from_str(&text).map_err(|source| AppError::Shard {
             path: path.clone(),
@@ -623,8 +729,8 @@ fn merge_command(shard_files: &[PathBuf], out: &Path) -> Result<Finished, AppErr
         shards.push(shard);
     }
     let summary = montecarlo::merge(&shards)?;
-    std::fs::create_dir_all(out).map_err(io(out))?;
-    write_campaign(out, &summary)
+    std::fs::create_dir_all(&args.out).map_err(io(&args.out))?;
+    write_campaign(&args.out, &summary, verbosity)
 }
 
 /// One campaign run, as a Monte Carlo worker flies it: the drawn scenario validated like
@@ -651,10 +757,15 @@ fn fly_and_keep(
     seed: u64,
     todo: &[u32],
     store: &montecarlo::RunStore,
+    verbosity: Verbosity,
 ) -> Result<(Vec<montecarlo::RunResult>, bool), AppError> {
     let interrupt = catch_signals();
     let fly = |s: &Scenario| fly_campaign_run(s, interrupt);
-    let bar = indicatif::ProgressBar::new(todo.len() as u64);
+    let bar = if verbosity == Verbosity::Quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(todo.len() as u64)
+    };
     let keep_failure = std::sync::Mutex::new(None);
     let done = |r: &montecarlo::RunResult| {
         bar.inc(1);
@@ -681,19 +792,43 @@ fn fly_and_keep(
 /// `tether-sim montecarlo ...` (and `montecarlo merge FILES`). Every finished run is
 /// kept in `OUT/runs/` as it finishes; the same command again resumes an interrupted
 /// campaign, flying only the runs not kept yet.
-fn montecarlo_command(args: &MonteCarloArgs) -> Result<Finished, AppError> {
-    if args.scenario == "merge" {
-        return merge_command(&args.shards, &args.out);
+fn montecarlo_command(args: &MonteCarloArgs, verbosity: Verbosity) -> Result<Finished, AppError> {
+    match (&args.merge, &args.campaign) {
+        (Some(MonteCarloCommand::Merge(merge)), _) => merge_command(merge, verbosity),
+        (
+            None,
+            CampaignArgs {
+                scenario: Some(scenario),
+                out: Some(out),
+                ..
+            },
+        ) => campaign_command(&args.campaign, scenario, out, verbosity),
+        // clap requires both without a subcommand; a caller that builds the arguments
+        // by hand gets the usage error the command line would.
+        (None, _) => Err(AppError::Option {
+            option: "montecarlo",
+            value: "no scenario or no --out".to_owned(),
+            allowed: "a scenario and --out DIR, or `montecarlo merge SHARD.json... --out DIR`",
+        }),
     }
-    let (base, _) = with_overrides(load(&args.scenario)?, args.duration_s, None)?;
+}
+
+/// A campaign (or one shard of it).
+fn campaign_command(
+    args: &CampaignArgs,
+    scenario: &str,
+    out: &Path,
+    verbosity: Verbosity,
+) -> Result<Finished, AppError> {
+    let (base, _) = with_overrides(load(scenario)?, args.duration_s, None, verbosity)?;
     let shard = args
         .shard
         .as_deref()
         .map(Shard::parse)
         .transpose()?
         .unwrap_or(Shard::WHOLE);
-    let fingerprint = montecarlo::fingerprint(&base.to_toml().map_err(encoding(&args.out))?);
-    let store = montecarlo::RunStore::open(&args.out, &fingerprint, args.runs, args.seed)?;
+    let fingerprint = montecarlo::fingerprint(&base.to_toml().map_err(encoding(out))?);
+    let store = montecarlo::RunStore::open(out, &fingerprint, args.runs, args.seed)?;
     let indices: Vec<u32> = shard.runs(args.runs).collect();
     let mut results = store.load(&indices)?;
     let todo: Vec<u32> = indices
@@ -701,7 +836,7 @@ fn montecarlo_command(args: &MonteCarloArgs) -> Result<Finished, AppError> {
         .copied()
         .filter(|i| !results.iter().any(|r| r.run == *i))
         .collect();
-    if !results.is_empty() {
+    if !results.is_empty() && verbosity > Verbosity::Quiet {
         eprintln!(
             "resuming: {} of {} runs of this shard already kept in {}",
             results.len(),
@@ -709,7 +844,11 @@ fn montecarlo_command(args: &MonteCarloArgs) -> Result<Finished, AppError> {
             store.path().display()
         );
     }
-    let (flown, interrupted) = fly_and_keep(&base, args.seed, &todo, &store)?;
+    say(
+        verbosity,
+        &format!("flying {} runs of {} on every core", todo.len(), base.name),
+    );
+    let (flown, interrupted) = fly_and_keep(&base, args.seed, &todo, &store, verbosity)?;
     results.extend(flown);
     results.sort_by_key(|r| r.run);
     if interrupted {
@@ -730,24 +869,39 @@ fn montecarlo_command(args: &MonteCarloArgs) -> Result<Finished, AppError> {
         shard,
         outcomes: results,
     };
-    write_shard(&args.out, &result)
+    write_shard(out, &result, verbosity)
 }
 
 /// Writes `shard-K-of-N.json` (atomically); a whole campaign also gets its summary.
-fn write_shard(out: &Path, result: &ShardResult) -> Result<Finished, AppError> {
+fn write_shard(
+    out: &Path,
+    result: &ShardResult,
+    verbosity: Verbosity,
+) -> Result<Finished, AppError> {
     let shard = result.shard;
     let path = out.join(format!("shard-{}-of-{}.json", shard.index, shard.count));
     let json = serde_json::to_string_pretty(result).map_err(encoding(&path))? + "\n";
     crate::output::output_folder::write_atomically(&path, json.as_bytes()).map_err(io(&path))?;
-    emit(&format!("shard result written to {}\n", path.display()))?;
     if shard == Shard::WHOLE {
+        if verbosity > Verbosity::Quiet {
+            emit(&format!("shard result written to {}\n", path.display()))?;
+        }
         let summary = montecarlo::merge(std::slice::from_ref(result))?;
-        return write_campaign(out, &summary);
+        return write_campaign(out, &summary, verbosity);
     }
     let nominal = result
         .outcomes
         .iter()
         .all(montecarlo::RunResult::is_nominal);
+    let line = format!(
+        "{}: shard {} of {}, {} runs; result written to {}\n",
+        if nominal { "NOMINAL" } else { "NOT NOMINAL" },
+        shard.index,
+        shard.count,
+        result.outcomes.len(),
+        path.display()
+    );
+    emit(&line)?;
     Ok(if nominal {
         Finished::Nominal
     } else {
@@ -755,16 +909,38 @@ fn write_shard(out: &Path, result: &ShardResult) -> Result<Finished, AppError> {
     })
 }
 
-fn write_campaign(out: &Path, summary: &montecarlo::CampaignSummary) -> Result<Finished, AppError> {
+fn write_campaign(
+    out: &Path,
+    summary: &montecarlo::CampaignSummary,
+    verbosity: Verbosity,
+) -> Result<Finished, AppError> {
     let path = out.join("campaign.json");
     write_json(&path, summary)?;
-    emit(&montecarlo::campaign_table(summary))?;
-    emit(&format!("campaign summary written to {}\n", path.display()))?;
+    if verbosity == Verbosity::Quiet {
+        emit(&format!("{}\n", campaign_outcome(summary)))?;
+    } else {
+        emit(&montecarlo::campaign_table(summary))?;
+        emit(&format!("campaign summary written to {}\n", path.display()))?;
+    }
     Ok(if summary.all_nominal() {
         Finished::Nominal
     } else {
         Finished::NotNominal
     })
+}
+
+/// The campaign's outcome in one line (what `-q` prints).
+fn campaign_outcome(summary: &montecarlo::CampaignSummary) -> String {
+    let nominal = summary.outcomes.get("nominal").copied().unwrap_or(0);
+    let verdict = if summary.all_nominal() {
+        "NOMINAL"
+    } else {
+        "NOT NOMINAL"
+    };
+    format!(
+        "{verdict}: campaign {}, {nominal} of {} runs nominal",
+        summary.scenario, summary.runs
+    )
 }
 
 #[cfg(test)]

@@ -11,9 +11,45 @@ use std::path::PathBuf;
 #[derive(Debug, Parser)]
 #[command(name = "tether-sim", version = crate::VERSION, about, long_about = None, after_help = EXIT_CODES)]
 pub struct Cli {
+    /// How much to print.
+    #[command(flatten)]
+    pub verbosity: VerbosityArgs,
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+}
+
+/// `-q` and `-v`, accepted before or after the subcommand.
+#[derive(Debug, Args)]
+pub struct VerbosityArgs {
+    /// Quiet: print only errors and the outcome line.
+    #[arg(short, long, global = true, conflicts_with = "verbose")]
+    pub quiet: bool,
+    /// Verbose: also print progress and every decision of the controller (on stderr).
+    #[arg(short, long, global = true)]
+    pub verbose: bool,
+}
+
+/// How much a command prints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Verbosity {
+    /// Errors and the outcome line only (`-q`).
+    Quiet,
+    /// The summary, notes and a progress bar for long runs (the default).
+    Normal,
+    /// Also progress of every stage and the controller's decisions (`-v`).
+    Verbose,
+}
+
+impl VerbosityArgs {
+    /// The level the flags ask for.
+    pub fn level(&self) -> Verbosity {
+        match (self.quiet, self.verbose) {
+            (true, _) => Verbosity::Quiet,
+            (false, true) => Verbosity::Verbose,
+            (false, false) => Verbosity::Normal,
+        }
+    }
 }
 
 /// The exit codes, as `--help` shows them (the values are `app::exit_code`'s).
@@ -48,8 +84,19 @@ pub enum Command {
     /// Read a winch command log written by a run or downlinked from orbit.
     #[command(subcommand)]
     Log(LogCommand),
-    /// Monte Carlo campaign over a scenario's dispersions.
+    /// Monte Carlo campaign over a scenario's dispersions (`montecarlo merge` joins the
+    /// shards of one).
     Montecarlo(MonteCarloArgs),
+    /// Rebuild `report.html` of an output folder from the files in it.
+    Report {
+        /// The output folder of a `run` or `pil`.
+        dir: PathBuf,
+    },
+    /// Print a shell completion script: `tether-sim completions bash > tether-sim.bash`.
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
     /// Fly a scenario processor-in-the-loop: the controller on the `pil` firmware under
     /// QEMU (mps2-an386), the plant here; the same report as `run` plus `pil.json`.
     Pil(PilArgs),
@@ -172,13 +219,43 @@ pub enum LogCommand {
     },
 }
 
-/// Arguments of `montecarlo`.
+/// Arguments of `montecarlo`: a campaign, or the `merge` subcommand.
 #[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct MonteCarloArgs {
-    /// `merge` to join shard results, or a built-in scenario name or a scenario file.
-    pub scenario: String,
-    /// Shard result files to join (with `merge`).
+    /// `merge`: join shard results (its own options, see `montecarlo merge --help`).
+    #[command(subcommand)]
+    pub merge: Option<MonteCarloCommand>,
+    /// The campaign to fly.
+    #[command(flatten)]
+    pub campaign: CampaignArgs,
+}
+
+/// Subcommands of `montecarlo`.
+#[derive(Debug, Subcommand)]
+pub enum MonteCarloCommand {
+    /// Join the shard results of one campaign (every run exactly once) into its
+    /// `campaign.json`.
+    Merge(MergeArgs),
+}
+
+/// Arguments of `montecarlo merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shard result files (`shard-K-of-N.json`), every shard of the campaign.
+    #[arg(required = true)]
     pub shards: Vec<PathBuf>,
+    /// Output folder for `campaign.json`.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Arguments of a Monte Carlo campaign.
+#[derive(Debug, Args)]
+pub struct CampaignArgs {
+    /// A built-in scenario name or a scenario file (`./merge` for a file named so).
+    #[arg(required = true)]
+    pub scenario: Option<String>,
     /// Number of runs in the whole campaign.
     #[arg(long, default_value_t = 16)]
     pub runs: u32,
@@ -194,6 +271,6 @@ pub struct MonteCarloArgs {
     /// Output folder for the campaign summary and shard result; finished runs are kept
     /// in its `runs/` as they finish, and the same command resumes an interrupted
     /// campaign.
-    #[arg(long)]
-    pub out: PathBuf,
+    #[arg(long, required = true)]
+    pub out: Option<PathBuf>,
 }

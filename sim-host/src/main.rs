@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let cli = tether_sim::cli::Cli::parse();
-    match tether_sim::app::execute(&cli.command) {
+    match tether_sim::app::execute(&cli.command, cli.verbosity.level()) {
         Ok(finished) => ExitCode::from(finished.exit_code()),
         Err(error) => {
             eprintln!("error: {error}");

@@ -1,28 +1,52 @@
 //! The figures a run and a command log produce (SVG, drawn by [`crate::output::plot`]).
+//!
+//! Every time plot marks the controller's decisions (mode changes, refusals, faults, safe
+//! mode) as vertical lines; long series are drawn as bucket means inside their min/max
+//! envelope ([`crate::output::decimate`]).
 
 use crate::averaged::mean_elements::MeanElements;
 use crate::averaged::prediction::Prediction;
 use crate::logbook::{self, Log};
-use crate::output::plot::{self, Panel, PlotError, Series};
-use crate::sil::Row;
-use crate::sil::{self, Flight};
+use crate::outcome::{self, ModeSpan};
+use crate::output::decimate::{self, Decimator, Sample};
+use crate::output::events::{self, Event};
+use crate::output::plot::{self, Figure, Level, Marker, Panel, PlotError, Series, Style};
+use crate::scenario::Scenario;
+use crate::sil::{self, Flight, Row};
 use std::path::Path;
+use tether_controller::log::Record;
+
+/// The figure files a run writes, in the order the report shows them.
+pub const RUN_FIGURES: [&str; 4] = ["elements.svg", "tether.svg", "loads.svg", "switching.svg"];
+
+/// What the run figures are drawn from.
+#[derive(Clone, Copy)]
+pub struct RunData<'a> {
+    /// The scenario flown (its limits).
+    pub scenario: &'a Scenario,
+    /// The closed-loop flight, when the full model ran.
+    pub flight: Option<&'a Flight>,
+    /// The averaged prediction, when it ran.
+    pub prediction: Option<&'a Prediction>,
+}
 
 /// The figures of a run: `elements.svg` (mean a, e, ω of the full model against the
-/// averaged model), `tether.svg` (length, reel rate, spin rate, h_s) and `switching.svg`
-/// (the phase of every length transition against its ideal switching point).
+/// averaged model), `tether.svg` (mode, length, reel rate, spin rate, drift of the orbit
+/// mean of h_s), `loads.svg` (tension and its limit, energy against the winch's work)
+/// and `switching.svg` (the phase of every length transition against its ideal point).
 ///
 /// # Errors
 /// [`PlotError`] when a file cannot be drawn.
-pub fn of_run(
-    dir: &Path,
-    flight: Option<&Flight>,
-    prediction: Option<&Prediction>,
-) -> Result<(), PlotError> {
-    elements_figure(dir, flight, prediction)?;
-    if let Some(fl) = flight {
-        tether_figure(dir, fl)?;
-        switching_figure(dir, fl)?;
+pub fn of_run(dir: &Path, run: RunData<'_>) -> Result<(), PlotError> {
+    let events = run
+        .flight
+        .map_or_else(Vec::new, |f| events::of_records(&f.records, f.tick_s));
+    let markers = markers(&events);
+    elements_figure(dir, run, &markers)?;
+    if let Some(fl) = run.flight {
+        tether_figure(dir, fl, &markers)?;
+        loads_figure(dir, run.scenario, fl, &markers)?;
+        switching_figure(dir, fl, &markers)?;
     }
     Ok(())
 }
@@ -31,198 +55,348 @@ fn hours(t_s: f64) -> f64 {
     t_s / 3_600.0
 }
 
-/// One line series.
-fn line<'a>(label: &'static str, points: &'a [(f64, f64)]) -> Series<'a> {
+/// The event markers, in hours, at most one per kind and bucket of the time axis (so a
+/// log of millions of refusals still draws in bounded size).
+fn markers(events: &[Event]) -> Vec<Marker> {
+    let end = events.iter().map(|e| e.t_s).fold(0.0, f64::max).max(1.0);
+    let mut seen = std::collections::BTreeSet::new();
+    events
+        .iter()
+        .filter(|e| seen.insert((e.kind, (e.t_s / end * decimate::BUCKETS as f64) as u64)))
+        .map(|e| Marker {
+            x: hours(e.t_s),
+            kind: e.kind,
+        })
+        .collect()
+}
+
+/// A line series of `points` (decimated when long).
+fn line(label: &str, points: &[(f64, f64)]) -> Series {
     Series {
-        label,
-        points,
-        dots: false,
+        label: label.to_owned(),
+        samples: decimate::samples(points),
+        style: Style::Line,
+    }
+}
+
+/// A dot series of `points`, each drawn.
+fn dots(label: &str, points: &[(f64, f64)]) -> Series {
+    let samples = points.iter().map(|&(x, y)| Sample::exact(x, y)).collect();
+    Series {
+        label: label.to_owned(),
+        samples,
+        style: Style::Dots,
     }
 }
 
 /// `elements.svg`: mean a, e, ω of the full model (orbit means) and of the averaged
 /// model. A model that did not run gets no legend entry: an averaged-only run claims no
 /// full model.
-fn elements_figure(
-    dir: &Path,
-    flight: Option<&Flight>,
-    prediction: Option<&Prediction>,
-) -> Result<(), PlotError> {
-    let means = |f: fn(&sil::WindowMean) -> f64| -> Vec<(f64, f64)> {
-        flight
-            .map(|fl| fl.means.iter().map(|m| (hours(m.t_s), f(m))).collect())
-            .unwrap_or_default()
-    };
-    let averaged = |f: fn(&MeanElements) -> f64| -> Vec<(f64, f64)> {
-        prediction
-            .map(|p| p.history.iter().map(|(t, el)| (hours(*t), f(el))).collect())
-            .unwrap_or_default()
-    };
-    let a = (
-        means(|m| m.a_m / 1e3),
-        averaged(|el| el.semi_major_axis_m / 1e3),
-    );
-    let e = (means(|m| m.e), averaged(|el| el.eccentricity));
-    let w = (
-        means(|m| m.omega_rad.to_degrees()),
-        averaged(|el| el.arg_perigee_rad.to_degrees()),
-    );
-    type Curves = (Vec<(f64, f64)>, Vec<(f64, f64)>);
-    fn pair(curves: &Curves) -> Vec<Series<'_>> {
-        let (full, avg) = curves;
+fn elements_figure(dir: &Path, run: RunData<'_>, markers: &[Marker]) -> Result<(), PlotError> {
+    type Of<T> = fn(&T) -> f64;
+    let curves = |full: Of<sil::WindowMean>, avg: Of<MeanElements>| {
+        let means: Vec<(f64, f64)> = run.flight.map_or_else(Vec::new, |fl| {
+            fl.means.iter().map(|m| (hours(m.t_s), full(m))).collect()
+        });
+        let averaged: Vec<(f64, f64)> = run.prediction.map_or_else(Vec::new, |p| {
+            p.history
+                .iter()
+                .map(|(t, el)| (hours(*t), avg(el)))
+                .collect()
+        });
         [
-            line("full model (orbit means)", full),
-            line("averaged model", avg),
+            line("full model (orbit means)", &means),
+            line("averaged model", &averaged),
         ]
         .into_iter()
-        .filter(|s| !s.points.is_empty())
-        .collect()
-    }
-    let title = match (flight, prediction) {
+        .filter(|s| !s.samples.is_empty())
+        .collect::<Vec<_>>()
+    };
+    let empty = "shorter than one orbit: no orbit means, and no averaged model";
+    let panels = vec![
+        Panel::new(
+            "a (km)",
+            curves(|m| m.a_m / 1e3, |el| el.semi_major_axis_m / 1e3),
+            1e-6,
+            empty,
+        ),
+        Panel::new("e", curves(|m| m.e, |el| el.eccentricity), 1e-9, empty),
+        Panel::new(
+            "ω (deg)",
+            curves(
+                |m| m.omega_rad.to_degrees(),
+                |el| el.arg_perigee_rad.to_degrees(),
+            ),
+            1e-6,
+            empty,
+        ),
+    ];
+    let title = match (run.flight, run.prediction) {
         (Some(_), Some(_)) => "Mean elements: full dynamics in the loop against the averaged model",
         (Some(_), None) => "Mean elements: full dynamics in the loop",
         (None, _) => "Mean elements: averaged model only (the controller did not fly)",
     };
-    let panels = [
-        Panel {
-            y_label: "a (km)",
-            series: pair(&a),
-        },
-        Panel {
-            y_label: "e",
-            series: pair(&e),
-        },
-        Panel {
-            y_label: "ω (deg)",
-            series: pair(&w),
-        },
-    ];
-    plot::stacked(&dir.join("elements.svg"), title, "t (h)", &panels)
+    let figure = Figure {
+        title,
+        x_label: "t (h)",
+        panels,
+        markers: markers.to_vec(),
+    };
+    plot::draw(&dir.join("elements.svg"), &figure)
 }
 
-/// `tether.svg`: length, reel rate, spin rate and spin angular momentum.
-fn tether_figure(dir: &Path, fl: &Flight) -> Result<(), PlotError> {
-    let rows = |f: fn(&Row) -> f64| -> Vec<(f64, f64)> {
-        fl.rows.iter().map(|r| (hours(r.t_s), f(r))).collect()
+/// The mode as a named step line: one category per mode flown, in order of first use.
+fn mode_panel(timeline: &[ModeSpan]) -> Panel {
+    let mut categories: Vec<String> = Vec::new();
+    let mut points = Vec::new();
+    for span in timeline {
+        let i = categories
+            .iter()
+            .position(|c| *c == span.mode)
+            .unwrap_or_else(|| {
+                categories.push(span.mode.clone());
+                categories.len() - 1
+            });
+        points.push(Sample::exact(hours(span.from_s), i as f64));
+        points.push(Sample::exact(hours(span.to_s), i as f64));
+    }
+    let series = Series {
+        label: "mode".to_owned(),
+        samples: points,
+        style: Style::Line,
     };
-    let (length, rate) = (rows(|r| r.length_m / 1e3), rows(|r| r.length_rate_m_s));
-    let (spin, h) = (rows(|r| r.spin_rate_rad_s), rows(|r| r.spin_momentum_m2_s));
-    let panel = |y_label, label, points| Panel {
-        y_label,
-        series: vec![line(label, points)],
+    let mut panel = Panel::new("mode", vec![series], 0.0, "no records in the log");
+    panel.categories = categories;
+    panel
+}
+
+/// A row column against time, in hours.
+fn column(rows: &[Row], f: impl Fn(&Row) -> f64) -> Vec<(f64, f64)> {
+    rows.iter().map(|r| (hours(r.t_s), f(r))).collect()
+}
+
+/// The spin momentum's secular change: the orbit means minus the first (the spin
+/// oscillation within an orbit hides it in the samples), or the samples' drift from the
+/// start when the run has fewer than three orbit means.
+fn spin_momentum_panel(fl: &Flight) -> Panel {
+    let h0 = fl.rows.first().map_or(0.0, |r| r.spin_momentum_m2_s);
+    let resolution = 1e-9 * h0.abs().max(1e-9);
+    if fl.means.len() >= 3 {
+        let m0 = fl.means[0].spin_momentum_m2_s;
+        let pts: Vec<(f64, f64)> = fl
+            .means
+            .iter()
+            .map(|m| (hours(m.t_s), m.spin_momentum_m2_s - m0))
+            .collect();
+        let series = line("orbit mean − first orbit's", &pts);
+        return Panel::new("Δh_s orbit means (m²/s)", vec![series], resolution, "");
+    }
+    let pts = column(&fl.rows, |r| r.spin_momentum_m2_s - h0);
+    let series = line("sample − first sample", &pts);
+    Panel::new("Δh_s (m²/s)", vec![series], resolution, "no samples")
+}
+
+/// `tether.svg`: mode, length, reel rate, spin rate and the change of the spin momentum.
+fn tether_figure(dir: &Path, fl: &Flight, markers: &[Marker]) -> Result<(), PlotError> {
+    let rows = &fl.rows;
+    let panel = |y_label, label, points: Vec<(f64, f64)>, resolution| {
+        Panel::new(
+            y_label,
+            vec![line(label, &points)],
+            resolution,
+            "no samples",
+        )
     };
-    plot::stacked(
-        &dir.join("tether.svg"),
-        "Tether length, reel rate, spin rate and spin angular momentum",
-        "t (h)",
-        &[
-            panel("l (km)", "length", &length),
-            panel("dl/dt (m/s)", "reel rate", &rate),
-            panel("φ̇+α̇ (rad/s)", "spin rate", &spin),
-            panel("h_s (m²/s)", "spin momentum", &h),
-        ],
-    )
+    let panels = vec![
+        mode_panel(&fl.timeline),
+        panel("l (km)", "length", column(rows, |r| r.length_m / 1e3), 1e-9),
+        panel(
+            "dl/dt (m/s)",
+            "reel rate",
+            column(rows, |r| r.length_rate_m_s),
+            1e-9,
+        ),
+        panel(
+            "φ̇+α̇ (rad/s)",
+            "spin rate",
+            column(rows, |r| r.spin_rate_rad_s),
+            1e-12,
+        ),
+        spin_momentum_panel(fl),
+    ];
+    let figure = Figure {
+        title: "Mode, tether length, reel rate, spin rate and the change of spin momentum",
+        x_label: "t (h)",
+        panels,
+        markers: markers.to_vec(),
+    };
+    plot::draw(&dir.join("tether.svg"), &figure)
+}
+
+/// The winch's work −∫T dl per unit total mass from the samples (trapezoid rule), J/kg.
+fn sampled_work(rows: &[Row], total_mass_kg: f64) -> Vec<(f64, f64)> {
+    let mut work = 0.0;
+    let mut out = Vec::with_capacity(rows.len());
+    for (i, r) in rows.iter().enumerate() {
+        if let Some(p) = i.checked_sub(1).map(|j| &rows[j]) {
+            let tension = 0.5 * (p.tension_n + r.tension_n) / total_mass_kg;
+            work -= tension * (r.length_m - p.length_m);
+        }
+        out.push((hours(r.t_s), work));
+    }
+    out
+}
+
+/// `loads.svg`: tension against its limit, and the energy change against the winch's
+/// work (Eqs 16–19: they must agree).
+fn loads_figure(
+    dir: &Path,
+    s: &Scenario,
+    fl: &Flight,
+    markers: &[Marker],
+) -> Result<(), PlotError> {
+    let rows = &fl.rows;
+    let limit = s.controller.tension_max_n;
+    let mut tension = Panel::new(
+        "T (N)",
+        vec![line("tension", &column(rows, |r| r.tension_n))],
+        1e-9,
+        "no samples",
+    );
+    if limit.is_finite() && limit < 1e6 {
+        tension.levels.push(Level {
+            label: format!("limit {} N", crate::output::ticks::short(limit)),
+            y: limit,
+        });
+    }
+    let e0 = rows.first().map_or(0.0, |r| r.energy_j_kg);
+    let energy_series = vec![
+        line("E − E0", &column(rows, |r| r.energy_j_kg - e0)),
+        line(
+            "winch work −∫T dl (samples)",
+            &sampled_work(rows, s.tether.total_mass_kg),
+        ),
+    ];
+    let mut energy = Panel::new(
+        "energy (J/kg)",
+        energy_series,
+        1e-9 * e0.abs().max(1.0),
+        "no samples",
+    );
+    energy.levels.push(Level {
+        label: format!(
+            "work, every tick: {}",
+            crate::output::ticks::short(fl.energy.winch_work_j_kg)
+        ),
+        y: fl.energy.winch_work_j_kg,
+    });
+    let figure = Figure {
+        title: "Tether tension against its limit; energy change against the winch's work",
+        x_label: "t (h)",
+        panels: vec![tension, energy],
+        markers: markers.to_vec(),
+    };
+    plot::draw(&dir.join("loads.svg"), &figure)
+}
+
+/// Points (hours, value).
+type Points = Vec<(f64, f64)>;
+
+/// The switching transitions as (hours, midpoint deg) and (hours, error deg).
+fn switch_points(records: &[Record], tick_s: f64) -> (Points, Points) {
+    logbook::switches(records)
+        .iter()
+        .map(|sw| {
+            let t = hours(sw.start_tick as f64 * tick_s);
+            ((t, sw.mid_rad.to_degrees()), (t, sw.error_rad.to_degrees()))
+        })
+        .unzip()
 }
 
 /// `switching.svg`: the phase of every length transition's midpoint and its error
-/// against the ideal switching point.
-fn switching_figure(dir: &Path, fl: &Flight) -> Result<(), PlotError> {
-    type Points = Vec<(f64, f64)>;
-    let (mids, errors): (Points, Points) = logbook::switches(&fl.records)
-        .iter()
-        .map(|sw| {
-            let t = hours(sw.start_tick as f64 * fl.tick_s);
-            ((t, sw.mid_rad.to_degrees()), (t, sw.error_rad.to_degrees()))
-        })
-        .unzip();
-    let dots = |label, points| Series {
-        label,
-        points,
-        dots: true,
-    };
-    plot::stacked(
-        &dir.join("switching.svg"),
-        "Switching phases of the length transitions (midpoint against the ideal point)",
-        "t (h)",
-        &[
-            Panel {
-                y_label: "midpoint phase (deg)",
-                series: vec![dots("f or α at mid-transition", &mids)],
-            },
-            Panel {
-                y_label: "error (deg)",
-                series: vec![dots("midpoint − ideal", &errors)],
-            },
+/// against the ideal switching point, on a scale set by the bulk of the transitions (the
+/// engage transition, far from any switching point, is drawn on the edge and counted).
+fn switching_figure(dir: &Path, fl: &Flight, markers: &[Marker]) -> Result<(), PlotError> {
+    let (mids, errors) = switch_points(&fl.records, fl.tick_s);
+    let empty = "no length transition of a bang-bang law in this run";
+    let mut error = Panel::new(
+        "error (deg)",
+        vec![dots("midpoint − ideal", &errors)],
+        1e-3,
+        empty,
+    );
+    error.robust = true;
+    let figure = Figure {
+        title: "Switching phases of the length transitions (midpoint against the ideal point)",
+        x_label: "t (h)",
+        panels: vec![
+            Panel::new(
+                "midpoint phase (deg)",
+                vec![dots("f or α at mid-transition", &mids)],
+                1e-3,
+                empty,
+            ),
+            error,
         ],
-    )
+        markers: markers.to_vec(),
+    };
+    plot::draw(&dir.join("switching.svg"), &figure)
 }
 
-/// The figure of a command log, `log.svg`: commanded rates, lengths acted on, modes and
-/// switching errors against time.
+/// A record's field against time, decimated as it is read (bounded memory).
+fn record_series(log: &Log, label: &str, f: impl Fn(&Record) -> f64) -> Series {
+    let tick_h = log.tick_s() / 3_600.0;
+    let at = |r: &Record| r.tick.count() as f64 * tick_h;
+    let (t0, t1) = (
+        log.records.first().map_or(0.0, at),
+        log.records.last().map_or(1.0, at),
+    );
+    let mut d = Decimator::new(t0, t1);
+    for r in &log.records {
+        d.push(at(r), f(r));
+    }
+    Series {
+        label: label.to_owned(),
+        samples: d.finish(),
+        style: Style::Line,
+    }
+}
+
+/// The figure of a command log, `log.svg`: mode, commanded rate, length acted on and
+/// switching errors against time, with the log's decisions marked.
 ///
 /// # Errors
 /// [`PlotError`] when the file cannot be drawn.
 pub fn of_log(out: &Path, log: &Log) -> Result<(), PlotError> {
-    let tick_h = log.tick_s() / 3_600.0;
-    let at = |r: &tether_controller::log::Record| r.tick.count() as f64 * tick_h;
-    let rate: Vec<(f64, f64)> = log
+    let tick_s = log.tick_s();
+    let end_s = log
         .records
-        .iter()
-        .map(|r| (at(r), f64::from(r.command.signed_rate_m_s())))
-        .collect();
-    let length: Vec<(f64, f64)> = log
-        .records
-        .iter()
-        .map(|r| (at(r), f64::from(r.length_m) / 1e3))
-        .collect();
-    let mode: Vec<(f64, f64)> = log
-        .records
-        .iter()
-        .map(|r| (at(r), f64::from(r.mode_code)))
-        .collect();
-    let switches = logbook::switches(&log.records);
-    let errors: Vec<(f64, f64)> = switches
-        .iter()
-        .map(|sw| (sw.start_tick as f64 * tick_h, sw.error_rad.to_degrees()))
-        .collect();
-    plot::stacked(
-        &out.join("log.svg"),
-        "Winch command log",
-        "t (h)",
-        &[
-            Panel {
-                y_label: "commanded rate (m/s)",
-                series: vec![Series {
-                    label: "rate",
-                    points: &rate,
-                    dots: true,
-                }],
-            },
-            Panel {
-                y_label: "l acted on (km)",
-                series: vec![Series {
-                    label: "length",
-                    points: &length,
-                    dots: true,
-                }],
-            },
-            Panel {
-                y_label: "mode code",
-                series: vec![Series {
-                    label: "mode",
-                    points: &mode,
-                    dots: true,
-                }],
-            },
-            Panel {
-                y_label: "switch error (deg)",
-                series: vec![Series {
-                    label: "midpoint − ideal",
-                    points: &errors,
-                    dots: true,
-                }],
-            },
-        ],
-    )?;
-    Ok(())
+        .last()
+        .map_or(0.0, |r| r.tick.count() as f64 * tick_s);
+    let none = "the log holds no valid record";
+    let (_, errors) = switch_points(&log.records, tick_s);
+    let mut error = Panel::new(
+        "switch error (deg)",
+        vec![dots("midpoint − ideal", &errors)],
+        1e-3,
+        "no length transition of a bang-bang law in the log",
+    );
+    error.robust = true;
+    let rate = record_series(log, "commanded rate", |r| {
+        f64::from(r.command.signed_rate_m_s())
+    });
+    let length = record_series(log, "length", |r| f64::from(r.length_m) / 1e3);
+    let panels = vec![
+        mode_panel(&outcome::timeline(&log.records, tick_s, end_s)),
+        Panel::new("commanded rate (m/s)", vec![rate], 1e-6, none),
+        Panel::new("l acted on (km)", vec![length], 1e-9, none),
+        error,
+    ];
+    let figure = Figure {
+        title: "Winch command log",
+        x_label: "t (h)",
+        panels,
+        markers: markers(&events::of_records(&log.records, tick_s)),
+    };
+    plot::draw(&out.join("log.svg"), &figure)
 }

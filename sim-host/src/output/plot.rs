@@ -1,27 +1,103 @@
-//! SVG plots of a run: stacked panels sharing the time axis.
+//! SVG plots of a run: stacked panels sharing the time axis, each with its legend beside
+//! the data, the run's events marked as vertical lines, long series drawn as a line of
+//! bucket means inside their min/max envelope.
 //!
 //! Plots are drawn with `plotters` (SVG backend only: no font files or system libraries
 //! are needed, the text is left to the SVG viewer).
 
+use crate::output::decimate::Sample;
+use crate::output::events::EventKind;
+use crate::output::ticks;
+use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// A line through the samples, inside the band of their min/max envelope.
+    Line,
+    /// One dot per sample (events such as switching transitions).
+    Dots,
+}
+
 /// One curve of a panel.
-pub struct Series<'a> {
+pub struct Series {
     /// Legend label.
-    pub label: &'a str,
-    /// Points (x, y).
-    pub points: &'a [(f64, f64)],
-    /// Draw points as dots instead of a line (for switching events).
-    pub dots: bool,
+    pub label: String,
+    /// The samples (already decimated: see [`crate::output::decimate`]).
+    pub samples: Vec<Sample>,
+    /// Line or dots.
+    pub style: Style,
+}
+
+/// A horizontal reference line: a limit, a threshold.
+pub struct Level {
+    /// Legend label.
+    pub label: String,
+    /// Its value.
+    pub y: f64,
 }
 
 /// One panel: a y quantity against the shared x axis.
-pub struct Panel<'a> {
+pub struct Panel {
     /// Y axis label with its unit.
-    pub y_label: &'a str,
+    pub y_label: String,
     /// Curves drawn in the panel.
-    pub series: Vec<Series<'a>>,
+    pub series: Vec<Series>,
+    /// Reference lines (drawn dashed).
+    pub levels: Vec<Level>,
+    /// Names for the integer y values 0, 1, …: the y axis is categorical (modes).
+    pub categories: Vec<String>,
+    /// The smallest change of y that means something: a panel whose data span less is
+    /// drawn flat at its mean, with the threshold stated, not float noise at full scale.
+    pub resolution: f64,
+    /// Scale the y axis on the bulk of the data (2nd–98th percentile, widened); points
+    /// beyond are drawn on the edge and counted in the legend.
+    pub robust: bool,
+    /// Why the panel can be empty, shown in place of the data when it is.
+    pub empty_note: String,
+}
+
+impl Panel {
+    /// A panel of `series` with no levels or categories, resolution `resolution`.
+    pub fn new(y_label: &str, series: Vec<Series>, resolution: f64, empty_note: &str) -> Self {
+        Self {
+            y_label: y_label.to_owned(),
+            series,
+            levels: Vec::new(),
+            categories: Vec::new(),
+            resolution,
+            robust: false,
+            empty_note: empty_note.to_owned(),
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        self.series.iter().all(|s| s.samples.is_empty())
+    }
+}
+
+/// One event marker: a vertical line on every panel at `x`.
+#[derive(Debug, Clone, Copy)]
+pub struct Marker {
+    /// Where, in x units.
+    pub x: f64,
+    /// What kind (its colour).
+    pub kind: EventKind,
+}
+
+/// A figure: its title, x axis, panels and event markers.
+pub struct Figure<'a> {
+    /// Title above the panels.
+    pub title: &'a str,
+    /// X axis label with its unit.
+    pub x_label: &'a str,
+    /// The panels, top to bottom.
+    pub panels: Vec<Panel>,
+    /// Events marked on every panel.
+    pub markers: Vec<Marker>,
 }
 
 /// Why a plot could not be written.
@@ -41,101 +117,385 @@ const COLORS: [RGBColor; 4] = [
     RGBColor(148, 103, 189),
 ];
 
-/// Draws `panels` stacked vertically against a common x axis into an SVG file.
+/// The colour of an event kind's markers.
+fn marker_color(kind: EventKind) -> RGBColor {
+    match kind {
+        EventKind::Mode => RGBColor(120, 120, 120),
+        EventKind::Refusal => RGBColor(230, 120, 0),
+        EventKind::Fault => RGBColor(200, 0, 160),
+        EventKind::Safe => RGBColor(220, 0, 0),
+    }
+}
+
+/// Width of the figure and of the legend column beside the panels, px.
+const WIDTH: u32 = 1100;
+const LEGEND_W: u32 = 250;
+const PANEL_H: u32 = 230;
+
+type Area<'b> = DrawingArea<SVGBackend<'b>, Shift>;
+
+/// Draws `figure` into an SVG file.
 ///
 /// # Errors
 /// [`PlotError`] when the file cannot be written.
-pub fn stacked(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    panels: &[Panel<'_>],
-) -> Result<(), PlotError> {
-    let fail = |message: String| PlotError {
+pub fn draw(path: &Path, figure: &Figure<'_>) -> Result<(), PlotError> {
+    let fail = |e: &dyn std::fmt::Display| PlotError {
         path: path.display().to_string(),
-        message,
+        message: e.to_string(),
     };
-    let height = 40 + 260 * u32::try_from(panels.len()).unwrap_or(1);
-    let root = SVGBackend::new(path, (900, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    let n = u32::try_from(figure.panels.len().max(1)).unwrap_or(1);
+    let root = SVGBackend::new(path, (WIDTH, 40 + PANEL_H * n)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(&e))?;
     let root = root
-        .titled(title, ("sans-serif", 20))
-        .map_err(|e| fail(e.to_string()))?;
-    let areas = root.split_evenly((panels.len().max(1), 1));
-    let x_range = x_extent(panels);
-    for (panel, area) in panels.iter().zip(areas.iter()) {
-        let y_range = y_extent(panel);
-        let mut chart = ChartBuilder::on(area)
-            .margin(8)
-            .x_label_area_size(35)
-            .y_label_area_size(80)
-            .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
-            .map_err(|e| fail(e.to_string()))?;
-        chart
-            .configure_mesh()
-            .x_desc(x_label)
-            .y_desc(panel.y_label)
-            .draw()
-            .map_err(|e| fail(e.to_string()))?;
-        for (i, series) in panel.series.iter().enumerate() {
-            let color = COLORS[i % COLORS.len()];
-            let drawn = if series.dots {
-                chart.draw_series(
-                    series
-                        .points
-                        .iter()
-                        .map(|&p| Circle::new(p, 2, color.filled())),
-                )
-            } else {
-                chart.draw_series(LineSeries::new(series.points.iter().copied(), color))
-            };
-            drawn
-                .map_err(|e| fail(e.to_string()))?
-                .label(series.label)
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], color));
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| fail(e.to_string()))?;
+        .titled(figure.title, ("sans-serif", 20))
+        .map_err(|e| fail(&e))?;
+    let x_range = x_extent(&figure.panels, &figure.markers);
+    for (panel, area) in figure.panels.iter().zip(root.split_evenly((n as usize, 1))) {
+        let (plot_area, legend_area) = area.split_horizontally(WIDTH - LEGEND_W);
+        let legend = draw_panel(&plot_area, panel, x_range, figure).map_err(|e| fail(&e))?;
+        draw_legend(&legend_area, &legend).map_err(|e| fail(&e))?;
     }
-    root.present().map_err(|e| fail(e.to_string()))
+    root.present().map_err(|e| fail(&e))
 }
 
-fn x_extent(panels: &[Panel<'_>]) -> (f64, f64) {
+/// One legend entry: a swatch and a label.
+struct Entry {
+    label: String,
+    color: RGBColor,
+    swatch: Swatch,
+}
+
+#[derive(Clone, Copy)]
+enum Swatch {
+    Line,
+    Dot,
+    Dashed,
+    Band,
+    Note,
+}
+
+type DrawResult<T> = Result<T, DrawingAreaErrorKind<std::io::Error>>;
+
+/// Draws one panel's axes, data, levels and markers; returns its legend entries.
+fn draw_panel(
+    area: &Area<'_>,
+    panel: &Panel,
+    x_range: (f64, f64),
+    figure: &Figure<'_>,
+) -> DrawResult<Vec<Entry>> {
+    let scale = YScale::of(panel);
+    let (y0, y1) = scale.range;
+    let y_ticks = ticks::Ticks::new(y0, y1);
+    let x_ticks = ticks::Ticks::new(x_range.0, x_range.1);
+    let categories = &panel.categories;
+    let y_label_of = |v: &f64| {
+        if categories.is_empty() {
+            y_ticks.label(*v)
+        } else {
+            category_label(categories, *v)
+        }
+    };
+    let label_w = if categories.is_empty() {
+        y_ticks.widest(y0, y1)
+    } else {
+        categories
+            .iter()
+            .map(|c| c.chars().count())
+            .max()
+            .unwrap_or(1)
+    };
+    let mut chart = ChartBuilder::on(area)
+        .margin(8)
+        .x_label_area_size(38)
+        .y_label_area_size(28 + 7 * u32::try_from(label_w).unwrap_or(12))
+        .build_cartesian_2d(x_range.0..x_range.1, y0..y1)?;
+    let x_label_of = |v: &f64| x_ticks.label(*v);
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(figure.x_label)
+        .y_desc(panel.y_label.as_str())
+        .x_labels(8)
+        .x_label_formatter(&x_label_of)
+        .y_label_formatter(&y_label_of);
+    if categories.is_empty() {
+        mesh.y_labels(6);
+    } else {
+        mesh.y_labels(categories.len() * 2 + 1);
+    }
+    mesh.draw()?;
+    let mut legend = draw_markers(&mut chart, &figure.markers, (y0, y1))?;
+    if panel.is_empty() {
+        let (w, h) = area.dim_in_pixel();
+        let text = format!("no data: {}", panel.empty_note);
+        let at = (
+            i32::try_from(w / 4).unwrap_or(0),
+            i32::try_from(h / 2).unwrap_or(0),
+        );
+        area.draw(&Text::new(
+            text,
+            at,
+            ("sans-serif", 16).into_font().color(&BLACK),
+        ))?;
+        return Ok(legend);
+    }
+    legend.splice(0..0, draw_data(&mut chart, panel, &scale)?);
+    if let Some(note) = scale.note {
+        legend.push(Entry {
+            label: note,
+            color: BLACK,
+            swatch: Swatch::Note,
+        });
+    }
+    Ok(legend)
+}
+
+type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws the series and the levels of a panel, clamped to the scale; returns their
+/// legend entries.
+fn draw_data(chart: &mut Chart<'_, '_>, panel: &Panel, scale: &YScale) -> DrawResult<Vec<Entry>> {
+    let mut legend = Vec::new();
+    let clamp = |y: f64| scale.clamp(y);
+    for (i, series) in panel.series.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        let pts = &series.samples;
+        let banded = series.style == Style::Line && pts.iter().any(|s| s.lo < s.hi);
+        if banded {
+            let mut band: Vec<(f64, f64)> = pts.iter().map(|s| (s.x, clamp(s.hi))).collect();
+            band.extend(pts.iter().rev().map(|s| (s.x, clamp(s.lo))));
+            chart.draw_series(std::iter::once(Polygon::new(
+                band,
+                color.mix(0.25).filled(),
+            )))?;
+        }
+        let swatch = if series.style == Style::Dots {
+            let dot = |s: &Sample| Circle::new((s.x, clamp(s.y)), 2, color.filled());
+            chart.draw_series(pts.iter().map(dot))?;
+            Swatch::Dot
+        } else {
+            chart.draw_series(LineSeries::new(
+                pts.iter().map(|s| (s.x, clamp(s.y))),
+                color,
+            ))?;
+            Swatch::Line
+        };
+        let label = series.label.clone();
+        legend.push(Entry {
+            label,
+            color,
+            swatch,
+        });
+        if banded {
+            let label = "min–max envelope".to_owned();
+            legend.push(Entry {
+                label,
+                color,
+                swatch: Swatch::Band,
+            });
+        }
+    }
+    for level in &panel.levels {
+        let (x0, x1) = (chart.x_range().start, chart.x_range().end);
+        if !scale.shows(level.y) {
+            let label = format!("{} (off scale)", level.label);
+            legend.push(Entry {
+                label,
+                color: BLACK,
+                swatch: Swatch::Note,
+            });
+            continue;
+        }
+        let y = level.y;
+        chart.draw_series(DashedLineSeries::new(
+            [(x0, y), (x1, y)],
+            6,
+            4,
+            BLACK.stroke_width(1),
+        ))?;
+        legend.push(Entry {
+            label: level.label.clone(),
+            color: BLACK,
+            swatch: Swatch::Dashed,
+        });
+    }
+    Ok(legend)
+}
+
+/// Draws the event markers; returns a legend entry per kind drawn, with its count.
+fn draw_markers(
+    chart: &mut Chart<'_, '_>,
+    markers: &[Marker],
+    (y0, y1): (f64, f64),
+) -> DrawResult<Vec<Entry>> {
+    let mut legend = Vec::new();
+    for kind in EventKind::ALL {
+        let color = marker_color(kind);
+        let xs: Vec<f64> = markers
+            .iter()
+            .filter(|m| m.kind == kind)
+            .map(|m| m.x)
+            .collect();
+        if xs.is_empty() {
+            continue;
+        }
+        chart.draw_series(
+            xs.iter()
+                .map(|&x| PathElement::new([(x, y0), (x, y1)], color.mix(0.7).stroke_width(1))),
+        )?;
+        legend.push(Entry {
+            label: format!("{} ({})", kind.name(), xs.len()),
+            color,
+            swatch: Swatch::Line,
+        });
+    }
+    Ok(legend)
+}
+
+/// Draws the legend column beside a panel.
+fn draw_legend(area: &Area<'_>, entries: &[Entry]) -> DrawResult<()> {
+    let font = ("sans-serif", 13).into_font().color(&BLACK);
+    for (i, e) in entries.iter().enumerate() {
+        let y = 20 + 18 * i32::try_from(i).unwrap_or(0);
+        let style = e.color.stroke_width(2);
+        match e.swatch {
+            Swatch::Line => area.draw(&PathElement::new([(4, y), (24, y)], style))?,
+            Swatch::Dot => area.draw(&Circle::new((14, y), 3, e.color.filled()))?,
+            Swatch::Band => area.draw(&Rectangle::new(
+                [(4, y - 5), (24, y + 5)],
+                e.color.mix(0.25).filled(),
+            ))?,
+            Swatch::Dashed => {
+                area.draw(&PathElement::new([(4, y), (10, y)], style))?;
+                area.draw(&PathElement::new([(16, y), (24, y)], style))?;
+            }
+            Swatch::Note => {}
+        }
+        area.draw(&Text::new(e.label.clone(), (30, y - 7), font.clone()))?;
+    }
+    Ok(())
+}
+
+/// The label of a categorical axis at `v`: the name at integer positions only.
+fn category_label(categories: &[String], v: f64) -> String {
+    let i = v.round();
+    if (v - i).abs() > 1e-6 || i < 0.0 {
+        return String::new();
+    }
+    categories.get(i as usize).cloned().unwrap_or_default()
+}
+
+/// The x range of the data and of the markers.
+fn x_extent(panels: &[Panel], markers: &[Marker]) -> (f64, f64) {
     let xs = panels
         .iter()
         .flat_map(|p| p.series.iter())
-        .flat_map(|s| s.points.iter().map(|p| p.0));
-    padded(xs)
+        .flat_map(|s| s.samples.iter().map(|p| p.x))
+        .chain(markers.iter().map(|m| m.x));
+    let (lo, hi) = min_max(xs).unwrap_or((0.0, 1.0));
+    if hi > lo {
+        (lo, hi)
+    } else {
+        (lo - 0.5, lo + 0.5)
+    }
 }
 
-fn y_extent(panel: &Panel<'_>) -> (f64, f64) {
-    padded(
-        panel
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter().map(|p| p.1)),
-    )
-}
-
-/// Min and max of the finite values, widened a little (and made non-empty).
-fn padded(values: impl Iterator<Item = f64>) -> (f64, f64) {
+/// Min and max of the finite values.
+fn min_max(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
             (lo.min(v), hi.max(v))
         });
-    if !lo.is_finite() {
-        return (0.0, 1.0);
+    lo.is_finite().then_some((lo, hi))
+}
+
+/// A panel's y range and what it says about data it does not show at full scale.
+struct YScale {
+    range: (f64, f64),
+    note: Option<String>,
+}
+
+impl YScale {
+    fn of(panel: &Panel) -> Self {
+        if !panel.categories.is_empty() {
+            let n = panel.categories.len() as f64;
+            return Self {
+                range: (-0.5, n - 0.5),
+                note: None,
+            };
+        }
+        let data = panel
+            .series
+            .iter()
+            .flat_map(|s| s.samples.iter().flat_map(|p| [p.lo, p.y, p.hi]));
+        let Some((lo, hi)) = min_max(data) else {
+            return Self {
+                range: (0.0, 1.0),
+                note: None,
+            };
+        };
+        // A level near the data is shown; one far from it (a limit never approached) is
+        // only named, so it does not flatten the data.
+        let reach = (hi - lo).max(lo.abs().max(hi.abs()));
+        let near = panel
+            .levels
+            .iter()
+            .map(|l| l.y)
+            .filter(|y| *y >= lo - reach && *y <= hi + reach);
+        let (lo, hi) = min_max(near.chain([lo, hi])).unwrap_or((lo, hi));
+        if hi - lo < panel.resolution {
+            let mid = 0.5 * (lo + hi);
+            let r = panel.resolution;
+            let note = format!("flat: varies by < {} (drawn at its mean)", ticks::short(r));
+            return Self {
+                range: (mid - r, mid + r),
+                note: Some(note),
+            };
+        }
+        if panel.robust {
+            return Self::robust(panel, (lo, hi));
+        }
+        let pad = 0.05 * (hi - lo);
+        Self {
+            range: (lo - pad, hi + pad),
+            note: None,
+        }
     }
-    let span = hi - lo;
-    let pad = if span > 0.0 {
-        0.05 * span
-    } else {
-        0.5 * lo.abs().max(1e-12)
-    };
-    (lo - pad, hi + pad)
+
+    /// The 2nd–98th percentile range widened by half its span either side; the points
+    /// beyond are counted.
+    fn robust(panel: &Panel, (lo, hi): (f64, f64)) -> Self {
+        let mut ys: Vec<f64> = panel
+            .series
+            .iter()
+            .flat_map(|s| s.samples.iter().map(|p| p.y))
+            .filter(|v| v.is_finite())
+            .collect();
+        ys.sort_by(f64::total_cmp);
+        let at = |q: f64| ys[((ys.len() - 1) as f64 * q).round() as usize];
+        let (q0, q1) = (at(0.02), at(0.98));
+        let pad = (0.5 * (q1 - q0)).max(panel.resolution);
+        let range = (
+            (q0 - pad).max(lo - 0.05 * (hi - lo)),
+            (q1 + pad).min(hi + 0.05 * (hi - lo)),
+        );
+        let off = ys.iter().filter(|&&y| y < range.0 || y > range.1).count();
+        let note = (off > 0).then(|| {
+            let worst = if hi.abs() > lo.abs() { hi } else { lo };
+            format!(
+                "{off} off scale, on the edge (extreme {})",
+                ticks::short(worst)
+            )
+        });
+        Self { range, note }
+    }
+
+    /// Whether `y` is within the range.
+    fn shows(&self, y: f64) -> bool {
+        (self.range.0..=self.range.1).contains(&y)
+    }
+
+    /// `y` within the range (off-scale points drawn on its edge).
+    fn clamp(&self, y: f64) -> f64 {
+        y.clamp(self.range.0, self.range.1)
+    }
 }

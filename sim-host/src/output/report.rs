@@ -279,6 +279,18 @@ fn conservation_of(f: &Flight) -> Conservation {
     }
 }
 
+/// The modes flown, their times to the microsecond.
+fn rounded_timeline(timeline: &[ModeSpan]) -> Vec<ModeSpan> {
+    timeline
+        .iter()
+        .map(|sp| ModeSpan {
+            from_s: round_us(sp.from_s),
+            to_s: round_us(sp.to_s),
+            ..sp.clone()
+        })
+        .collect()
+}
+
 /// The summary of a run (either model may be absent).
 pub fn summarize(
     s: &Scenario,
@@ -288,7 +300,7 @@ pub fn summarize(
 ) -> Result<Summary, ParamError> {
     let params = crate::scenario::plant_params(s)?;
     let mean_row = |m: &sil::WindowMean| MeanElements {
-        t_s: m.t_s,
+        t_s: round_us(m.t_s),
         a_m: m.a_m,
         e: m.e,
         omega_deg: m.omega_rad.to_degrees(),
@@ -305,10 +317,12 @@ pub fn summarize(
         seed: s.seed,
         duration_s: s.duration_s,
         ticks: flight.map_or(0, |f| f.ticks),
-        outcome: outcome_of(flight, prediction),
-        timeline: flight.map_or_else(Vec::new, |f| f.timeline.clone()),
+        outcome: outcome_rounded(outcome_of(flight, prediction)),
+        timeline: flight.map_or_else(Vec::new, |f| rounded_timeline(&f.timeline)),
         telecommands_not_sent: flight.map_or_else(Vec::new, |f| f.telecommands_not_sent.clone()),
-        compared_span_s: window.filter(|_| law.is_some()),
+        compared_span_s: window
+            .filter(|_| law.is_some())
+            .map(|(a, b)| (round_us(a), round_us(b))),
         averaged_schedules: prediction.map_or_else(Vec::new, |p| p.schedules.clone()),
         initial: flight.and_then(|f| f.means.first()).map(mean_row),
         final_: flight.and_then(|f| f.means.last()).map(mean_row),
@@ -366,6 +380,88 @@ fn summary_head(s: &Summary) -> String {
     out
 }
 
+/// One line of the rate table, formatted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RateRow {
+    /// The rate and its unit.
+    pub name: &'static str,
+    /// The full model's figure (`—` where none).
+    pub full: String,
+    /// The averaged model's figure (`—` where none).
+    pub averaged: String,
+}
+
+/// What a `0` in the rate table means.
+pub const ZERO_NOTE: &str = "0 (<x): the rate is below x, a change over the compared span \
+                             below 1e-9 of a, 1e-10 in e or 1e-9 deg in ω: float noise, no change";
+
+/// Rates whose change over `span_s` is below these are float noise: a rate with its
+/// magnitude for the relative threshold (a), or `None` (absolute: e, ω).
+fn noise_floor(rate: usize, s: &Summary, span_s: f64) -> f64 {
+    let a = s.initial.map_or(0.0, |m| m.a_m);
+    match rate {
+        0 => 1e-9 * a / (span_s / 3_600.0),
+        1 => 1e-10 / (span_s / 86_400.0),
+        2 => 1e-9 / span_s,
+        _ => 0.0,
+    }
+}
+
+/// A rate at its precision: `0` when its change over the compared span is float noise.
+fn rate_cell(v: Option<f64>, floor: f64) -> String {
+    match v {
+        None => "—".to_owned(),
+        Some(0.0) => "0".to_owned(),
+        Some(v) if v.abs() < floor => format!("0 (<{})", crate::output::ticks::short(floor)),
+        Some(v) => format!("{v:.4e}"),
+    }
+}
+
+/// The four rates, full model against averaged, formatted at their precision.
+pub fn rate_rows(s: &Summary) -> Vec<RateRow> {
+    let lines: [(&str, RateOf); 4] = [
+        ("da/dt (m/h)", |r| r.a_m_per_h),
+        ("de/dt (1/day)", |r| r.e_per_day),
+        ("dω/dt (deg/s)", |r| r.omega_deg_per_s),
+        ("Δh_s per orbit (m²/s)", |r| {
+            r.spin_momentum_per_orbit_m2_s
+        }),
+    ];
+    let span_s = s
+        .compared_span_s
+        .map_or(s.duration_s, |(a, b)| b - a)
+        .max(1.0);
+    lines
+        .iter()
+        .enumerate()
+        .map(|(i, (name, f))| {
+            let floor = noise_floor(i, s, span_s);
+            RateRow {
+                name,
+                full: rate_cell(s.rates_full.as_ref().and_then(f), floor),
+                averaged: rate_cell(s.rates_averaged.as_ref().and_then(f), floor),
+            }
+        })
+        .collect()
+}
+
+/// A time to the microsecond, as the nearest double to its decimal: `26139 × 0.1` is
+/// `2613.9`, not `2613.8999999999996`.
+pub fn round_us(t_s: f64) -> f64 {
+    (t_s * 1e6).round() / 1e6
+}
+
+/// The outcome with its time to the microsecond.
+fn outcome_rounded(o: Outcome) -> Outcome {
+    let mut value = serde_json::to_value(&o).unwrap_or(serde_json::Value::Null);
+    if let Some(t) = value.get_mut("t_s")
+        && let Some(x) = t.as_f64()
+    {
+        *t = serde_json::json!(round_us(x));
+    }
+    serde_json::from_value(value).unwrap_or(o)
+}
+
 /// The summary as a small table for stdout: the outcome first.
 pub fn summary_table(s: &Summary) -> String {
     let mut out = summary_head(s);
@@ -379,24 +475,16 @@ pub fn summary_table(s: &Summary) -> String {
         "{:<26}{:>16}{:>16}\n",
         "rate", "full model", "averaged model"
     );
-    let cell = |r: Option<Rates>, f: fn(&Rates) -> Option<f64>| {
-        r.and_then(|r| f(&r))
-            .map_or("—".to_owned(), |v| format!("{v:.4e}"))
-    };
-    let lines: [(&str, RateOf); 4] = [
-        ("da/dt (m/h)", |r| r.a_m_per_h),
-        ("de/dt (1/day)", |r| r.e_per_day),
-        ("dω/dt (deg/s)", |r| r.omega_deg_per_s),
-        ("Δh_s per orbit (m²/s)", |r| {
-            r.spin_momentum_per_orbit_m2_s
-        }),
-    ];
-    for (name, f) in lines {
-        out += &format!(
-            "{name:<26}{:>16}{:>16}\n",
-            cell(s.rates_full, f),
-            cell(s.rates_averaged, f)
-        );
+    let rows = rate_rows(s);
+    for row in &rows {
+        out += &format!("{:<26}{:>16}{:>16}\n", row.name, row.full, row.averaged);
+    }
+    if rows
+        .iter()
+        .any(|r| r.full.starts_with("0 (") || r.averaged.starts_with("0 ("))
+    {
+        out += ZERO_NOTE;
+        out += "\n";
     }
     if let Some(c) = s.conservation {
         out += &format!(

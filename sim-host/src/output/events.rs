@@ -1,0 +1,171 @@
+//! The decisions of a run a reader looks for, from the command log: mode changes,
+//! refusals, safe mode and faults. The plots mark them, the report lists them and `-v`
+//! prints them.
+
+use crate::logbook::{mode_name, reason_name};
+use tether_controller::Faults;
+use tether_controller::log::{Reason, Record};
+
+/// What kind of decision an event is (the plots colour their markers by it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum EventKind {
+    /// The mode changed (a telecommand accepted, a target reached).
+    Mode,
+    /// A telecommand or an orbit update was refused.
+    Refusal,
+    /// A fault was raised or stopped a law.
+    Fault,
+    /// The controller went to safe mode.
+    Safe,
+}
+
+impl EventKind {
+    /// Every kind, in the order of the plots' legend.
+    pub const ALL: [Self; 4] = [Self::Mode, Self::Refusal, Self::Fault, Self::Safe];
+
+    /// The name the legend and the report use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Mode => "mode change",
+            Self::Refusal => "refusal",
+            Self::Fault => "fault",
+            Self::Safe => "safe mode",
+        }
+    }
+}
+
+/// One decision of the controller.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Event {
+    /// When, s.
+    pub t_s: f64,
+    /// What kind.
+    pub kind: EventKind,
+    /// The mode after it.
+    pub mode: &'static str,
+    /// What happened, as the log tool names it.
+    pub text: String,
+}
+
+/// The names of the fault bits, in bit order.
+const FAULT_NAMES: [(u16, &str); 8] = [
+    (Faults::STALE_ALPHA, "stale-alpha"),
+    (Faults::STALE_LENGTH, "stale-length"),
+    (Faults::STALE_ORBIT, "stale-orbit"),
+    (Faults::NON_FINITE, "non-finite-input"),
+    (Faults::TENSION, "tension"),
+    (Faults::SPIN_RATE, "spin-rate"),
+    (Faults::SPIN_TOO_SLOW, "spin-too-slow"),
+    (Faults::WINCH_TRACKING, "winch-tracking"),
+];
+
+/// The names of the bits set in `faults`, joined by `+` (`stale-alpha+tension`).
+pub fn fault_names(faults: Faults) -> String {
+    let names: Vec<&str> = FAULT_NAMES
+        .iter()
+        .filter(|(bit, _)| faults.contains(*bit))
+        .map(|(_, name)| *name)
+        .collect();
+    names.join("+")
+}
+
+/// The kind of one record's decision, or `None` for a record that decides nothing a
+/// reader looks for (a law's direction change, an accepted orbit update).
+fn kind_of(r: &Record, mode_changed: bool, new_faults: Faults) -> Option<EventKind> {
+    let refused = matches!(r.reason, Reason::Telecommand(_, v) | Reason::OrbitUpdate(v)
+        if v != tether_controller::log::Verdict::Accepted);
+    if matches!(r.reason, Reason::OverLimit(_)) {
+        Some(EventKind::Safe)
+    } else if matches!(r.reason, Reason::Stop(_)) || new_faults.0 != 0 {
+        Some(EventKind::Fault)
+    } else if refused {
+        Some(EventKind::Refusal)
+    } else if mode_changed || matches!(r.reason, Reason::Telecommand(..)) {
+        Some(EventKind::Mode)
+    } else {
+        None
+    }
+}
+
+/// The events of a log's records, in order (the controller boots in idle without faults).
+pub fn of_records(records: &[Record], tick_s: f64) -> Vec<Event> {
+    let (mut mode_before, mut faults_before) = (0u8, Faults::default());
+    let mut events = Vec::new();
+    for r in records {
+        let changed = r.mode_code != mode_before;
+        let new_faults = r.faults.newly_set(faults_before);
+        if let Some(kind) = kind_of(r, changed, new_faults) {
+            let mut text = reason_name(&r.reason);
+            if changed {
+                text += &format!(" → {}", mode_name(r.mode_code));
+            }
+            if new_faults.0 != 0 {
+                text += &format!(" (fault raised: {})", fault_names(new_faults));
+            }
+            events.push(Event {
+                t_s: r.tick.count() as f64 * tick_s,
+                kind,
+                mode: mode_name(r.mode_code),
+                text,
+            });
+        }
+        (mode_before, faults_before) = (r.mode_code, r.faults);
+    }
+    events
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tether_controller::log::{CommandKind, Verdict};
+    use tether_controller::{Limit, Rejection, StopReason, Tick, WinchCommand};
+
+    fn record(tick: u64, mode_code: u8, reason: Reason, faults: u16) -> Record {
+        Record {
+            tick: Tick::new(tick),
+            sequence: 0,
+            mode_code,
+            command: WinchCommand::Hold,
+            reason,
+            faults: Faults(faults),
+            alpha_rad: 0.0,
+            true_anomaly_rad: 0.0,
+            length_m: 1.0,
+        }
+    }
+
+    /// An engage, a refused engage, a fault that stops the law and safe mode are four
+    /// events of their kinds; a law's own direction change is none. Catches a refusal
+    /// drawn as a mode change, or the law's hundreds of reversals drowning the markers.
+    #[test]
+    fn decisions_become_events_of_their_kind() {
+        let engage = |v| Reason::Telecommand(CommandKind::Engage(4), v);
+        let refused = Verdict::Rejected(Rejection::LawRefused(StopReason::PerigeeFloor));
+        let log = [
+            record(10, 0, engage(refused), 0),
+            record(20, 4, engage(Verdict::Accepted), 0),
+            record(30, 4, Reason::Law, 0),
+            record(
+                40,
+                1,
+                Reason::Stop(StopReason::StaleAlpha),
+                Faults::STALE_ALPHA,
+            ),
+            record(50, 10, Reason::OverLimit(Limit::Tension), Faults::TENSION),
+        ];
+        let events = of_records(&log, 0.1);
+        let kinds: Vec<EventKind> = events.iter().map(|e| e.kind).collect();
+        assert_eq!(
+            kinds,
+            [
+                EventKind::Refusal,
+                EventKind::Mode,
+                EventKind::Fault,
+                EventKind::Safe
+            ]
+        );
+        assert!((events[1].t_s - 2.0).abs() < 1e-12);
+        assert!(events[2].text.contains("stale-alpha"), "{}", events[2].text);
+        assert_eq!(events[3].mode, "safe");
+    }
+}
