@@ -207,7 +207,7 @@ impl AppError {
             },
             Self::Report(e) => match e {
                 ReportError::Io { .. } => IO,
-                ReportError::Summary { .. } => INVALID_INPUT,
+                ReportError::Summary { .. } | ReportError::NotARun(_) => INVALID_INPUT,
             },
             Self::Encode { .. } => INTERNAL,
         }

@@ -41,14 +41,28 @@ pub fn of_run(dir: &Path, run: RunData<'_>) -> Result<(), PlotError> {
     let events = run
         .flight
         .map_or_else(Vec::new, |f| events::of_records(&f.records, f.tick_s));
-    let markers = markers(&events);
-    elements_figure(dir, run, &markers)?;
+    let end_s = match (run.flight, run.prediction) {
+        (Some(f), _) => f.end_s,
+        (None, Some(p)) => p.history.last().map_or(0.0, |h| h.0),
+        (None, None) => 0.0,
+    };
+    let frame = Frame {
+        markers: markers(&events),
+        x_range: Some((0.0, hours(end_s))),
+    };
+    elements_figure(dir, run, &frame)?;
     if let Some(fl) = run.flight {
-        tether_figure(dir, fl, &markers)?;
-        loads_figure(dir, run.scenario, fl, &markers)?;
-        switching_figure(dir, fl, &markers)?;
+        tether_figure(dir, fl, &frame)?;
+        loads_figure(dir, run.scenario, fl, &frame)?;
+        switching_figure(dir, fl, &frame)?;
     }
     Ok(())
+}
+
+/// What every time plot of a run shares: the event markers and the run's time span.
+struct Frame {
+    markers: Vec<Marker>,
+    x_range: Option<(f64, f64)>,
 }
 
 fn hours(t_s: f64) -> f64 {
@@ -92,7 +106,7 @@ fn dots(label: &str, points: &[(f64, f64)]) -> Series {
 /// `elements.svg`: mean a, e, ω of the full model (orbit means) and of the averaged
 /// model. A model that did not run gets no legend entry: an averaged-only run claims no
 /// full model.
-fn elements_figure(dir: &Path, run: RunData<'_>, markers: &[Marker]) -> Result<(), PlotError> {
+fn elements_figure(dir: &Path, run: RunData<'_>, frame: &Frame) -> Result<(), PlotError> {
     type Of<T> = fn(&T) -> f64;
     let curves = |full: Of<sil::WindowMean>, avg: Of<MeanElements>| {
         let means: Vec<(f64, f64)> = run.flight.map_or_else(Vec::new, |fl| {
@@ -140,7 +154,8 @@ fn elements_figure(dir: &Path, run: RunData<'_>, markers: &[Marker]) -> Result<(
         title,
         x_label: "t (h)",
         panels,
-        markers: markers.to_vec(),
+        markers: frame.markers.clone(),
+        x_range: frame.x_range,
     };
     plot::draw(&dir.join("elements.svg"), &figure)
 }
@@ -197,7 +212,7 @@ fn spin_momentum_panel(fl: &Flight) -> Panel {
 }
 
 /// `tether.svg`: mode, length, reel rate, spin rate and the change of the spin momentum.
-fn tether_figure(dir: &Path, fl: &Flight, markers: &[Marker]) -> Result<(), PlotError> {
+fn tether_figure(dir: &Path, fl: &Flight, frame: &Frame) -> Result<(), PlotError> {
     let rows = &fl.rows;
     let panel = |y_label, label, points: Vec<(f64, f64)>, resolution| {
         Panel::new(
@@ -228,7 +243,8 @@ fn tether_figure(dir: &Path, fl: &Flight, markers: &[Marker]) -> Result<(), Plot
         title: "Mode, tether length, reel rate, spin rate and the change of spin momentum",
         x_label: "t (h)",
         panels,
-        markers: markers.to_vec(),
+        markers: frame.markers.clone(),
+        x_range: frame.x_range,
     };
     plot::draw(&dir.join("tether.svg"), &figure)
 }
@@ -249,12 +265,7 @@ fn sampled_work(rows: &[Row], total_mass_kg: f64) -> Vec<(f64, f64)> {
 
 /// `loads.svg`: tension against its limit, and the energy change against the winch's
 /// work (Eqs 16–19: they must agree).
-fn loads_figure(
-    dir: &Path,
-    s: &Scenario,
-    fl: &Flight,
-    markers: &[Marker],
-) -> Result<(), PlotError> {
+fn loads_figure(dir: &Path, s: &Scenario, fl: &Flight, frame: &Frame) -> Result<(), PlotError> {
     let rows = &fl.rows;
     let limit = s.controller.tension_max_n;
     let mut tension = Panel::new(
@@ -294,7 +305,8 @@ fn loads_figure(
         title: "Tether tension against its limit; energy change against the winch's work",
         x_label: "t (h)",
         panels: vec![tension, energy],
-        markers: markers.to_vec(),
+        markers: frame.markers.clone(),
+        x_range: frame.x_range,
     };
     plot::draw(&dir.join("loads.svg"), &figure)
 }
@@ -316,7 +328,7 @@ fn switch_points(records: &[Record], tick_s: f64) -> (Points, Points) {
 /// `switching.svg`: the phase of every length transition's midpoint and its error
 /// against the ideal switching point, on a scale set by the bulk of the transitions (the
 /// engage transition, far from any switching point, is drawn on the edge and counted).
-fn switching_figure(dir: &Path, fl: &Flight, markers: &[Marker]) -> Result<(), PlotError> {
+fn switching_figure(dir: &Path, fl: &Flight, frame: &Frame) -> Result<(), PlotError> {
     let (mids, errors) = switch_points(&fl.records, fl.tick_s);
     let empty = "no length transition of a bang-bang law in this run";
     let mut error = Panel::new(
@@ -338,7 +350,8 @@ fn switching_figure(dir: &Path, fl: &Flight, markers: &[Marker]) -> Result<(), P
             ),
             error,
         ],
-        markers: markers.to_vec(),
+        markers: frame.markers.clone(),
+        x_range: frame.x_range,
     };
     plot::draw(&dir.join("switching.svg"), &figure)
 }
@@ -397,6 +410,7 @@ pub fn of_log(out: &Path, log: &Log) -> Result<(), PlotError> {
         x_label: "t (h)",
         panels,
         markers: markers(&events::of_records(&log.records, tick_s)),
+        x_range: Some((0.0, hours(end_s))),
     };
     plot::draw(&out.join("log.svg"), &figure)
 }

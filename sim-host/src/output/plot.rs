@@ -98,6 +98,8 @@ pub struct Figure<'a> {
     pub panels: Vec<Panel>,
     /// Events marked on every panel.
     pub markers: Vec<Marker>,
+    /// The x range, when it is known (a run's duration); else that of the data.
+    pub x_range: Option<(f64, f64)>,
 }
 
 /// Why a plot could not be written.
@@ -149,7 +151,10 @@ pub fn draw(path: &Path, figure: &Figure<'_>) -> Result<(), PlotError> {
     let root = root
         .titled(figure.title, ("sans-serif", 20))
         .map_err(|e| fail(&e))?;
-    let x_range = x_extent(&figure.panels, &figure.markers);
+    let x_range = figure
+        .x_range
+        .filter(|(a, b)| b > a)
+        .unwrap_or_else(|| x_extent(&figure.panels, &figure.markers));
     for (panel, area) in figure.panels.iter().zip(root.split_evenly((n as usize, 1))) {
         let (plot_area, legend_area) = area.split_horizontally(WIDTH - LEGEND_W);
         let legend = draw_panel(&plot_area, panel, x_range, figure).map_err(|e| fail(&e))?;
@@ -267,7 +272,8 @@ fn draw_data(chart: &mut Chart<'_, '_>, panel: &Panel, scale: &YScale) -> DrawRe
                 color.mix(0.25).filled(),
             )))?;
         }
-        let swatch = if series.style == Style::Dots {
+        // A line of one sample (a run of one orbit mean) is drawn as its dot.
+        let swatch = if series.style == Style::Dots || pts.len() == 1 {
             let dot = |s: &Sample| Circle::new((s.x, clamp(s.y)), 2, color.filled());
             chart.draw_series(pts.iter().map(dot))?;
             Swatch::Dot
@@ -497,5 +503,91 @@ impl YScale {
     /// `y` within the range (off-scale points drawn on its edge).
     fn clamp(&self, y: f64) -> f64 {
         y.clamp(self.range.0, self.range.1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dots(ys: &[f64]) -> Series {
+        let samples = ys
+            .iter()
+            .enumerate()
+            .map(|(i, &y)| Sample::exact(i as f64, y))
+            .collect();
+        Series {
+            label: "d".to_owned(),
+            samples,
+            style: Style::Dots,
+        }
+    }
+
+    /// The engage transition (20° off) does not set the scale of switching errors of
+    /// about ±0.04°: the axis spans the bulk, the outlier is counted. Catches the scale
+    /// that put the real errors flat on zero.
+    #[test]
+    fn an_outlier_does_not_set_a_robust_scale() {
+        let mut ys: Vec<f64> = (0..40)
+            .map(|i| if i % 2 == 0 { 0.04 } else { -0.03 })
+            .collect();
+        ys[0] = 20.0;
+        let mut panel = Panel::new("error (deg)", vec![dots(&ys)], 1e-3, "");
+        panel.robust = true;
+        let scale = YScale::of(&panel);
+        assert!(
+            scale.range.1 < 0.2 && scale.range.0 > -0.2,
+            "{:?}",
+            scale.range
+        );
+        let note = scale.note.unwrap_or_default();
+        assert!(note.starts_with("1 off scale"), "{note}");
+    }
+
+    /// Float noise (an e that varies by 1e-21) is drawn flat at its mean on a scale of
+    /// the panel's resolution, with the threshold stated, not at full scale.
+    #[test]
+    fn float_noise_is_drawn_flat() {
+        let panel = Panel::new("e", vec![dots(&[0.024, 0.024 + 1e-21, 0.024])], 1e-9, "");
+        let scale = YScale::of(&panel);
+        assert!((scale.range.1 - scale.range.0 - 2e-9).abs() < 1e-15);
+        assert!(scale.note.unwrap_or_default().contains("< 1e-9"));
+    }
+
+    /// An empty panel says why it is empty, and a figure of a long series stays small
+    /// once decimated (a 30-day run's tether.svg was 8 MB of every sample). Catches a
+    /// figure that draws every point or leaves an empty frame unexplained.
+    #[test]
+    fn empty_panels_say_why_and_long_series_stay_small() {
+        let dir = std::env::temp_dir().join(format!("tether-plot-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let points: Vec<(f64, f64)> = (0..200_000)
+            .map(|i| (f64::from(i), (f64::from(i) / 50.0).sin()))
+            .collect();
+        let long = Series {
+            label: "long".to_owned(),
+            samples: crate::output::decimate::samples(&points),
+            style: Style::Line,
+        };
+        let figure = Figure {
+            title: "t",
+            x_label: "x",
+            panels: vec![
+                Panel::new("y", vec![long], 1e-9, ""),
+                Panel::new("z", vec![], 1e-9, "nothing flew"),
+            ],
+            markers: vec![Marker {
+                x: 10.0,
+                kind: EventKind::Safe,
+            }],
+            x_range: None,
+        };
+        let path = dir.join("f.svg");
+        draw(&path, &figure).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert!(svg.contains("no data: nothing flew"));
+        assert!(svg.contains("safe mode (1)"));
+        assert!(svg.len() < 250_000, "{} bytes", svg.len());
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -29,6 +29,9 @@ pub enum ReportError {
         /// The OS error.
         source: std::io::Error,
     },
+    /// The folder has no `summary.json`: it is not a finished run's output folder.
+    #[error("{0}: no summary.json: not the output folder of a finished run")]
+    NotARun(PathBuf),
     /// `summary.json` is not a run summary.
     #[error("{path}: not a run summary: {source}")]
     Summary {
@@ -53,14 +56,17 @@ fn read(path: &Path) -> Result<Option<Vec<u8>>, ReportError> {
 /// Rebuilds `DIR/report.html` from the folder's `summary.json` and other files.
 ///
 /// # Errors
-/// [`ReportError`] when `summary.json` is missing or not a summary, or a file cannot be
-/// read or written.
+/// [`ReportError::NotARun`] without `summary.json`, [`ReportError::Summary`] when it is
+/// not a summary, [`ReportError::Io`] when a file cannot be read or written.
 pub fn rebuild(dir: &Path) -> Result<PathBuf, ReportError> {
     let path = dir.join("summary.json");
-    let text = std::fs::read_to_string(&path).map_err(|source| ReportError::Io {
-        path: path.clone(),
-        source,
-    })?;
+    let text = match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(ReportError::NotARun(dir.to_owned()));
+        }
+        Err(source) => return Err(ReportError::Io { path, source }),
+    };
     let summary: Summary =
         serde_json::from_str(&text).map_err(|source| ReportError::Summary { path, source })?;
     write(dir, &summary)

@@ -8,6 +8,8 @@ pub struct Ticks {
     digits: usize,
     /// Scientific notation.
     scientific: bool,
+    /// The step between ticks (a value within a millionth of it from zero is `0`).
+    step: f64,
 }
 
 impl Ticks {
@@ -27,12 +29,16 @@ impl Ticks {
         } else {
             (-step.log10().floor()).clamp(0.0, 12.0) as usize
         };
-        Self { digits, scientific }
+        Self {
+            digits,
+            scientific,
+            step,
+        }
     }
 
     /// The label of the value `v`.
     pub fn label(&self, v: f64) -> String {
-        if v == 0.0 {
+        if v.abs() <= 1e-6 * self.step {
             "0".to_owned()
         } else if self.scientific {
             let digits = self.digits;
@@ -105,6 +111,7 @@ mod tests {
         let small = Ticks::new(0.0, 1e-7);
         assert_eq!(small.label(5e-8), "5e-8");
         assert_eq!(Ticks::new(-1.0, 1.0).label(-0.0), "0");
+        assert_eq!(Ticks::new(-3.4e-21, 8.5e-5).label(-3.4e-21), "0");
         assert_eq!(short(0.000_7), "7e-4");
         assert_eq!(short(0.25), "0.25");
         assert_eq!(short(412_950.0), "412950");
