@@ -8,7 +8,7 @@ use crate::averaged::mean_elements::MeanElements;
 use crate::averaged::prediction::Prediction;
 use crate::logbook::{self, Log};
 use crate::outcome::{self, ModeSpan};
-use crate::output::decimate::{self, Decimator, Sample};
+use crate::output::decimate::{self, Decimator};
 use crate::output::events::{self, Event};
 use crate::output::plot::{self, Figure, Level, Marker, Panel, PlotError, Series, Style};
 use crate::scenario::Scenario;
@@ -93,12 +93,17 @@ fn line(label: &str, points: &[(f64, f64)]) -> Series {
     }
 }
 
-/// A dot series of `points`, each drawn.
+/// A dot series of `points`: each drawn, or (more than [`decimate::BUCKETS`]) the
+/// smallest and largest of each bucket, labelled so.
 fn dots(label: &str, points: &[(f64, f64)]) -> Series {
-    let samples = points.iter().map(|&(x, y)| Sample::exact(x, y)).collect();
+    let label = if points.len() > decimate::BUCKETS {
+        format!("{label} (min, max per bucket)")
+    } else {
+        label.to_owned()
+    };
     Series {
-        label: label.to_owned(),
-        samples,
+        label,
+        samples: decimate::samples(points),
         style: Style::Dots,
     }
 }
@@ -160,7 +165,8 @@ fn elements_figure(dir: &Path, run: RunData<'_>, frame: &Frame) -> Result<(), Pl
     plot::draw(&dir.join("elements.svg"), &figure)
 }
 
-/// The mode as a named step line: one category per mode flown, in order of first use.
+/// The mode as a named step line: one category per mode flown, in order of first use
+/// (decimated, with the modes of each bucket as its band, when it changes very often).
 fn mode_panel(timeline: &[ModeSpan]) -> Panel {
     let mut categories: Vec<String> = Vec::new();
     let mut points = Vec::new();
@@ -172,13 +178,14 @@ fn mode_panel(timeline: &[ModeSpan]) -> Panel {
                 categories.push(span.mode.clone());
                 categories.len() - 1
             });
-        points.push(Sample::exact(hours(span.from_s), i as f64));
-        points.push(Sample::exact(hours(span.to_s), i as f64));
+        points.push((hours(span.from_s), i as f64));
+        points.push((hours(span.to_s), i as f64));
     }
-    let series = Series {
-        label: "mode".to_owned(),
-        samples: points,
-        style: Style::Line,
+    // Decimated, a bucket's mean mode means nothing: its dots are the modes it spans.
+    let series = if points.len() > decimate::BUCKETS {
+        dots("mode", &points)
+    } else {
+        line("mode", &points)
     };
     let mut panel = Panel::new("mode", vec![series], 0.0, "no records in the log");
     panel.categories = categories;

@@ -274,8 +274,9 @@ fn draw_data(chart: &mut Chart<'_, '_>, panel: &Panel, scale: &YScale) -> DrawRe
         }
         // A line of one sample (a run of one orbit mean) is drawn as its dot.
         let swatch = if series.style == Style::Dots || pts.len() == 1 {
-            let dot = |s: &Sample| Circle::new((s.x, clamp(s.y)), 2, color.filled());
-            chart.draw_series(pts.iter().map(dot))?;
+            // A decimated dot stands for its bucket's extremes, not their mean.
+            let dots = pts.iter().flat_map(|s| extremes(s).map(|y| (s.x, y)));
+            chart.draw_series(dots.map(|(x, y)| Circle::new((x, clamp(y)), 2, color.filled())))?;
             Swatch::Dot
         } else {
             chart.draw_series(LineSeries::new(
@@ -380,6 +381,14 @@ fn draw_legend(area: &Area<'_>, entries: &[Entry]) -> DrawResult<()> {
     Ok(())
 }
 
+/// The values a dot sample stands for: itself, or its bucket's smallest and largest.
+fn extremes(s: &Sample) -> impl Iterator<Item = f64> {
+    let both = s.lo < s.hi;
+    [if both { s.lo } else { s.y }, s.hi]
+        .into_iter()
+        .take(if both { 2 } else { 1 })
+}
+
 /// The label of a categorical axis at `v`: the name at integer positions only.
 fn category_label(categories: &[String], v: f64) -> String {
     let i = v.round();
@@ -473,7 +482,7 @@ impl YScale {
         let mut ys: Vec<f64> = panel
             .series
             .iter()
-            .flat_map(|s| s.samples.iter().map(|p| p.y))
+            .flat_map(|s| s.samples.iter().flat_map(extremes))
             .filter(|v| v.is_finite())
             .collect();
         ys.sort_by(f64::total_cmp);
