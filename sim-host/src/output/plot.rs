@@ -189,45 +189,8 @@ fn draw_panel(
     figure: &Figure<'_>,
 ) -> DrawResult<Vec<Entry>> {
     let scale = YScale::of(panel);
-    let (y0, y1) = scale.range;
-    let y_ticks = ticks::Ticks::new(y0, y1);
-    let x_ticks = ticks::Ticks::new(x_range.0, x_range.1);
-    let categories = &panel.categories;
-    let y_label_of = |v: &f64| {
-        if categories.is_empty() {
-            y_ticks.label(*v)
-        } else {
-            category_label(categories, *v)
-        }
-    };
-    let label_w = if categories.is_empty() {
-        y_ticks.widest(y0, y1)
-    } else {
-        categories
-            .iter()
-            .map(|c| c.chars().count())
-            .max()
-            .unwrap_or(1)
-    };
-    let mut chart = ChartBuilder::on(area)
-        .margin(8)
-        .x_label_area_size(38)
-        .y_label_area_size(28 + 7 * u32::try_from(label_w).unwrap_or(12))
-        .build_cartesian_2d(x_range.0..x_range.1, y0..y1)?;
-    let x_label_of = |v: &f64| x_ticks.label(*v);
-    let mut mesh = chart.configure_mesh();
-    mesh.x_desc(figure.x_label)
-        .y_desc(panel.y_label.as_str())
-        .x_labels(8)
-        .x_label_formatter(&x_label_of)
-        .y_label_formatter(&y_label_of);
-    if categories.is_empty() {
-        mesh.y_labels(6);
-    } else {
-        mesh.y_labels(categories.len() * 2 + 1);
-    }
-    mesh.draw()?;
-    let mut legend = draw_markers(&mut chart, &figure.markers, (y0, y1))?;
+    let mut chart = axes(area, panel, &scale, x_range, figure.x_label)?;
+    let mut legend = draw_markers(&mut chart, &figure.markers, scale.range)?;
     if panel.is_empty() {
         let (w, h) = area.dim_in_pixel();
         let text = format!("no data: {}", panel.empty_note);
@@ -235,14 +198,12 @@ fn draw_panel(
             i32::try_from(w / 4).unwrap_or(0),
             i32::try_from(h / 2).unwrap_or(0),
         );
-        area.draw(&Text::new(
-            text,
-            at,
-            ("sans-serif", 16).into_font().color(&BLACK),
-        ))?;
+        let font = ("sans-serif", 16).into_font().color(&BLACK);
+        area.draw(&Text::new(text, at, font))?;
         return Ok(legend);
     }
     legend.splice(0..0, draw_data(&mut chart, panel, &scale)?);
+    legend.extend(draw_levels(&mut chart, panel, &scale)?);
     if let Some(note) = scale.note {
         legend.push(Entry {
             label: note,
@@ -255,8 +216,54 @@ fn draw_panel(
 
 type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// Draws the series and the levels of a panel, clamped to the scale; returns their
-/// legend entries.
+/// The panel's chart with its axes drawn: labels as wide as they need, the names of a
+/// categorical axis at its integers.
+fn axes<'a, 'b>(
+    area: &'a Area<'b>,
+    panel: &Panel,
+    scale: &YScale,
+    x_range: (f64, f64),
+    x_label: &str,
+) -> DrawResult<Chart<'a, 'b>> {
+    let (y0, y1) = scale.range;
+    let (y_ticks, x_ticks) = (
+        ticks::Ticks::new(y0, y1),
+        ticks::Ticks::new(x_range.0, x_range.1),
+    );
+    let categories = &panel.categories;
+    let y_label_of = |v: &f64| {
+        if categories.is_empty() {
+            y_ticks.label(*v)
+        } else {
+            category_label(categories, *v)
+        }
+    };
+    let label_w = match categories.iter().map(|c| c.chars().count()).max() {
+        Some(widest) => widest,
+        None => y_ticks.widest(y0, y1),
+    };
+    let mut chart = ChartBuilder::on(area)
+        .margin(8)
+        .x_label_area_size(38)
+        .y_label_area_size(28 + 7 * u32::try_from(label_w).unwrap_or(12))
+        .build_cartesian_2d(x_range.0..x_range.1, y0..y1)?;
+    let x_label_of = |v: &f64| x_ticks.label(*v);
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(x_label)
+        .y_desc(panel.y_label.as_str())
+        .x_labels(8)
+        .x_label_formatter(&x_label_of)
+        .y_label_formatter(&y_label_of)
+        .y_labels(if categories.is_empty() {
+            6
+        } else {
+            categories.len() * 2 + 1
+        });
+    mesh.draw()?;
+    Ok(chart)
+}
+
+/// Draws the series of a panel, clamped to the scale; returns their legend entries.
 fn draw_data(chart: &mut Chart<'_, '_>, panel: &Panel, scale: &YScale) -> DrawResult<Vec<Entry>> {
     let mut legend = Vec::new();
     let clamp = |y: f64| scale.clamp(y);
@@ -267,10 +274,8 @@ fn draw_data(chart: &mut Chart<'_, '_>, panel: &Panel, scale: &YScale) -> DrawRe
         if banded {
             let mut band: Vec<(f64, f64)> = pts.iter().map(|s| (s.x, clamp(s.hi))).collect();
             band.extend(pts.iter().rev().map(|s| (s.x, clamp(s.lo))));
-            chart.draw_series(std::iter::once(Polygon::new(
-                band,
-                color.mix(0.25).filled(),
-            )))?;
+            let fill = color.mix(0.25).filled();
+            chart.draw_series(std::iter::once(Polygon::new(band, fill)))?;
         }
         // A line of one sample (a run of one orbit mean) is drawn as its dot.
         let swatch = if series.style == Style::Dots || pts.len() == 1 {
@@ -279,10 +284,8 @@ fn draw_data(chart: &mut Chart<'_, '_>, panel: &Panel, scale: &YScale) -> DrawRe
             chart.draw_series(dots.map(|(x, y)| Circle::new((x, clamp(y)), 2, color.filled())))?;
             Swatch::Dot
         } else {
-            chart.draw_series(LineSeries::new(
-                pts.iter().map(|s| (s.x, clamp(s.y))),
-                color,
-            ))?;
+            let line = pts.iter().map(|s| (s.x, clamp(s.y)));
+            chart.draw_series(LineSeries::new(line, color))?;
             Swatch::Line
         };
         let label = series.label.clone();
@@ -300,8 +303,14 @@ fn draw_data(chart: &mut Chart<'_, '_>, panel: &Panel, scale: &YScale) -> DrawRe
             });
         }
     }
+    Ok(legend)
+}
+
+/// Draws the reference lines within the scale (dashed); one beyond it is only named.
+fn draw_levels(chart: &mut Chart<'_, '_>, panel: &Panel, scale: &YScale) -> DrawResult<Vec<Entry>> {
+    let mut legend = Vec::new();
+    let (x0, x1) = (chart.x_range().start, chart.x_range().end);
     for level in &panel.levels {
-        let (x0, x1) = (chart.x_range().start, chart.x_range().end);
         if !scale.shows(level.y) {
             let label = format!("{} (off scale)", level.label);
             legend.push(Entry {
@@ -312,14 +321,11 @@ fn draw_data(chart: &mut Chart<'_, '_>, panel: &Panel, scale: &YScale) -> DrawRe
             continue;
         }
         let y = level.y;
-        chart.draw_series(DashedLineSeries::new(
-            [(x0, y), (x1, y)],
-            6,
-            4,
-            BLACK.stroke_width(1),
-        ))?;
+        let style = BLACK.stroke_width(1);
+        chart.draw_series(DashedLineSeries::new([(x0, y), (x1, y)], 6, 4, style))?;
+        let label = level.label.clone();
         legend.push(Entry {
-            label: level.label.clone(),
+            label,
             color: BLACK,
             swatch: Swatch::Dashed,
         });

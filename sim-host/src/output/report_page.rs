@@ -213,6 +213,12 @@ fn summary_section(s: &Summary) -> String {
     {
         let _ = writeln!(out, "<p class=\"note\">{}</p>", escape(report::ZERO_NOTE));
     }
+    out + &elements_and_counts(s)
+}
+
+/// The mean elements, the energy account and the command counts.
+fn elements_and_counts(s: &Summary) -> String {
+    let mut out = String::new();
     if let (Some(i), Some(f)) = (s.initial, s.final_) {
         let _ = writeln!(
             out,
