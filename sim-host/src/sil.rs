@@ -189,57 +189,24 @@ pub fn fly_with<C: FlightComputer>(
     options: &RunOptions<'_>,
     computer: &mut C,
 ) -> Result<Flight, RunError> {
-    let s = scenario;
-    let tick_s = s.tick_s();
-    let ticks = (s.duration_s / tick_s).round() as u64;
-    let mut plant = plant_of(s)?;
-    let config = controller_config(s);
-    config.validate()?;
-    let mut sensors = Sensors::new(s.sensors, s.seed, tick_s)?;
-    let mut timeline = Timeline::new(s, tick_s, ticks);
-    let mut drive = Drive::new(s.winch.lag_s, tick_s);
-    let start = plant.diagnostics();
-    let period_s = plant.elements().period_s(s.body.mu_m3_s2);
-    let mut recorder = Recorder::new(&plant, tick_s, options.sample_period_s, period_s);
-    let mut log = Header::new(&config, 0).encode().to_vec();
-    let mut records = Vec::new();
-    let mut expected_efficiency = None;
+    let mut run = Lockstep::new(scenario, options)?;
+    let ticks = run.ticks;
     let progress_every = (ticks / 200).max(1);
-    let mut ended: Option<Outcome> = None;
-    let mut ran = 0;
     let interrupted = || {
         options
             .interrupt
             .is_some_and(|flag| flag.load(Ordering::Relaxed))
     };
+    let mut ended = None;
     for k in 0..ticks {
         if interrupted() {
             ended = Some(Outcome::Interrupted {
-                t_s: k as f64 * tick_s,
+                t_s: k as f64 * run.tick_s,
             });
             break;
         }
-        let t = k as f64 * tick_s;
-        let diag = plant.diagnostics();
-        let truth = truth_of(&plant, &diag, s.tether.total_mass_kg);
-        let mut inputs = sensors.measure(Tick::new(k), &truth, timeline.sensor_faults(k));
-        inputs.telecommand = timeline.telecommand_due(k);
-        let logged = records.len();
-        let out = computer
-            .step(Tick::new(k), &inputs, &mut records)
-            .map_err(|e| RunError::FlightComputer(Box::new(e)))?;
-        expected_efficiency = out.expected_efficiency.or(expected_efficiency);
-        for record in records.get(logged..).unwrap_or_default() {
-            log.extend_from_slice(&record.encode());
-        }
-        recorder.record(k, &plant, &diag, truth.tension_n, out.mode, out.command);
-        let faults = timeline.winch_faults(k);
-        let commanded = f64::from(out.command.signed_rate_m_s());
-        let rate = drive.rate_m_s(commanded, faults.stalled, faults.slip);
-        plant.length_mut().command(t, rate, tick_s);
-        ran = k + 1;
-        if let Err(stop) = plant.advance_to(t + tick_s) {
-            ended = Some(plant_stop(stop, t));
+        if let Some(stop) = run.tick(k, computer)? {
+            ended = Some(stop);
             break;
         }
         if let Some(report) = options
@@ -249,32 +216,128 @@ pub fn fly_with<C: FlightComputer>(
             report(k as f64 / ticks as f64);
         }
     }
-    let end_s = plant.time_s();
-    let outcome = ended
-        .or_else(|| outcome::first_departure(&records, tick_s))
-        .unwrap_or(Outcome::Nominal);
-    Ok(Flight {
-        timeline: outcome::timeline(&records, tick_s, end_s),
-        outcome,
-        end_s,
-        telecommands_not_sent: timeline.not_sent_s().to_vec(),
-        faults_injected: timeline.fault_count(),
-        angular_momentum_start: start.angular_momentum_m2_s,
-        angular_momentum_drift: recorder.angular_momentum_drift,
-        energy: EnergyBook {
-            start_j_kg: start.energy_j_kg,
-            end_j_kg: plant.diagnostics().energy_j_kg,
-            winch_work_j_kg: plant.winch_work_j_kg(),
-        },
-        period_s,
-        tick_s,
-        expected_efficiency,
-        rows: recorder.rows,
-        means: recorder.means,
-        log,
-        records,
-        ticks: ran,
-    })
+    Ok(run.finish(ended))
+}
+
+/// Everything a lockstep run carries from tick to tick: the plant and the models around
+/// the controller, the recorder and the controller's log.
+struct Lockstep<'s> {
+    scenario: &'s Scenario,
+    tick_s: f64,
+    ticks: u64,
+    plant: Plant<Winch>,
+    sensors: Sensors,
+    timeline: Timeline,
+    drive: Drive,
+    recorder: Recorder,
+    start: crate::Diagnostics,
+    period_s: f64,
+    log: Vec<u8>,
+    records: Vec<Record>,
+    expected_efficiency: Option<f32>,
+    ran: u64,
+}
+
+impl<'s> Lockstep<'s> {
+    /// The run's parts at t = 0, checked.
+    fn new(s: &'s Scenario, options: &RunOptions<'_>) -> Result<Self, RunError> {
+        let tick_s = s.tick_s();
+        let ticks = (s.duration_s / tick_s).round() as u64;
+        let plant = plant_of(s)?;
+        let config = controller_config(s);
+        config.validate()?;
+        let period_s = plant.elements().period_s(s.body.mu_m3_s2);
+        Ok(Self {
+            scenario: s,
+            tick_s,
+            ticks,
+            sensors: Sensors::new(s.sensors, s.seed, tick_s)?,
+            timeline: Timeline::new(s, tick_s, ticks),
+            drive: Drive::new(s.winch.lag_s, tick_s),
+            recorder: Recorder::new(&plant, tick_s, options.sample_period_s, period_s),
+            start: plant.diagnostics(),
+            period_s,
+            log: Header::new(&config, 0).encode().to_vec(),
+            records: Vec::new(),
+            expected_efficiency: None,
+            ran: 0,
+            plant,
+        })
+    }
+
+    /// Tick k: truth → sensors (with the faults due) and telecommands → the controller →
+    /// its log records → the recorder → the winch (faults, motor lag) → the plant to
+    /// t_k+1. `Some` when the plant stopped the run.
+    fn tick<C: FlightComputer>(
+        &mut self,
+        k: u64,
+        computer: &mut C,
+    ) -> Result<Option<Outcome>, RunError> {
+        let t = k as f64 * self.tick_s;
+        let diag = self.plant.diagnostics();
+        let truth = truth_of(&self.plant, &diag, self.scenario.tether.total_mass_kg);
+        let mut inputs = self
+            .sensors
+            .measure(Tick::new(k), &truth, self.timeline.sensor_faults(k));
+        inputs.telecommand = self.timeline.telecommand_due(k);
+        let logged = self.records.len();
+        let out = computer
+            .step(Tick::new(k), &inputs, &mut self.records)
+            .map_err(|e| RunError::FlightComputer(Box::new(e)))?;
+        self.expected_efficiency = out.expected_efficiency.or(self.expected_efficiency);
+        for record in self.records.get(logged..).unwrap_or_default() {
+            self.log.extend_from_slice(&record.encode());
+        }
+        self.recorder.record(
+            k,
+            &self.plant,
+            &diag,
+            truth.tension_n,
+            out.mode,
+            out.command,
+        );
+        let faults = self.timeline.winch_faults(k);
+        let commanded = f64::from(out.command.signed_rate_m_s());
+        let rate = self.drive.rate_m_s(commanded, faults.stalled, faults.slip);
+        self.plant.length_mut().command(t, rate, self.tick_s);
+        self.ran = k + 1;
+        Ok(self
+            .plant
+            .advance_to(t + self.tick_s)
+            .err()
+            .map(|stop| plant_stop(stop, t)))
+    }
+
+    /// The flight as it ended: `ended` when the run stopped early, else the first
+    /// departure from the commands in the log, else nominal.
+    fn finish(self, ended: Option<Outcome>) -> Flight {
+        let end_s = self.plant.time_s();
+        let outcome = ended
+            .or_else(|| outcome::first_departure(&self.records, self.tick_s))
+            .unwrap_or(Outcome::Nominal);
+        Flight {
+            timeline: outcome::timeline(&self.records, self.tick_s, end_s),
+            outcome,
+            end_s,
+            telecommands_not_sent: self.timeline.not_sent_s().to_vec(),
+            faults_injected: self.timeline.fault_count(),
+            angular_momentum_start: self.start.angular_momentum_m2_s,
+            angular_momentum_drift: self.recorder.angular_momentum_drift,
+            energy: EnergyBook {
+                start_j_kg: self.start.energy_j_kg,
+                end_j_kg: self.plant.diagnostics().energy_j_kg,
+                winch_work_j_kg: self.plant.winch_work_j_kg(),
+            },
+            period_s: self.period_s,
+            tick_s: self.tick_s,
+            expected_efficiency: self.expected_efficiency,
+            rows: self.recorder.rows,
+            means: self.recorder.means,
+            log: self.log,
+            records: self.records,
+            ticks: self.ran,
+        }
+    }
 }
 
 /// The plant a scenario flies: its parameters, its winch at the initial length, its

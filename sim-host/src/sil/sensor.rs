@@ -149,20 +149,41 @@ impl Sensors {
 
     /// The controller's inputs at tick `now` (telecommands are added by the runner).
     pub fn measure(&mut self, now: Tick, truth: &Truth, faults: SensorFaults) -> Inputs {
-        let s = self.settings;
         // Fixed draw order every tick, whether or not a value is used: the stream, and so
         // the run, does not depend on which faults are active.
-        let noise = self.alpha_noise.sample(&mut self.rng);
-        let dropout_draw: f64 = StandardUniform.sample(&mut self.rng);
-        let a_error = self.orbit_noise.sample(&mut self.rng);
-        let m_error = self.orbit_noise.sample(&mut self.rng);
-        let fix_error = [
-            self.orbit_noise.sample(&mut self.rng),
-            self.orbit_noise.sample(&mut self.rng),
-            self.velocity_noise.sample(&mut self.rng),
-            self.velocity_noise.sample(&mut self.rng),
-        ];
+        let draws = Draws {
+            alpha_noise_rad: self.alpha_noise.sample(&mut self.rng),
+            dropout: StandardUniform.sample(&mut self.rng),
+            a_error_m: self.orbit_noise.sample(&mut self.rng),
+            m_error_m: self.orbit_noise.sample(&mut self.rng),
+            fix_error: [
+                self.orbit_noise.sample(&mut self.rng),
+                self.orbit_noise.sample(&mut self.rng),
+                self.velocity_noise.sample(&mut self.rng),
+                self.velocity_noise.sample(&mut self.rng),
+            ],
+        };
+        let tension = faults.tension_spike_n.unwrap_or(truth.tension_n);
+        Inputs {
+            alpha_rad: self.alpha(truth, faults, &draws),
+            tether: self.encoder(truth, faults),
+            tension_n: Some(Reading {
+                value: tension as f32,
+                age_ticks: 0,
+            }),
+            orbit: self.orbit(now, truth, faults, &draws),
+            telecommand: None,
+        }
+    }
 
+    /// The α reading: delayed by the latency, biased, noisy, or lost to a dropout.
+    fn alpha(
+        &mut self,
+        truth: &Truth,
+        faults: SensorFaults,
+        draws: &Draws,
+    ) -> Option<Reading<f32>> {
+        let s = self.settings;
         self.alpha_delay.push_back(truth.alpha_rad);
         let latency = s.alpha_latency_ticks as usize;
         let delayed = if self.alpha_delay.len() > latency {
@@ -170,52 +191,52 @@ impl Sensors {
         } else {
             None
         };
-        let lost = faults.alpha_dropout || dropout_draw < s.alpha_dropout_probability;
-        let alpha_rad = match delayed {
+        let lost = faults.alpha_dropout || draws.dropout < s.alpha_dropout_probability;
+        match delayed {
             Some(alpha) if !lost => Some(Reading {
-                value: (alpha + s.alpha_bias_rad + noise) as f32,
+                value: (alpha + s.alpha_bias_rad + draws.alpha_noise_rad) as f32,
                 age_ticks: s.alpha_latency_ticks,
             }),
             _ => None,
-        };
+        }
+    }
 
-        let tether = self.encoder(truth, faults);
-        let tension = faults.tension_spike_n.unwrap_or(truth.tension_n);
-        let tension_n = Some(Reading {
-            value: tension as f32,
-            age_ticks: 0,
-        });
-
+    /// The orbit knowledge uplinked at tick `now`, if one is due and not lost: elements
+    /// with errors in a and in the mean anomaly, or a position/velocity fix with errors.
+    fn orbit(
+        &self,
+        now: Tick,
+        truth: &Truth,
+        faults: SensorFaults,
+        draws: &Draws,
+    ) -> Option<OrbitUpdate> {
         let due = now.count() == 0
             || (self.uplink_every_ticks > 0 && now.count().is_multiple_of(self.uplink_every_ticks));
-        let orbit = (due && !faults.orbit_lost).then(|| match s.orbit_source {
+        let e = draws.fix_error;
+        (due && !faults.orbit_lost).then(|| match self.settings.orbit_source {
             OrbitSource::Elements => OrbitUpdate::Elements(UplinkElements {
-                semi_major_axis_m: truth.a_m + a_error,
+                semi_major_axis_m: truth.a_m + draws.a_error_m,
                 eccentricity: truth.e,
                 argument_of_perigee_rad: truth.omega_rad,
-                mean_anomaly_rad: truth.mean_anomaly_rad + m_error / truth.a_m,
+                mean_anomaly_rad: truth.mean_anomaly_rad + draws.m_error_m / truth.a_m,
                 epoch: now,
             }),
             OrbitSource::Fix => OrbitUpdate::Fix(StateFix {
-                position_m: [
-                    truth.position_m[0] + fix_error[0],
-                    truth.position_m[1] + fix_error[1],
-                ],
-                velocity_m_s: [
-                    truth.velocity_m_s[0] + fix_error[2],
-                    truth.velocity_m_s[1] + fix_error[3],
-                ],
+                position_m: [truth.position_m[0] + e[0], truth.position_m[1] + e[1]],
+                velocity_m_s: [truth.velocity_m_s[0] + e[2], truth.velocity_m_s[1] + e[3]],
                 epoch: now,
             }),
-        });
-        Inputs {
-            alpha_rad,
-            tether,
-            tension_n,
-            orbit,
-            telecommand: None,
-        }
+        })
     }
+}
+
+/// One tick's random draws, taken in a fixed order.
+struct Draws {
+    alpha_noise_rad: f64,
+    dropout: f64,
+    a_error_m: f64,
+    m_error_m: f64,
+    fix_error: [f64; 4],
 }
 
 /// Rounds to the nearest multiple of `quantum` (identity for 0).
