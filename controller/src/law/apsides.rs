@@ -37,6 +37,17 @@
 //! expected efficiency uses the ramp width ḟ_max·t_tr (perigee rate, the worst case) and
 //! p = 2 (`switching.rs`).
 //!
+//! I/O: in, [`LawInputs`](crate::law::LawInputs): the orbit state (true anomaly and its
+//! rate, radius, a, e, mean motion, perigee radius) and the age of the orbit knowledge;
+//! out, a [`LawOutput`](crate::law::LawOutput) (l_max or l_min, and the expected
+//! efficiency) or the [`StopReason`](crate::mode::StopReason) that refuses or stops the
+//! law (`PerigeeFloor` while raising, `ForceOutOfRange` when lowering a near-circular
+//! orbit, `WinchTooSlow`).
+//!
+//! Parameters: `tether_min_m`, `tether_max_m`, `winch_rate_max_m_s`,
+//! `winch_accel_max_m_s2`, `efficiency_min`, `eccentricity_min`,
+//! `perigee_floor_altitude_m`, `body_radius_m`; μ and λ1 from the configuration.
+//!
 //! Assumptions and limitations: averaged model (|α̇| ≫ |ḟ|, checked by the controller);
 //! lowering needs e ≥ `eccentricity_min` (at e → 0 the switching points lose meaning
 //! and e cannot fall further).

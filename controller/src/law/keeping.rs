@@ -21,6 +21,15 @@
 //! with [`StopReason::ForceOutOfRange`](crate::mode::StopReason::ForceOutOfRange); it re-checks every tick, so a new orbit update
 //! that makes the target unreachable stops it.
 //!
+//! I/O: in, [`LawInputs`](crate::law::LawInputs): the orbit's radius and true anomaly and
+//! the averaged force model; out, a [`LawOutput`](crate::law::LawOutput) (the length
+//! that gives the force, efficiency 1) or
+//! [`StopReason::ForceOutOfRange`](crate::mode::StopReason::ForceOutOfRange) when no
+//! length in [l_min, l_max] gives it.
+//!
+//! Parameters: `tether_min_m`, `tether_max_m`; μ and λ1 from the configuration (the
+//! force model).
+//!
 //! Assumptions and limitations: averaged model; the winch tracks l(t) (the required
 //! rate, ~2l·ρ̇/ρ, is mm/s in LEO); expected efficiency reported as 1 (continuous law).
 

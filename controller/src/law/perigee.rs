@@ -10,6 +10,14 @@
 //! Finite winch: as in Table 3 (`apsides.rs`), centred with ḟ and with the same
 //! expected efficiency.
 //!
+//! I/O: in, [`LawInputs`](crate::law::LawInputs): the orbit state (true anomaly and its
+//! rate, radius, e); out, a [`LawOutput`](crate::law::LawOutput) (l_max or l_min, and the
+//! expected efficiency) or the [`StopReason`](crate::mode::StopReason) that refuses or
+//! stops the law (`ForceOutOfRange` below `eccentricity_min`, `WinchTooSlow`).
+//!
+//! Parameters: `tether_min_m`, `tether_max_m`, `winch_rate_max_m_s`,
+//! `winch_accel_max_m_s2`, `efficiency_min`, `eccentricity_min`.
+//!
 //! Assumptions and limitations: averaged model; e ≥ `eccentricity_min` (ω̇ ∝ 1/e and ω is
 //! undefined on a circle: [`StopReason::ForceOutOfRange`](crate::mode::StopReason::ForceOutOfRange) below it).
 

@@ -8,6 +8,14 @@
 //! and the planned rate is within one tick of acceleration (a·Δt) of zero, so the winch
 //! stops within that tick; the controller then logs `TargetReached` and holds.
 //!
+//! I/O: in, the commanded length, the length estimate and the limiter's planned rate;
+//! out, a [`LawOutput`](crate::law::LawOutput) (the commanded length, efficiency 1) or
+//! [`StopReason::LengthOutOfRange`](crate::mode::StopReason::LengthOutOfRange), and
+//! whether the maneuver has arrived.
+//!
+//! Parameters: `tether_min_m`, `tether_max_m`, `reel_tolerance_m`,
+//! `winch_accel_max_m_s2`, the tick period.
+//!
 //! Assumptions and limitations: not an orbit law (no averaging condition); the spin
 //! rate grows about as 1/l² while retrieving (h_s nearly conserved), so the spin-rate
 //! and tension limits of `safety.rs` apply as to every mode. A length outside

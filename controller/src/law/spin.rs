@@ -48,6 +48,16 @@
 //! p = 4) is at least `efficiency_min`. Otherwise it refuses with
 //! [`StopReason::WinchTooSlow`](crate::mode::StopReason::WinchTooSlow): a slower winch shrinks the effect and can reverse it.
 //!
+//! I/O: in, [`LawInputs`](crate::law::LawInputs): α and α̇ of the spin estimate, the
+//! tether length, the orbit's radius ρ and anomaly rate ḟ; out, a
+//! [`LawOutput`](crate::law::LawOutput) (l_max or l_min, and the expected efficiency) or
+//! the [`StopReason`](crate::mode::StopReason) that refuses or stops the law
+//! (`WinchTooSlow`, `SpinTooSlow`).
+//!
+//! Parameters: `tether_min_m`, `tether_max_m`, `winch_rate_max_m_s`,
+//! `winch_accel_max_m_s2`, `transition_fraction_max`, `efficiency_min`; λ1 from the
+//! configuration (Eq 20's boundaries α1, α2).
+//!
 //! Assumptions and limitations: fast spin: the spin law requires |α̇| > |ḟ| (α turns
 //! one way in the orbit frame), else [`StopReason::SpinTooSlow`](crate::mode::StopReason::SpinTooSlow). The target of a
 //! spin maneuver is the spin rate referred to the full length, |α̇|·(l/l_max)², which is

@@ -39,6 +39,13 @@
 //! integral (the midpoint rule was off by up to 1.3e-3 at W = 3). Ramps wider than π
 //! overlap the next switch: efficiency 0 (the law refuses).
 //!
+//! I/O: in, a length change Δl, the winch's rate and acceleration limits, a phase and
+//! its rate; out, the transition time, the look-ahead phase at which a change starts so
+//! that it is centred on its switching point, and the ramp efficiency in [0, 1].
+//!
+//! Parameters: none of its own; the callers pass `winch_rate_max_m_s`,
+//! `winch_accel_max_m_s2`, `tether_min_m`, `tether_max_m`.
+//!
 //! Assumptions and limitations: the ramp is taken linear in phase (constant winch rate
 //! and phase rate over the transition; the acceleration phases and the change of α̇ with
 //! l during a Table 2 transition are neglected).
