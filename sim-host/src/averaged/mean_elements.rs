@@ -11,7 +11,7 @@
 //! and F_r evaluated at ρ = p/(1 + e cos f), l = l(f). So ȧ/ė = 2ea/(1 − e²) for every
 //! schedule, and p = a(1 − e²) is constant (ṗ = ȧ(1 − e²) − 2aeė = 0).
 //!
-//! Algorithm: I_s and I_c by 48-point Gauss–Legendre on each arc between the schedule's
+//! Algorithm: I_s and I_c together, one F_r per node, by 48-point Gauss–Legendre on each arc between the schedule's
 //! switch anomalies (so a bang-bang schedule like Table 3 is integrated exactly piece by
 //! piece, not across its jumps). The propagator carries (a, e cos ω, e sin ω), which stay
 //! regular as e → 0, with fixed-step classical Runge–Kutta (written here: four stages on
@@ -156,14 +156,21 @@ fn mean_rates_with<S: LengthSchedule + ?Sized>(
     for k in 0..switches.len().max(1) {
         let start = switches.get(k).copied().unwrap_or(0.0);
         let end = switches.get(k + 1).copied().unwrap_or(first + TAU);
-        // Gauss nodes are interior, so each arc sees only its own length.
-        let term = |f: f64| {
-            let denom = 1.0 + e * f.cos();
+        // Gauss nodes are interior, so each arc sees only its own length. One pass over
+        // the nodes gives both integrals: F_r is evaluated once per node.
+        let (half, mid) = (0.5 * (end - start), 0.5 * (end + start));
+        let (mut arc_s, mut arc_c) = (0.0, 0.0);
+        for &(node, weight) in quad.as_node_weight_pairs() {
+            let f = mid + half * node;
+            let (sin_f, cos_f) = f.sin_cos();
+            let denom = 1.0 + e * cos_f;
             let length = schedule.length_m(wrap_angle(f));
-            perturbation_force(params, p / denom, length) / (denom * denom)
-        };
-        i_s += quad.integrate(start, end, |f| f.sin() * term(f));
-        i_c += quad.integrate(start, end, |f| -f.cos() * term(f));
+            let term = weight * perturbation_force(params, p / denom, length) / (denom * denom);
+            arc_s += sin_f * term;
+            arc_c -= cos_f * term;
+        }
+        i_s += half * arc_s;
+        i_c += half * arc_c;
     }
     let q = 1.0 - e * e;
     MeanRates {
@@ -219,6 +226,7 @@ pub struct MeanElementPropagator<'a, S: ?Sized> {
     params: ValidParams,
     schedule: &'a S,
     step_s: f64,
+    stop_step_s: f64,
     quad: GaussLegendre,
 }
 
@@ -233,8 +241,17 @@ impl<'a, S: LengthSchedule + ?Sized> MeanElementPropagator<'a, S> {
             params,
             schedule,
             step_s,
+            stop_step_s: step_s,
             quad: rule(),
         }
+    }
+
+    /// The same propagator locating a stop (the perigee reaching the surface, the orbit
+    /// ceasing to be an ellipse) to within `stop_step_s` instead of a whole step: the
+    /// step that fails is taken again from its start in steps of at most `stop_step_s`.
+    pub fn locating_stops_within(mut self, stop_step_s: f64) -> Self {
+        self.stop_step_s = stop_step_s.min(self.step_s);
+        self
     }
 
     /// Rates of (a, k, h).
@@ -258,24 +275,37 @@ impl<'a, S: LengthSchedule + ?Sized> MeanElementPropagator<'a, S> {
     ) -> Result<MeanElements, MeanElementsError> {
         let mut y = to_regular(&start);
         let mut t = 0.0;
+        let mut step_s = self.step_s;
         while t < duration_s {
-            let h = self.step_s.min(duration_s - t);
-            let add = |y: &Regular, k: &Regular, s: f64| {
-                [y[0] + s * k[0], y[1] + s * k[1], y[2] + s * k[2]]
-            };
-            let k1 = self.derivative(&y);
-            let k2 = self.derivative(&add(&y, &k1, 0.5 * h));
-            let k3 = self.derivative(&add(&y, &k2, 0.5 * h));
-            let k4 = self.derivative(&add(&y, &k3, h));
-            for i in 0..3 {
-                y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            let h = step_s.min(duration_s - t);
+            let next = self.rk4(&y, h);
+            let el = from_regular(&next);
+            if let Err(stop) = self.check(t + h, &el) {
+                if h > self.stop_step_s {
+                    step_s = self.stop_step_s;
+                    continue;
+                }
+                return Err(stop);
             }
-            t += h;
-            let el = from_regular(&y);
-            self.check(t, &el)?;
+            (y, t) = (next, t + h);
             observe(t, &el);
         }
         Ok(from_regular(&y))
+    }
+
+    /// One classical Runge–Kutta step of length `h` from `y`.
+    fn rk4(&self, y: &Regular, h: f64) -> Regular {
+        let add =
+            |y: &Regular, k: &Regular, s: f64| [y[0] + s * k[0], y[1] + s * k[1], y[2] + s * k[2]];
+        let k1 = self.derivative(y);
+        let k2 = self.derivative(&add(y, &k1, 0.5 * h));
+        let k3 = self.derivative(&add(y, &k2, 0.5 * h));
+        let k4 = self.derivative(&add(y, &k3, h));
+        let mut out = *y;
+        for i in 0..3 {
+            out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        out
     }
 
     /// Refuses a non-elliptic orbit or a perigee below the surface.

@@ -147,24 +147,58 @@ impl LengthSchedule for Schedule {
     }
 }
 
-/// l in `range` with F_r(ρ, l) = `force` (F_r is monotonic in l: bisection, 60 halvings).
+/// l in `range` with F_r(ρ, l) = `force`.
+///
+/// F_r is monotonic in l and, to first order in l/ρ, linear in l² (Eq 22's quadrupole
+/// term −3μλ1λ2l²/4ρ⁴), so the root is found by regula falsi in u = l² (Illinois
+/// variant, which keeps both ends moving), inside a bracket that only shrinks: a few
+/// evaluations reach the f64 resolution of l where bisection took 60.
 fn length_for_force(params: &ValidParams, rho: f64, force: f64, range: (f64, f64)) -> f64 {
-    let (mut lo, mut hi) = range;
-    if force >= perturbation_force(params, rho, lo) {
-        return lo;
+    let g = |u: f64| perturbation_force(params, rho, u.sqrt()) - force;
+    let (mut lo, mut hi) = (range.0 * range.0, range.1 * range.1);
+    let (mut g_lo, mut g_hi) = (g(lo), g(hi));
+    if g_lo <= 0.0 {
+        return range.0;
     }
-    if force <= perturbation_force(params, rho, hi) {
-        return hi;
+    if g_hi >= 0.0 {
+        return range.1;
     }
+    // g(lo) > 0 > g(hi): F_r falls as l grows. `best` is the evaluated u with the
+    // smallest |g| (the Illinois halving scales the kept g values, not these).
+    let mut best = if g_lo < -g_hi {
+        (lo, g_lo)
+    } else {
+        (hi, -g_hi)
+    };
+    let mut side = 0i8;
     for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if perturbation_force(params, rho, mid) > force {
-            lo = mid
+        let u = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+        if !(u > lo && u < hi) || hi - lo <= 4.0 * f64::EPSILON * hi {
+            break;
+        }
+        let g_u = g(u);
+        if g_u.abs() < best.1 {
+            best = (u, g_u.abs());
+        }
+        if g_u > 0.0 {
+            lo = u;
+            g_lo = g_u;
+            if side == 1 {
+                g_hi *= 0.5;
+            }
+            side = 1;
+        } else if g_u < 0.0 {
+            hi = u;
+            g_hi = g_u;
+            if side == -1 {
+                g_lo *= 0.5;
+            }
+            side = -1;
         } else {
-            hi = mid
+            return u.sqrt();
         }
     }
-    0.5 * (lo + hi)
+    best.0.sqrt()
 }
 
 /// Time for a rate- and acceleration-limited move of `delta_m` (trapezoid or triangle
@@ -291,8 +325,12 @@ pub struct Prediction {
     pub schedules: Vec<String>,
 }
 
+/// Steps a long prediction keeps at least (a year: a quarter-day step, 1 460 points).
+const HISTORY_STEPS: f64 = 400.0;
+
 /// Propagates the averaged model from `start` for `duration_s` under `schedule`, with a
-/// step of a tenth of an orbit at most (so short runs still get a history).
+/// step of a tenth of an orbit for runs up to 400 such steps (so short runs still get a
+/// history) and up to a quarter day beyond; a stop is located to a tenth of an orbit.
 pub fn predict(
     params: ValidParams,
     schedule: &Schedule,
@@ -306,8 +344,16 @@ pub fn predict(
         e_per_s: r.eccentricity_per_s,
         omega_rad_s: r.arg_perigee_rad_s(start.eccentricity),
     };
-    let step = (0.1 * period_s).clamp(1.0, 21_600.0);
-    let propagator = MeanElementPropagator::new(params, schedule, step);
+    // A tenth of an orbit resolves a short run (and any stop); a long run takes up to a
+    // quarter day a step (the rates move by about 1e-3 of themselves over it), keeping
+    // at least HISTORY_STEPS points of history.
+    let fine = (0.1 * period_s).clamp(1.0, 21_600.0);
+    // A whole number of fine steps, so that a stop is located on the fine grid.
+    let step = fine
+        * (duration_s / HISTORY_STEPS / fine)
+            .clamp(1.0, (21_600.0 / fine).max(1.0))
+            .floor();
+    let propagator = MeanElementPropagator::new(params, schedule, step).locating_stops_within(fine);
     let mut history = vec![(0.0, start)];
     let stopped = propagator
         .propagate(start, duration_s, |t, el| history.push((t, *el)))
@@ -528,5 +574,94 @@ mod tests {
         assert!((s.length_at(FRAC_PI_2 - 0.2 + 1e-9) - 2.0).abs() < 1e-6);
         assert!((s.length_at(FRAC_PI_2 + 0.2 - 1e-9) - 1.0).abs() < 1e-6);
         assert!((s.length_at(3.0 * FRAC_PI_2) - 1.5).abs() < 1e-12);
+    }
+
+    /// The root finder for l gives the length a 200-step bisection gives, to 1e-15
+    /// relative (measured 4.1e-16 worst over these cases), at both ends of the tether
+    /// ranges of the built-ins and in between, from perigee to apogee, and clips to the
+    /// range outside it. Catches a search that stops early (two steps leave 1e-8).
+    #[test]
+    fn force_length_matches_bisection() {
+        let params = ValidParams::earth();
+        let bisect = |rho: f64, force: f64, (mut lo, mut hi): (f64, f64)| {
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if perturbation_force(&params, rho, mid) > force {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            0.5 * (lo + hi)
+        };
+        let mut worst: f64 = 0.0;
+        for range in [(4e3, 10e3), (20e3, 180e3), (1e3, 20e3)] {
+            for rho in [6.7e6, 7.0e6, 7.3e6] {
+                let (f_short, f_long) = (
+                    perturbation_force(&params, rho, range.0),
+                    perturbation_force(&params, rho, range.1),
+                );
+                for k in 1..40 {
+                    let force = f_short + (f_long - f_short) * f64::from(k) / 40.0;
+                    let l = length_for_force(&params, rho, force, range);
+                    let reference = bisect(rho, force, range);
+                    worst = worst.max((l - reference).abs() / reference);
+                }
+                // Outside the range the ends are returned exactly (the clip).
+                let clipped = [
+                    length_for_force(&params, rho, f_short * 0.5, range),
+                    length_for_force(&params, rho, f_long * 2.0, range),
+                ];
+                assert!(clipped[0].to_bits() == range.0.to_bits(), "{clipped:?}");
+                assert!(clipped[1].to_bits() == range.1.to_bits(), "{clipped:?}");
+            }
+        }
+        assert!(worst < 1e-15, "worst relative difference {worst:e}");
+    }
+
+    /// A long prediction (30 days: steps of 11 tenth-orbits) ends where a propagation
+    /// at a tenth of an orbit a step ends, to 1e-11 relative in a and e and 5e-10 rad in ω
+    /// for every built-in's schedule (a year at quarter-day steps, measured with
+    /// `examples/averaged_year.rs`, agrees to 2.2e-8 in e and 5e-9 in ω). Measured over
+    /// 30 days: 4.2e-12 in e and 1.9e-10 rad in ω (advance-perigee). Catches a step too
+    /// long for the rates (10-day steps are off by 1.4e-5 in raise-apsides' e).
+    #[test]
+    fn long_steps_follow_the_fine_propagation() {
+        for (name, _) in crate::scenario::BUILTIN {
+            let s = crate::scenario::builtin(name).expect("built-in");
+            let params = crate::scenario::plant_params(&s).expect("params");
+            let schedule = schedule_of(&s, params);
+            let start = MeanElements {
+                semi_major_axis_m: s.perigee_radius_m() / (1.0 - s.orbit.eccentricity),
+                eccentricity: s.orbit.eccentricity,
+                arg_perigee_rad: s.orbit.argument_of_perigee_rad,
+            };
+            let a = start.semi_major_axis_m;
+            let period = TAU * (a * a * a / s.body.mu_m3_s2).sqrt();
+            let duration = 30.0 * 86_400.0;
+            let long = predict(params, &schedule, start, duration, period);
+            let fine = MeanElementPropagator::new(params, &schedule, 0.1 * period);
+            let mut reference = vec![(0.0, start)];
+            let stopped = fine
+                .propagate(start, duration, |t, el| reference.push((t, *el)))
+                .err();
+            let stop_s = |e: Option<MeanElementsError>| e.map_or(-1.0, |e| e.t_s());
+            let (stop_long, stop_fine) = (stop_s(long.stopped), stop_s(stopped));
+            assert!(
+                (stop_long - stop_fine).abs() < 1e-6,
+                "{name}: stops at {stop_long} and {stop_fine}"
+            );
+            let (t_long, end) = *long.history.last().expect("history");
+            let (t_ref, want) = *reference.last().expect("reference");
+            assert!((t_long - t_ref).abs() < 1e-6, "{name}: {t_long} vs {t_ref}");
+            let rel = |x: f64, y: f64| ((x - y) / y).abs();
+            let omega = (end.arg_perigee_rad - want.arg_perigee_rad + PI).rem_euclid(TAU) - PI;
+            assert!(
+                rel(end.semi_major_axis_m, want.semi_major_axis_m) < 1e-11
+                    && rel(end.eccentricity, want.eccentricity) < 1e-11
+                    && omega.abs() < 5e-10,
+                "{name}: {end:?} vs {want:?}"
+            );
+        }
     }
 }
