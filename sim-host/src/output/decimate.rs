@@ -1,7 +1,8 @@
-//! Long series reduced for drawing: at most [`BUCKETS`] samples, each the mean of its
-//! bucket of x with the bucket's min and max, so a month of 10 s samples draws as fast
-//! as an hour and no spike is lost. Points can be pushed one at a time, so a series of
-//! any length is reduced in bounded memory.
+//! Long series reduced for drawing: at most
+//! [`BUCKETS`](crate::output::decimate::BUCKETS) samples, each the mean of its bucket of x
+//! with the bucket's min and max, so a month of 10 s samples draws as fast as an hour and
+//! no spike is lost. Points can be pushed one at a time, so a series of any length is
+//! reduced in bounded memory.
 
 /// Most samples a decimated series keeps.
 pub const BUCKETS: usize = 1_500;
