@@ -363,8 +363,9 @@ fn switching_figure(dir: &Path, fl: &Flight, frame: &Frame) -> Result<(), PlotEr
     plot::draw(&dir.join("switching.svg"), &figure)
 }
 
-/// A record's field against time, decimated as it is read (bounded memory).
-fn record_series(log: &Log, label: &str, f: impl Fn(&Record) -> f64) -> Series {
+/// A record's field against time (held until the next record when `steps`), decimated
+/// as it is read (bounded memory).
+fn record_series(log: &Log, label: &str, steps: bool, f: impl Fn(&Record) -> f64) -> Series {
     let tick_h = log.tick_s() / 3_600.0;
     let at = |r: &Record| r.tick.count() as f64 * tick_h;
     let (t0, t1) = (
@@ -372,8 +373,15 @@ fn record_series(log: &Log, label: &str, f: impl Fn(&Record) -> f64) -> Series {
         log.records.last().map_or(1.0, at),
     );
     let mut d = Decimator::new(t0, t1);
+    let mut before = None;
     for r in &log.records {
-        d.push(at(r), f(r));
+        let (t, y) = (at(r), f(r));
+        // A command holds until the next record: a step, not a ramp between records.
+        if let Some(held) = before.filter(|_| steps) {
+            d.push(t, held);
+        }
+        d.push(t, y);
+        before = Some(y);
     }
     Series {
         label: label.to_owned(),
@@ -402,12 +410,16 @@ pub fn of_log(out: &Path, log: &Log) -> Result<(), PlotError> {
         "no length transition of a bang-bang law in the log",
     );
     error.robust = true;
-    let rate = record_series(log, "commanded rate", |r| {
+    let rate = record_series(log, "commanded rate", true, |r| {
         f64::from(r.command.signed_rate_m_s())
     });
-    let length = record_series(log, "length", |r| f64::from(r.length_m) / 1e3);
+    let length = record_series(log, "length", false, |r| f64::from(r.length_m) / 1e3);
     let panels = vec![
-        mode_panel(&outcome::timeline(&log.records, tick_s, end_s)),
+        if log.records.is_empty() {
+            Panel::new("mode", Vec::new(), 0.0, none)
+        } else {
+            mode_panel(&outcome::timeline(&log.records, tick_s, end_s))
+        },
         Panel::new("commanded rate (m/s)", vec![rate], 1e-6, none),
         Panel::new("l acted on (km)", vec![length], 1e-9, none),
         error,
