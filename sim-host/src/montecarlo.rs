@@ -460,6 +460,19 @@ pub fn merge(shards: &[ShardResult]) -> Result<CampaignSummary, CampaignError> {
         .first()
         .ok_or_else(|| CampaignError::Coverage("no shard files".into()))?;
     for s in shards {
+        // Another build may fly another controller or plant: its runs are not this
+        // campaign's, even with the same scenario and seed.
+        if s.version != first.version {
+            return Err(CampaignError::Mismatch(format!(
+                "shard {}/{} was written by tether-sim {}, shard {}/{} by {}",
+                s.shard.index,
+                s.shard.count,
+                s.version,
+                first.shard.index,
+                first.shard.count,
+                first.version
+            )));
+        }
         if (s.scenario_fingerprint.as_str(), s.runs, s.seed)
             != (first.scenario_fingerprint.as_str(), first.runs, first.seed)
         {
@@ -668,7 +681,7 @@ mod tests {
     }
 
     /// Two shards of one campaign merge into the same percentiles as the whole campaign;
-    /// a missing shard or one of another campaign is refused.
+    /// a missing shard, one of another campaign or one written by another build is refused.
     #[test]
     fn merge_checks_coverage_and_campaign() {
         let whole = merge(&[shard(1, 1, 9, "x")]).unwrap();
@@ -685,6 +698,12 @@ mod tests {
         assert!(matches!(
             merge(&[shard(1, 2, 9, "x"), shard(1, 2, 9, "x")]),
             Err(CampaignError::Coverage(_))
+        ));
+        let mut other_build = shard(2, 2, 9, "x");
+        other_build.version = "0.0.9 (commit 0123456789ab)".into();
+        assert!(matches!(
+            merge(&[shard(1, 2, 9, "x"), other_build]),
+            Err(CampaignError::Mismatch(m)) if m.contains("0.0.9")
         ));
     }
 }
