@@ -184,8 +184,9 @@ fn every_figure_marks_the_events() {
 }
 
 /// The page of a run stands alone: every image inline (no file or network reference),
-/// the outcome first, and `tether-sim report DIR` rebuilds it byte for byte; a folder
-/// that is not a run's is refused as invalid input.
+/// the outcome first, and `tether-sim report DIR` rebuilds it byte for byte, for a
+/// nominal run and for one in safe mode (whose summary did not read back); a folder that
+/// is not a run's is refused as invalid input.
 #[test]
 fn report_page_is_self_contained_and_rebuilt() {
     let dir = scratch("page");
@@ -206,6 +207,24 @@ fn report_page_is_self_contained_and_rebuilt() {
     assert_eq!(code(&rebuilt), 0, "{}", text(&rebuilt.stderr));
     assert_eq!(std::fs::read_to_string(&page).unwrap(), html);
     assert_eq!(code(&tether_sim(&["report", dir.to_str().unwrap()])), 3);
+
+    // A departure's summary reads back too (its outcome carries a time).
+    let scenario = text(&tether_sim(&["scenario", "raise-apsides"]).stdout);
+    let safe = dir.join("safe.toml");
+    std::fs::write(
+        &safe,
+        scenario.replace("tension_max_n = 1.0e9", "tension_max_n = 1.0e-30"),
+    )
+    .unwrap();
+    let (out, run) = fly(&dir, "safe", safe.to_str().unwrap(), "60", &["-q"]);
+    assert_eq!(code(&run), 1);
+    let page = out.join("report.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    std::fs::remove_file(&page).unwrap();
+    let rebuilt = tether_sim(&["report", out.to_str().unwrap()]);
+    assert_eq!(code(&rebuilt), 0, "{}", text(&rebuilt.stderr));
+    assert_eq!(std::fs::read_to_string(&page).unwrap(), html);
+    assert!(html.contains("SAFE MODE: entered at"));
 }
 
 /// The Chromium binary of Debian's `chromium` package.

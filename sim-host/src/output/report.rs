@@ -70,6 +70,7 @@ pub struct Summary {
     /// Controller ticks run.
     pub ticks: u64,
     /// How the run ended: `nominal` only when every commanded maneuver flew as commanded.
+    #[serde(deserialize_with = "outcome_field")]
     pub outcome: Outcome,
     /// The controller modes actually flown (empty for an averaged-only run).
     pub timeline: Vec<ModeSpan>,
@@ -459,7 +460,7 @@ fn outcome_rounded(o: Outcome) -> Outcome {
     {
         *t = serde_json::json!(round_us(x));
     }
-    serde_json::from_value(value).unwrap_or(o)
+    outcome_of_value(&value).unwrap_or(o)
 }
 
 /// The summary as a small table for stdout: the outcome first.
@@ -510,5 +511,75 @@ mod tests {
             .collect();
         assert!((slope(&pts).unwrap() + 0.25).abs() < 1e-12);
         assert_eq!(slope(&pts[..1]), None);
+    }
+}
+
+/// An outcome read from its JSON value.
+///
+/// `serde_json` is built here with `arbitrary_precision` (a dependency of the defmt
+/// decoder enables it), under which an internally tagged enum with a float field, such
+/// as [`Outcome`] (`{"kind": "safe-mode", "t_s": 1.5}`), cannot be read back ("invalid
+/// type: map, expected f64"): the value is read through `toml`'s value type instead,
+/// which has no such mode (an outcome holds only strings and numbers).
+///
+/// # Errors
+/// The deserializer's message.
+pub fn outcome_of_value(v: &serde_json::Value) -> Result<Outcome, String> {
+    let plain = plain_value(v).ok_or("the outcome is null")?;
+    Outcome::deserialize(plain).map_err(|e| e.to_string())
+}
+
+/// `summary.json`'s `outcome` field, through [`outcome_of_value`] (so a summary, a kept
+/// run and a shard with a departure read back).
+fn outcome_field<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Outcome, D::Error> {
+    let value = serde_json::Value::deserialize(d)?;
+    outcome_of_value(&value).map_err(serde::de::Error::custom)
+}
+
+/// A JSON value as a TOML value (`None` for `null`, which TOML does not have).
+fn plain_value(v: &serde_json::Value) -> Option<toml::Value> {
+    use serde_json::Value as J;
+    Some(match v {
+        J::Null => return None,
+        J::Bool(b) => toml::Value::Boolean(*b),
+        J::Number(n) => match n.as_i64() {
+            Some(i) => toml::Value::Integer(i),
+            None => toml::Value::Float(n.as_f64().unwrap_or(f64::NAN)),
+        },
+        J::String(s) => toml::Value::String(s.clone()),
+        J::Array(items) => toml::Value::Array(items.iter().filter_map(plain_value).collect()),
+        J::Object(map) => toml::Value::Table(
+            map.iter()
+                .filter_map(|(k, v)| Some((k.clone(), plain_value(v)?)))
+                .collect(),
+        ),
+    })
+}
+
+#[cfg(test)]
+mod json_tests {
+    use super::*;
+
+    /// A summary whose outcome carries a time reads back: `serde_json` alone fails on
+    /// the outcome, so a non-nominal run's folder could not be rebuilt, nor a shard or a
+    /// kept run with a departure be read.
+    #[test]
+    fn a_departure_reads_back() {
+        let o = Outcome::SafeMode {
+            reason: "Tension".into(),
+            t_s: 2613.9,
+        };
+        let text = serde_json::to_string(&o).unwrap();
+        assert!(
+            serde_json::from_str::<Outcome>(&text).is_err(),
+            "fixed upstream: simplify"
+        );
+        let value: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(outcome_of_value(&value), Ok(o.clone()));
+        let s = crate::scenario::builtin("raise-apsides").unwrap();
+        let mut summary = summarize(&s, None, None, 0.0).unwrap();
+        summary.outcome = o;
+        let json = serde_json::to_string(&summary).unwrap();
+        assert_eq!(serde_json::from_str::<Summary>(&json).unwrap(), summary);
     }
 }
