@@ -565,11 +565,6 @@ impl ValidConfig {
         self.tick_s
     }
 
-    /// Tick period, s, in `f64` (for phase increments computed once per orbit update).
-    pub fn tick_s_f64(&self) -> f64 {
-        f64::from(self.config.tick_period_us) * 1e-6
-    }
-
     /// λ2 = 1 − λ1.
     pub fn lambda2(&self) -> f32 {
         1.0 - self.config.lambda1

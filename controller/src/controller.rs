@@ -283,7 +283,7 @@ impl Controller {
 
     /// Takes an orbit update (the orbit is kept from `now` when it converts).
     fn take_orbit(&mut self, update: &OrbitUpdate, now: Tick) -> Verdict {
-        let (mu, dt) = (self.cfg.config().mu_m3_s2, self.cfg.tick_s_f64());
+        let (mu, dt) = (self.cfg.config().mu_m3_s2, self.cfg.config().tick_period_us);
         let orbit = match update {
             OrbitUpdate::Elements(e) => Orbit::from_elements(e, mu, dt),
             OrbitUpdate::Fix(f) => Orbit::from_fix(f, mu, dt),

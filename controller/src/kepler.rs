@@ -9,10 +9,10 @@
 //! Algorithm:
 //! - Mean anomaly without an accumulator. M(t) = M₀ + n·(t − t₀) is kept as an integer
 //!   phase in turns, 2⁶⁴ units per turn: `phase = M₀ + inc · (tick − epoch)` with
-//!   wrapping `u64` arithmetic, where `inc` = n·Δt/2π·2⁶⁴ is rounded once, in `f64`, when
-//!   the orbit is updated. Wrapping arithmetic is exact modulo one turn, so the only
-//!   error is the rounding of `inc` (≤ 2⁻⁶⁵ turn per tick: 5e-12 rad after 30 days at
-//!   10 Hz) and of M₀; nothing grows with the number of steps taken.
+//!   wrapping `u64` arithmetic, where `inc` = n·Δt/2π·2⁶⁴ is computed once, when the
+//!   orbit is updated. Wrapping arithmetic is exact modulo one turn, so the only error is
+//!   that of `inc` (2.3e-14 relative: 7e-11 rad after 30 days at 10 Hz) and of M₀;
+//!   nothing grows with the number of steps taken.
 //! - Kepler's equation M = E − e sin E by Newton's method with a fixed count of
 //!   2 to [`NEWTON_STEPS`](crate::kepler::NEWTON_STEPS) by eccentricity from Danby's start E₀ = M + 0.85·e·sign(sin M);
 //!   converged to f32 precision for e ≤ 0.9 (tested).
@@ -22,25 +22,31 @@
 //!   (one sin/cos pair per Newton step and one for E/2, one atan2): √(1 ± e),
 //!   n/(1 − e²)^{3/2} and the perigee rate ḟ_max are computed once, when the orbit is
 //!   updated.
+//! - No `f64` arithmetic (soft-float on the Cortex-M4F, 3.5 KB of code): the `f64`
+//!   inputs are converted to double-`f32` ([`wide`], about 48 bits), in which the phase
+//!   increment n·Δt/2π·2⁶⁴ with n = √(μ/a³) and the angles' phases are computed (within
+//!   2.3e-14 relative and 6.5e-14 rad: tests).
 //! - A fix (r, v) is converted with the energy and the eccentricity vector
-//!   e⃗ = ((v² − μ/r) r⃗ − (r⃗·v⃗) v⃗)/μ, in `f64` with nalgebra's `Vector2`; the angles ω
-//!   and E from them by the `f32` atan2 and sine of `math.rs` (within 3e-7 rad).
+//!   e⃗ = ((v² − μ/r) r⃗ − (r⃗·v⃗) v⃗)/μ in double-`f32`; the angles ω and E from them by
+//!   the `f32` atan2 and sine of `math.rs` (within 3e-7 rad).
 //!
 //! Assumptions and limitations: two-body motion between updates. The tidal perturbation
 //! F_r ~ 1e-6 m/s² moves the elements slowly; the ground re-uplinks them (the orbit goes
 //! stale after `orbit_timeout_ticks`). Planar, prograde in the fix frame (h > 0).
-//! Elliptic only: 0 ≤ e ≤ 0.9.
+//! Elliptic only: 0 ≤ e ≤ 0.9. Angles of elements within ±2²⁰ rad, components of a fix
+//! within ±2⁴⁰ (m, m/s); beyond, the update is refused as unsupported.
 //!
-//! Parameters: μ from the configuration; the tick period sets `inc`.
+//! Parameters: μ and the tick period (µs) from the configuration; the tick period sets `inc`.
 
 use core::f32::consts::{PI, TAU};
-use core::f64::consts::TAU as TAU_F64;
-
-use nalgebra::Vector2;
 
 use crate::input::{Elements, StateFix};
 use crate::math::{atan2, sin_cos, wrap_two_pi};
 use crate::time::Tick;
+
+/// Double-`f32` arithmetic of the orbit updates.
+mod wide;
+use wide::Wide;
 
 /// Newton iterations on Kepler's equation by eccentricity: (largest e, steps), the fewest
 /// that reach the f32 floor of the residual from Danby's start on every M (test
@@ -54,9 +60,6 @@ pub const NEWTON_STEPS: usize = 4;
 
 /// Largest eccentricity accepted from an update.
 pub const ECCENTRICITY_MAX: f64 = 0.9;
-
-/// 2⁶⁴ as `f64`: integer phase units per turn.
-const TURN_UNITS: f64 = 18_446_744_073_709_551_616.0;
 
 /// Why an orbit update was refused.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -146,99 +149,199 @@ impl OrbitState {
     }
 }
 
-/// Fraction of a turn, in [0, 1), of the angle `rad`, as integer phase units.
-fn phase_units(rad: f64) -> u64 {
-    // floor rather than libm's f64 fmod, whose generic code keeps panic branches.
-    let turns = rad / TAU_F64;
-    let turns = turns - libm::floor(turns);
-    // `as` saturates: 1.0 − ulp maps to at most u64::MAX.
-    (turns * TURN_UNITS) as u64
+/// 1/2π in two parts (hi + lo within 5e-16 relative).
+const INV_TAU: Wide = Wide::new(1.591_549_4e-1, 6.420_638_2e-9);
+/// 10⁻⁶/2π in two parts (turns per µs at 1 rad/s; within 5e-16 relative).
+const INV_TAU_PER_US: Wide = Wide::new(1.591_549_4e-7, 6.750_785e-15);
+
+/// Largest |angle| accepted from an update, rad (2²⁰, 167 000 turns): the phase keeps
+/// about 28 bits of the fraction of a turn there.
+pub const ANGLE_MAX_RAD: f64 = 1_048_576.0;
+
+/// Largest |component| of a fix, m and m/s (2⁴⁰, 1.1e12): keeps the products of the
+/// conversion inside the range of [`Wide`].
+const FIX_COMPONENT_MAX: f64 = 1_099_511_627_776.0;
+
+/// x·2⁶⁴ modulo 2⁶⁴, truncated toward zero, for finite x (exact from the bits).
+fn turns_to_units(x: f32) -> u64 {
+    let bits = x.to_bits();
+    let exp = ((bits >> 23) & 0xFF) as i32;
+    let significand = u64::from(bits & 0x007F_FFFF) | if exp == 0 { 0 } else { 0x0080_0000 };
+    // |x|·2⁶⁴ = significand·2^shift.
+    let shift = exp.max(1) - 150 + 64;
+    let units = match shift {
+        64.. => 0,
+        0..=63 => significand << shift,
+        -63..=-1 => significand >> -shift,
+        _ => 0,
+    };
+    if bits >> 31 == 1 {
+        units.wrapping_neg()
+    } else {
+        units
+    }
+}
+
+/// A number of turns as integer phase units, 2⁶⁴ per turn, modulo one turn.
+fn turns_units(turns: Wide) -> u64 {
+    turns_to_units(turns.hi).wrapping_add(turns_to_units(turns.lo))
+}
+
+/// The angle `rad` (|rad| ≤ [`ANGLE_MAX_RAD`]) as integer phase units, 2⁶⁴ per turn,
+/// modulo one turn (within 190 000 units, 6.5e-14 rad, for |rad| ≤ 2π: test).
+fn phase_units(rad: Wide) -> u64 {
+    turns_units(rad.mul(INV_TAU))
+}
+
+/// The orbit's elements, converted, before the per-orbit quantities are derived.
+struct Converted {
+    semi_major_axis_m: Wide,
+    eccentricity: f32,
+    argument_of_perigee_units: u64,
+    mean_anomaly_units: u64,
+    epoch: Tick,
 }
 
 impl Orbit {
-    /// The orbit of uplinked elements.
+    /// The orbit of uplinked elements; μ and the tick period from the configuration.
     ///
     /// # Errors
-    /// [`OrbitError`] when a value is non-finite or the orbit is not a supported ellipse.
-    pub fn from_elements(el: &Elements, mu_m3_s2: f64, tick_s: f64) -> Result<Self, OrbitError> {
+    /// [`OrbitError`] when a value is non-finite or the orbit is not a supported ellipse
+    /// (or an angle exceeds [`ANGLE_MAX_RAD`]).
+    pub fn from_elements(
+        el: &Elements,
+        mu_m3_s2: f64,
+        tick_period_us: u32,
+    ) -> Result<Self, OrbitError> {
         let vals = [
             el.semi_major_axis_m,
             el.eccentricity,
             el.argument_of_perigee_rad,
+            el.mean_anomaly_rad,
         ];
-        if !vals.iter().all(|v| v.is_finite()) || !el.mean_anomaly_rad.is_finite() {
+        if !vals.iter().all(|v| v.is_finite()) {
             return Err(OrbitError::NotFinite);
         }
         let a = el.semi_major_axis_m;
-        if !(a > 0.0 && a < 1e12 && (0.0..=ECCENTRICITY_MAX).contains(&el.eccentricity)) {
+        let angles_ok = [el.argument_of_perigee_rad, el.mean_anomaly_rad]
+            .iter()
+            .all(|x| (-ANGLE_MAX_RAD..=ANGLE_MAX_RAD).contains(x));
+        let in_range = a > 0.0 && a < 1e12 && (0.0..=ECCENTRICITY_MAX).contains(&el.eccentricity);
+        if !(in_range && angles_ok) {
             return Err(OrbitError::Unsupported);
         }
-        let n = libm::sqrt(mu_m3_s2 / (a * a * a));
-        let inc = n * tick_s / TAU_F64 * TURN_UNITS;
-        if !(inc.is_finite() && inc < TURN_UNITS / 4.0) {
+        Self::derive(
+            &Converted {
+                semi_major_axis_m: Wide::from_f64(a),
+                eccentricity: el.eccentricity as f32,
+                argument_of_perigee_units: phase_units(Wide::from_f64(el.argument_of_perigee_rad)),
+                mean_anomaly_units: phase_units(Wide::from_f64(el.mean_anomaly_rad)),
+                epoch: el.epoch,
+            },
+            Wide::from_f64(mu_m3_s2),
+            tick_period_us,
+        )
+    }
+
+    /// The per-orbit quantities of converted elements: the phase increment
+    /// n·Δt/2π·2⁶⁴ with n = √(μ/a³) in [`Wide`] arithmetic (within 2.3e-14 relative:
+    /// test), the rest in `f32`.
+    fn derive(c: &Converted, mu: Wide, tick_period_us: u32) -> Result<Self, OrbitError> {
+        let a = c.semi_major_axis_m;
+        let n = mu.div(a.mul(a).mul(a)).sqrt();
+        let turns_per_tick = n.mul(Wide::from_u32(tick_period_us)).mul(INV_TAU_PER_US);
+        // A quarter turn a tick at most (and NaN refused).
+        if !(turns_per_tick.hi < 0.25 && turns_per_tick.hi > 0.0) {
             return Err(OrbitError::Unsupported);
         }
-        let e = el.eccentricity as f32;
+        let e = c.eccentricity;
         let (sqrt_one_plus_e, sqrt_one_minus_e) = (libm::sqrtf(1.0 + e), libm::sqrtf(1.0 - e));
         let sqrt_one_e2 = sqrt_one_plus_e * sqrt_one_minus_e;
-        let rate_scale_rad_s = n as f32 / (sqrt_one_e2 * sqrt_one_e2 * sqrt_one_e2);
+        let rate_scale_rad_s = n.hi / (sqrt_one_e2 * sqrt_one_e2 * sqrt_one_e2);
         Ok(Self {
             sqrt_one_plus_e,
             sqrt_one_minus_e,
             rate_scale_rad_s,
             max_true_anomaly_rate_rad_s: rate_scale_rad_s * (1.0 + e) * (1.0 + e),
-            semi_major_axis_m: a as f32,
-            eccentricity: el.eccentricity as f32,
-            argument_of_perigee_rad: (phase_units(el.argument_of_perigee_rad) >> 40) as f32
+            semi_major_axis_m: a.hi,
+            eccentricity: e,
+            argument_of_perigee_rad: (c.argument_of_perigee_units >> 40) as f32
                 * (TAU / 16_777_216.0),
-            mean_motion_rad_s: n as f32,
-            epoch: el.epoch,
-            phase_at_epoch: phase_units(el.mean_anomaly_rad),
-            phase_per_tick: libm::round(inc) as u64,
+            mean_motion_rad_s: n.hi,
+            epoch: c.epoch,
+            phase_at_epoch: c.mean_anomaly_units,
+            phase_per_tick: turns_units(turns_per_tick),
         })
     }
 
-    /// The orbit through a planar position/velocity fix.
+    /// The orbit through a planar position/velocity fix; μ and the tick period from the
+    /// configuration.
     ///
     /// # Errors
-    /// [`OrbitError`] when a value is non-finite, the orbit is unbound, retrograde in the
-    /// frame (h ≤ 0) or too eccentric.
-    pub fn from_fix(fix: &StateFix, mu_m3_s2: f64, tick_s: f64) -> Result<Self, OrbitError> {
-        let r = Vector2::new(fix.position_m[0], fix.position_m[1]);
-        let v = Vector2::new(fix.velocity_m_s[0], fix.velocity_m_s[1]);
-        if !(r.iter().chain(v.iter()).all(|x| x.is_finite())) {
+    /// [`OrbitError`] when a value is non-finite, a component exceeds 2⁴⁰ (m, m/s), the
+    /// orbit is unbound, retrograde in the frame (h ≤ 0) or too eccentric.
+    pub fn from_fix(
+        fix: &StateFix,
+        mu_m3_s2: f64,
+        tick_period_us: u32,
+    ) -> Result<Self, OrbitError> {
+        let parts = [
+            fix.position_m[0],
+            fix.position_m[1],
+            fix.velocity_m_s[0],
+            fix.velocity_m_s[1],
+        ];
+        if !parts.iter().all(|x| x.is_finite()) {
             return Err(OrbitError::NotFinite);
         }
-        let rn = r.norm();
-        let h = r.perp(&v);
-        let energy = v.norm_squared() / 2.0 - mu_m3_s2 / rn;
-        if !(rn > 0.0 && h > 0.0 && energy < 0.0) {
+        if !parts
+            .iter()
+            .all(|x| (-FIX_COMPONENT_MAX..=FIX_COMPONENT_MAX).contains(x))
+        {
             return Err(OrbitError::Unsupported);
         }
-        let a = -mu_m3_s2 / (2.0 * energy);
-        let ecc = (r * (v.norm_squared() - mu_m3_s2 / rn) - v * r.dot(&v)) / mu_m3_s2;
-        let e = ecc.norm();
+        let [rx, ry, vx, vy] = parts.map(Wide::from_f64);
+        let mu = Wide::from_f64(mu_m3_s2);
+        let rn = rx.mul(rx).add(ry.mul(ry)).sqrt();
+        let h = rx.mul(vy).sub(ry.mul(vx));
+        let v2 = vx.mul(vx).add(vy.mul(vy));
+        let mu_over_r = mu.div(rn);
+        let energy = v2.scale(0.5).sub(mu_over_r);
+        if !(rn.hi > 0.0 && h.hi > 0.0 && energy.hi < 0.0) {
+            return Err(OrbitError::Unsupported);
+        }
+        let a = mu.div(energy.scale(-2.0));
+        // e⃗ = ((v² − μ/r) r⃗ − (r⃗·v⃗) v⃗)/μ
+        let rv = rx.mul(vx).add(ry.mul(vy));
+        let c1 = v2.sub(mu_over_r);
+        let ex = c1.mul(rx).sub(rv.mul(vx)).div(mu);
+        let ey = c1.mul(ry).sub(rv.mul(vy)).div(mu);
+        let e = ex.mul(ex).add(ey.mul(ey)).sqrt();
+        if !(a.hi > 0.0 && a.hi < 1e12 && e.hi <= ECCENTRICITY_MAX as f32) {
+            return Err(OrbitError::Unsupported);
+        }
         // The angles in f32 (`math.rs`, within 3e-7 rad): ω is kept in f32 and M is read
-        // out to 24 bits (3.7e-7 rad) every tick; the f64 atan2 and sin are soft-float
-        // on the target (about 4 000 instructions each).
-        let angle = |y: f64, x: f64| f64::from(atan2(y as f32, x as f32));
-        let (omega, mean) = if e < 1e-9 {
-            (0.0, angle(r.y, r.x))
+        // out to 24 bits (3.7e-7 rad) every tick.
+        let (omega, mean) = if e.hi < 1e-9 {
+            (0.0, Wide::from_f32(atan2(ry.hi, rx.hi)))
         } else {
-            let cos_e = (1.0 - rn / a) / e;
-            let sin_e = r.dot(&v) / (e * libm::sqrt(mu_m3_s2 * a));
-            let big_e = atan2(sin_e as f32, cos_e as f32);
-            let mean = f64::from(big_e) - e * f64::from(sin_cos(big_e).0);
-            (angle(ecc.y, ecc.x), mean)
+            let cos_e = Wide::from_f32(1.0).sub(rn.div(a)).div(e);
+            let sin_e = rv.div(e.mul(mu.mul(a).sqrt()));
+            let big_e = atan2(sin_e.hi, cos_e.hi);
+            let mean = Wide::from_f32(big_e).sub(e.mul(Wide::from_f32(sin_cos(big_e).0)));
+            (atan2(ey.hi, ex.hi), mean)
         };
-        let el = Elements {
-            semi_major_axis_m: a,
-            eccentricity: e,
-            argument_of_perigee_rad: omega,
-            mean_anomaly_rad: mean,
-            epoch: fix.epoch,
-        };
-        Self::from_elements(&el, mu_m3_s2, tick_s)
+        Self::derive(
+            &Converted {
+                semi_major_axis_m: a,
+                eccentricity: e.hi,
+                argument_of_perigee_units: phase_units(Wide::from_f32(omega)),
+                mean_anomaly_units: phase_units(mean),
+                epoch: fix.epoch,
+            },
+            mu,
+            tick_period_us,
+        )
     }
 
     /// The tick the elements hold at.
@@ -300,8 +403,13 @@ pub fn solve_kepler(mean: f32, e: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use core::f64::consts::TAU as TAU_F64;
 
     const MU: f64 = 3.986_004_418e14;
+    /// 2⁶⁴: integer phase units per turn.
+    const TURN_UNITS: f64 = 18_446_744_073_709_551_616.0;
+    /// The 10 Hz tick, µs.
+    const TICK_US: u32 = 100_000;
 
     fn leo(e: f64) -> Elements {
         Elements {
@@ -336,7 +444,7 @@ mod tests {
     #[test]
     fn mean_anomaly_drift_30_days_below_1e4_rad() {
         let el = leo(0.01);
-        let orbit = Orbit::from_elements(&el, MU, 0.1).unwrap();
+        let orbit = Orbit::from_elements(&el, MU, TICK_US).unwrap();
         let n = (MU / 7.0e6f64.powi(3)).sqrt();
         let ticks: u64 = 30 * 86_400 * 10;
         let mut worst = 0.0f64;
@@ -367,7 +475,7 @@ mod tests {
     #[test]
     fn phase_before_epoch_is_exact() {
         let el = leo(0.0);
-        let orbit = Orbit::from_elements(&el, MU, 0.1).unwrap();
+        let orbit = Orbit::from_elements(&el, MU, TICK_US).unwrap();
         let later = orbit.mean_anomaly_phase(Tick::new(1_500));
         let earlier = orbit.mean_anomaly_phase(Tick::new(500));
         let at = orbit.mean_anomaly_phase(Tick::new(1_000));
@@ -379,7 +487,7 @@ mod tests {
     #[test]
     fn state_matches_f64_reference() {
         let el = leo(0.3);
-        let orbit = Orbit::from_elements(&el, MU, 0.1).unwrap();
+        let orbit = Orbit::from_elements(&el, MU, TICK_US).unwrap();
         let s = orbit.state_at(el.epoch);
         let m = s.mean_anomaly_rad as f64;
         let e = 0.3f64;
@@ -421,7 +529,7 @@ mod tests {
             velocity_m_s: vel,
             epoch: Tick::new(7),
         };
-        let orbit = Orbit::from_fix(&fix, MU, 0.1).unwrap();
+        let orbit = Orbit::from_fix(&fix, MU, TICK_US).unwrap();
         let s = orbit.state_at(Tick::new(7));
         assert!((s.semi_major_axis_m as f64 - a).abs() / a < 1e-6);
         assert!((s.eccentricity as f64 - e).abs() < 1e-7);
@@ -432,13 +540,169 @@ mod tests {
             ..fix
         };
         assert_eq!(
-            Orbit::from_fix(&retro, MU, 0.1),
+            Orbit::from_fix(&retro, MU, TICK_US),
             Err(OrbitError::Unsupported)
         );
         let bad = StateFix {
             position_m: [f64::NAN, 0.0],
             ..fix
         };
-        assert_eq!(Orbit::from_fix(&bad, MU, 0.1), Err(OrbitError::NotFinite));
+        assert_eq!(
+            Orbit::from_fix(&bad, MU, TICK_US),
+            Err(OrbitError::NotFinite)
+        );
+    }
+
+    /// The f64 conversion this module did before the double-f32 one: the reference of
+    /// the error tests below (its own rounding is ~1e-16 relative).
+    fn reference_fix(fix: &StateFix) -> (f64, f64, f64, f64) {
+        let [x, y] = fix.position_m;
+        let [vx, vy] = fix.velocity_m_s;
+        let rn = x.hypot(y);
+        let v2 = vx * vx + vy * vy;
+        let energy = v2 / 2.0 - MU / rn;
+        let a = -MU / (2.0 * energy);
+        let rv = x * vx + y * vy;
+        let (ex, ey) = (
+            ((v2 - MU / rn) * x - rv * vx) / MU,
+            ((v2 - MU / rn) * y - rv * vy) / MU,
+        );
+        let e = ex.hypot(ey);
+        let cos_e = (1.0 - rn / a) / e;
+        let sin_e = rv / (e * (MU * a).sqrt());
+        let big_e = sin_e.atan2(cos_e);
+        (a, e, ey.atan2(ex), big_e - e * big_e.sin())
+    }
+
+    /// A fix at true anomaly f of the orbit (a, e, ω).
+    fn fix_of(a: f64, e: f64, w: f64, f: f64) -> StateFix {
+        let p = a * (1.0 - e * e);
+        let r = p / (1.0 + e * f.cos());
+        let u = w + f;
+        let h = (MU * p).sqrt();
+        let (vr, vt) = (MU / h * e * f.sin(), h / r);
+        StateFix {
+            position_m: [r * u.cos(), r * u.sin()],
+            velocity_m_s: [vr * u.cos() - vt * u.sin(), vr * u.sin() + vt * u.cos()],
+            epoch: Tick::new(0),
+        }
+    }
+
+    fn angle_diff(x: f64, y: f64) -> f64 {
+        let d = (x - y).rem_euclid(TAU_F64);
+        d.min(TAU_F64 - d)
+    }
+
+    /// The double-f32 fix conversion against the f64 one, over a from 6.6e6 to 4.2e7 m,
+    /// e from 1e-4 to 0.9 and every ω and f (20 × 19 × 8 × 24 fixes): the phase
+    /// increment (∝ a^-3/2) within 3.6e-13 relative (measured 3.44e-13, at e = 0.9 near
+    /// perigee, where v²/2 and μ/r cancel twentyfold), e never beyond the f32 rounding of
+    /// the f64 value, ω within 2.6e-7 rad and M within 3.6e-7 rad for e ≥ 1e-3 (measured
+    /// 2.52e-7, 3.49e-7: the f32 atan2 of `math.rs` read out of f32 components, as the f64
+    /// conversion had it). Catches a dropped low part anywhere in the chain (the
+    /// eccentricity vector then loses up to 1e-7).
+    #[test]
+    fn fix_conversion_error_bounds() {
+        let (mut da, mut de, mut dw, mut dm) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        for ia in 0..20 {
+            let a = 6.6e6 * (4.2e7f64 / 6.6e6).powf(f64::from(ia) / 19.0);
+            for ie in 0..19 {
+                let e = if ie == 0 {
+                    1e-4
+                } else {
+                    0.05 * f64::from(ie) - 0.05 + 1e-3
+                };
+                let e = e.min(0.9);
+                for iw in 0..8 {
+                    let w = f64::from(iw) * TAU_F64 / 8.0 + 0.1;
+                    for i_f in 0..24 {
+                        let f = f64::from(i_f) * TAU_F64 / 24.0 + 0.05;
+                        let fix = fix_of(a, e, w, f);
+                        let (ra, re, rw, rm) = reference_fix(&fix);
+                        let o = Orbit::from_fix(&fix, MU, TICK_US).unwrap();
+                        let want_inc = (MU / (ra * ra * ra)).sqrt() * 0.1 / TAU_F64 * TURN_UNITS;
+                        da = da.max(((o.phase_per_tick as f64 - want_inc) / want_inc).abs());
+                        de = de.max(
+                            (f64::from(o.eccentricity) - re).abs()
+                                - (re - f64::from(re as f32)).abs(),
+                        );
+                        dw = dw.max(angle_diff(f64::from(o.argument_of_perigee_rad), rw));
+                        if e >= 1e-3 {
+                            let m = o.phase_at_epoch as f64 / TURN_UNITS * TAU_F64;
+                            dm = dm.max(angle_diff(m, rm));
+                        }
+                    }
+                }
+            }
+        }
+        // a enters through the phase increment (∝ a^-3/2): the bound is on that.
+        assert!(da < 3.6e-13, "a (phase increment) {da:e}");
+        assert!(de <= 0.0, "e {de:e}");
+        assert!(dw < 2.6e-7, "omega {dw:e}");
+        assert!(dm < 3.6e-7, "mean anomaly {dm:e}");
+    }
+
+    /// The phase increment n·Δt/2π·2⁶⁴ from elements, against f64, for a from 6.6e6 to
+    /// 1e9 m and ticks of 1 ms to 10 s: within 2.3e-14 relative plus the one unit of its
+    /// truncation (measured 2.24e-14; the f64 computation's own error is ~5e-16), and n
+    /// the f32 rounding of the f64 n. Over 30 days at 10 Hz that is 7e-11 rad, below the
+    /// 1e-9 of `mean_anomaly_drift_30_days_below_1e4_rad`. Catches a wrong constant or a
+    /// dropped low part (1e-8 or worse).
+    #[test]
+    fn phase_increment_error_bound() {
+        let mut worst = 0.0f64;
+        for us in [1_000u32, 10_000, 100_000, 1_000_000, 10_000_000] {
+            for k in 0..2_000 {
+                let a = 6.6e6
+                    * (1e9f64 / 6.6e6).powf(f64::from(k) / 1_999.0)
+                    * (1.0 + 1e-7 * f64::from(k % 7));
+                let el = Elements {
+                    semi_major_axis_m: a,
+                    ..leo(0.01)
+                };
+                let o = Orbit::from_elements(&el, MU, us).unwrap();
+                let want = (MU / (a * a * a)).sqrt() * f64::from(us) * 1e-6 / TAU_F64 * TURN_UNITS;
+                // The increment is truncated to whole units: one unit besides the relative bound.
+                worst = worst.max(((o.phase_per_tick as f64 - want).abs() - 1.0).max(0.0) / want);
+                assert_eq!(
+                    o.mean_motion_rad_s.to_bits(),
+                    ((MU / (a * a * a)).sqrt() as f32).to_bits(),
+                    "a = {a}"
+                );
+            }
+        }
+        assert!(worst < 2.3e-14, "worst {worst:e}");
+    }
+
+    /// Angles to phase units against f64 (whose own error is 2¹¹ units at one turn):
+    /// within 190 000 units (6.5e-14 rad) for |x| ≤ 2π, within 1.55e-14·|x| rad up to
+    /// ±[`ANGLE_MAX_RAD`] (measured 179 924 units and 1.49e-14·|x|). Negative angles wrap.
+    /// Catches a sign or shift error in `turns_to_units` (a whole turn fraction off).
+    #[test]
+    fn phase_units_error_bound() {
+        let units_to_rad = TAU_F64 / TURN_UNITS;
+        let (mut near, mut far) = (0.0f64, 0.0f64);
+        for k in 0..200_001 {
+            let x = -TAU_F64 + f64::from(k) * 2.0 * TAU_F64 / 200_000.0;
+            let got = phase_units(Wide::from_f64(x)) as f64 * units_to_rad;
+            near = near.max(angle_diff(got, x) / units_to_rad);
+            let y = x / TAU_F64 * ANGLE_MAX_RAD;
+            let got = phase_units(Wide::from_f64(y)) as f64 * units_to_rad;
+            if y.abs() > 1.0 {
+                far = far.max(angle_diff(got, y.rem_euclid(TAU_F64)) / y.abs());
+            }
+        }
+        assert!(near < 190_000.0, "near {near}");
+        assert!(far < 1.55e-14, "far {far:e}");
+        for bad in [ANGLE_MAX_RAD * 1.01, -1e300] {
+            let el = Elements {
+                mean_anomaly_rad: bad,
+                ..leo(0.1)
+            };
+            assert_eq!(
+                Orbit::from_elements(&el, MU, TICK_US),
+                Err(OrbitError::Unsupported)
+            );
+        }
     }
 }

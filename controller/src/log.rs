@@ -57,10 +57,10 @@
 //! A reader decodes the header, then records until one fails its CRC or a field check,
 //! and reports the byte offset where the damage starts ([`RecordReader::damage_offset`](crate::log::RecordReader::damage_offset)).
 //!
-//! Parameters: [`LOG_CAPACITY`](crate::log::LOG_CAPACITY). The `crc` crate provides the table-driven CRC (1 KiB of
-//! table in flash).
+//! Parameters: [`LOG_CAPACITY`](crate::log::LOG_CAPACITY). The `crc` crate computes the CRC bit by bit (`NoTable`:
+//! no 1 KiB table in flash; the CRC runs when the log is drained, not in the step).
 
-use crc::{CRC_32_ISO_HDLC, Crc};
+use crc::{CRC_32_ISO_HDLC, Crc, NoTable};
 use heapless::Deque;
 
 use crate::config::Config;
@@ -92,7 +92,7 @@ pub const MAGIC: [u8; 4] = *b"TTLG";
 /// Build id written into the header: the crate version, zero padded to 8 bytes.
 pub const BUILD_ID: [u8; 8] = build_id(env!("CARGO_PKG_VERSION"));
 
-const CRC32: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
+const CRC32: Crc<u32, NoTable> = Crc::<u32, NoTable>::new(&CRC_32_ISO_HDLC);
 
 const fn build_id(s: &str) -> [u8; 8] {
     let bytes = s.as_bytes();
