@@ -1,6 +1,6 @@
 //! Sensor model: what the controller would measure, given the truth.
 //!
-//! Each tick [`Sensors::measure`](crate::sensor::Sensors::measure) turns the plant's truth into the controller's
+//! Each tick [`Sensors::measure`](crate::sil::sensor::Sensors::measure) turns the plant's truth into the controller's
 //! [`Inputs`](tether_controller::Inputs):
 //! - α: truth + bias + Gaussian noise, delivered `alpha_latency_ticks` late (its age says
 //!   so), lost with probability `alpha_dropout_probability` per tick and during injected
@@ -15,15 +15,15 @@
 //! Every draw comes from one ChaCha8 stream seeded by the scenario's seed, in a fixed
 //! order per tick, so a run is bit-for-bit repeatable on any machine.
 
-use crate::scenario::{OrbitSource, Sensors as SensorSettings};
+use crate::scenario::{OrbitSource, SensorSettings};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal, StandardUniform};
 use std::collections::VecDeque;
-use tether_controller::input::{
+use tether_controller::Tick;
+use tether_controller::{
     Elements as UplinkElements, Inputs, OrbitUpdate, Reading, StateFix, TetherReading,
 };
-use tether_controller::time::Tick;
 
 /// The truth a sensor sees at one tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
