@@ -76,14 +76,11 @@ impl Wide {
         Self { hi: x, lo: 0.0 }
     }
 
-    /// A `u32`, exactly.
+    /// A `u32`, exactly: its two 16-bit halves are exact in `f32` (the hardware
+    /// conversion; a 64-bit one would be a software routine).
     pub fn from_u32(x: u32) -> Self {
-        let hi = x as f32;
-        // x − hi is below 2⁸ in magnitude: exact in i64 and in f32.
-        Self {
-            hi,
-            lo: (i64::from(x) - hi as i64) as f32,
-        }
+        let (s, e) = two_sum((x >> 16) as f32 * 65_536.0, (x & 0xFFFF) as f32);
+        Self { hi: s, lo: e }
     }
 
     /// An `f64` to 2⁻⁴⁸ relative (exactly its `f32` rounding in `hi`), by integer
@@ -223,6 +220,9 @@ mod tests {
             assert!(rel(val(Wide::from_f64(x)), x) < 3.55e-15 || x == 0.0);
         }
         assert!(Wide::from_f64(1e300).hi.is_infinite());
+        for x in [0, 1, 65_535, 65_536, 16_777_217, 100_000, 4_294_967_295u32] {
+            assert_eq!(val(Wide::from_u32(x)), f64::from(x));
+        }
     }
 
     /// The operations' relative errors over the domain above (operands 1e-12 … 1e24,
