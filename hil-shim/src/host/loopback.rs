@@ -10,7 +10,7 @@
 //! [`TargetLink`]: crate::link::TargetLink
 //! [`Loopback`]: crate::host::loopback::Loopback
 
-use crate::link::{ENCODED_LEN_MAX, TargetLink};
+use crate::link::TargetLink;
 use std::collections::VecDeque;
 use std::io::{self, Read, Write};
 
@@ -39,11 +39,10 @@ impl Loopback {
 
 impl Write for Loopback {
     fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
-        let mut out = [0_u8; ENCODED_LEN_MAX];
         for &byte in bytes {
-            if let Some(encoded) = self.target.serve(byte, 0, &mut out) {
-                let len = encoded.map_err(|e| io::Error::other(e.to_string()))?;
-                self.answers.extend(out.get(..len).unwrap_or(&[]));
+            if let Some(encoded) = self.target.serve(byte, 0) {
+                let answer = encoded.map_err(|e| io::Error::other(e.to_string()))?;
+                self.answers.extend(answer);
             }
         }
         Ok(bytes.len())

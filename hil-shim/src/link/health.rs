@@ -40,6 +40,21 @@ pub struct RxCounters {
 }
 
 impl RxCounters {
+    /// Every counter at zero.
+    pub const ZERO: Self = Self {
+        accepted: 0,
+        framing: 0,
+        oversize: 0,
+        truncated: 0,
+        crc: 0,
+        version: 0,
+        unknown_kind: 0,
+        wrong_direction: 0,
+        malformed: 0,
+        replayed: 0,
+        lost: 0,
+    };
+
     /// Frames rejected so far, every kind of error together (`accepted` and `lost` are
     /// not rejections).
     pub fn rejected(&self) -> u64 {

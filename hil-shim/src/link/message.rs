@@ -302,6 +302,18 @@ impl Message {
     }
 }
 
+/// Decodes a whole `payload` into `slot` (strict, as [`Message::parse`]) and returns the
+/// decoded body there; `slot` keeps its value when the payload does not decode. Never
+/// inlined: the decoder's temporaries stay in this frame, one body at a time, instead of
+/// in the caller's.
+#[inline(never)]
+pub(crate) fn parse_into<'de, 's, T: Deserialize<'de>>(
+    payload: &'de [u8],
+    slot: &'s mut Option<T>,
+) -> Result<&'s mut T, ParseError> {
+    Ok(slot.insert(parse_exact(payload)?))
+}
+
 fn parse_exact<'de, T: Deserialize<'de>>(payload: &'de [u8]) -> Result<T, ParseError> {
     match postcard::take_from_bytes(payload) {
         Ok((body, [])) => Ok(body),

@@ -32,7 +32,7 @@
 //! [`frame`]: crate::link::frame
 //! [`FRAME_LEN_MAX`]: crate::link::transmitter::FRAME_LEN_MAX
 
-use super::frame::{Frame, VERSION};
+use super::frame::{CRC_LEN, Frame, HEADER_LEN, VERSION};
 use super::health::RxCounters;
 use super::message::{Direction, Kind, Message, ParseError};
 use super::transmitter::FRAME_LEN_MAX;
@@ -45,6 +45,17 @@ pub struct Received {
     pub sequence: u32,
     /// The message.
     pub message: Message,
+}
+
+/// A frame that passed every check but those of its body and sequence number: its
+/// payload waits in the receiver ([`Receiver::payload`]) until [`Receiver::accept`] or
+/// [`Receiver::reject`] settles it, so that a caller can decode the body into storage of
+/// its own instead of receiving a [`Message`] by value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Pending {
+    /// The frame's kind (of the receiver's direction).
+    pub(crate) kind: Kind,
+    sequence: u32,
 }
 
 /// Why a delimited run of bytes was rejected (one counter of [`RxCounters`] each).
@@ -115,6 +126,8 @@ pub struct Receiver {
     decoder: DecoderState,
     buffer: [u8; FRAME_LEN_MAX],
     len: usize,
+    /// Length of the last frame that passed the frame checks (its payload is read back).
+    frame_len: usize,
     run: Run,
     accepts: Direction,
     last_sequence: Option<u32>,
@@ -128,22 +141,11 @@ impl Receiver {
             decoder: DecoderState::Idle,
             buffer: [0; FRAME_LEN_MAX],
             len: 0,
+            frame_len: 0,
             run: Run::Idle,
             accepts,
             last_sequence: None,
-            counters: RxCounters {
-                accepted: 0,
-                framing: 0,
-                oversize: 0,
-                truncated: 0,
-                crc: 0,
-                version: 0,
-                unknown_kind: 0,
-                wrong_direction: 0,
-                malformed: 0,
-                replayed: 0,
-                lost: 0,
-            },
+            counters: RxCounters::ZERO,
         }
     }
 
@@ -154,6 +156,23 @@ impl Receiver {
 
     /// Takes one byte; at the end of a non-empty frame returns its verdict.
     pub fn push(&mut self, byte: u8) -> Option<Result<Received, ReceiveError>> {
+        let pending = match self.push_frame(byte)? {
+            Ok(pending) => pending,
+            Err(error) => return Some(Err(error)),
+        };
+        Some(match Message::parse(pending.kind, self.payload()) {
+            Ok(message) => self
+                .accept(pending)
+                .map(|sequence| Received { sequence, message }),
+            Err(error) => Err(self.reject(error)),
+        })
+    }
+
+    /// Takes one byte; at the end of a non-empty frame returns the frame's verdict short
+    /// of its body: a rejection (counted) or a [`Pending`] frame, which the caller must
+    /// settle with [`Receiver::accept`] or [`Receiver::reject`] once it has decoded
+    /// [`Receiver::payload`].
+    pub(crate) fn push_frame(&mut self, byte: u8) -> Option<Result<Pending, ReceiveError>> {
         if byte != 0 {
             self.unstuff(byte);
             return None;
@@ -163,17 +182,41 @@ impl Receiver {
             Run::Overflowed => Some(Err(ReceiveError::Oversize)),
             Run::Invalid => Some(Err(ReceiveError::Framing)),
             Run::Receiving => Some(match self.decoder.feed(0) {
-                Ok(DecodeResult::DataComplete) => self.decode(),
+                Ok(DecodeResult::DataComplete) => self.check_frame(),
                 _ => Err(ReceiveError::Framing),
             }),
         };
         self.decoder = DecoderState::Idle;
         self.len = 0;
         self.run = Run::Idle;
-        if let Some(result) = &verdict {
-            self.count(result);
+        if let Some(Err(error)) = &verdict {
+            self.count(Some(error));
         }
         verdict
+    }
+
+    /// The payload of the last [`Pending`] frame (empty before any).
+    pub(crate) fn payload(&self) -> &[u8] {
+        let end = self.frame_len.saturating_sub(CRC_LEN);
+        self.buffer.get(HEADER_LEN..end).unwrap_or(&[])
+    }
+
+    /// Settles a pending frame whose body decoded: its sequence number is checked
+    /// (`replayed`, `lost`) and the frame counted; returns the sequence number.
+    pub(crate) fn accept(&mut self, pending: Pending) -> Result<u32, ReceiveError> {
+        let outcome = self.accept_sequence(pending.sequence);
+        self.count(outcome.as_ref().err());
+        outcome.map(|()| pending.sequence)
+    }
+
+    /// Settles a pending frame whose body did not decode: counted, never acted on.
+    pub(crate) fn reject(&mut self, error: ParseError) -> ReceiveError {
+        let error = match error {
+            ParseError::UnknownKind(byte) => ReceiveError::UnknownKind(byte),
+            ParseError::Malformed => ReceiveError::Malformed,
+        };
+        self.count(Some(&error));
+        error
     }
 
     /// Feeds one non-delimiter byte to the COBS state machine (`cobs` crate) and stores
@@ -197,7 +240,9 @@ impl Receiver {
         }
     }
 
-    fn decode(&mut self) -> Result<Received, ReceiveError> {
+    /// The frame checks up to the direction (steps 3 and 4 of the module doc, without
+    /// the payload).
+    fn check_frame(&mut self) -> Result<Pending, ReceiveError> {
         let raw = self.buffer.get(..self.len).unwrap_or(&[]);
         let frame = Frame::new_checked(raw).map_err(|_| ReceiveError::Truncated)?;
         if !frame.verify_crc() {
@@ -214,13 +259,9 @@ impl Receiver {
             }
             Some(_) => {}
         }
-        let message = Message::parse(kind, frame.payload()).map_err(|error| match error {
-            ParseError::UnknownKind(byte) => ReceiveError::UnknownKind(byte),
-            ParseError::Malformed => ReceiveError::Malformed,
-        })?;
         let sequence = frame.sequence();
-        self.accept_sequence(sequence)?;
-        Ok(Received { sequence, message })
+        self.frame_len = self.len;
+        Ok(Pending { kind, sequence })
     }
 
     fn accept_sequence(&mut self, sequence: u32) -> Result<(), ReceiveError> {
@@ -235,19 +276,20 @@ impl Receiver {
         Ok(())
     }
 
-    fn count(&mut self, result: &Result<Received, ReceiveError>) {
+    /// Counts one verdict: `None` is an accepted frame.
+    fn count(&mut self, error: Option<&ReceiveError>) {
         let counters = &mut self.counters;
-        let counter = match result {
-            Ok(_) => &mut counters.accepted,
-            Err(ReceiveError::Oversize) => &mut counters.oversize,
-            Err(ReceiveError::Framing) => &mut counters.framing,
-            Err(ReceiveError::Truncated) => &mut counters.truncated,
-            Err(ReceiveError::Crc) => &mut counters.crc,
-            Err(ReceiveError::Version(_)) => &mut counters.version,
-            Err(ReceiveError::UnknownKind(_)) => &mut counters.unknown_kind,
-            Err(ReceiveError::WrongDirection) => &mut counters.wrong_direction,
-            Err(ReceiveError::Malformed) => &mut counters.malformed,
-            Err(ReceiveError::Replayed { .. }) => &mut counters.replayed,
+        let counter = match error {
+            None => &mut counters.accepted,
+            Some(ReceiveError::Oversize) => &mut counters.oversize,
+            Some(ReceiveError::Framing) => &mut counters.framing,
+            Some(ReceiveError::Truncated) => &mut counters.truncated,
+            Some(ReceiveError::Crc) => &mut counters.crc,
+            Some(ReceiveError::Version(_)) => &mut counters.version,
+            Some(ReceiveError::UnknownKind(_)) => &mut counters.unknown_kind,
+            Some(ReceiveError::WrongDirection) => &mut counters.wrong_direction,
+            Some(ReceiveError::Malformed) => &mut counters.malformed,
+            Some(ReceiveError::Replayed { .. }) => &mut counters.replayed,
         };
         *counter = counter.saturating_add(1);
     }

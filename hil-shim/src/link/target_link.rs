@@ -20,6 +20,13 @@
 //! moves the bytes over its UART and owns the clock, so the same code runs on the host in
 //! tests.
 //!
+//! Memory: every message lives in the link, not on the stack: a good frame's body is
+//! decoded into the link's slot for its kind, the controller steps on that slot by
+//! reference, the answer is built in place in the link's answer and encoded into the
+//! link's output buffer, which [`TargetLink::serve`] lends to the caller. In the `pil`
+//! firmware the link is a static, so the stack holds only the frames of the calls
+//! (BENCHMARKS.md, firmware section).
+//!
 //! Assumptions and limitations: lockstep, one command message per sensor message; the
 //! controller is stepped at the sensor message's tick (the host's clock), the staleness
 //! timeout counts target ticks.
@@ -28,29 +35,51 @@
 //! [`TargetLink::guard`]: crate::link::TargetLink::guard
 //! [`WinchCommand::Hold`]: tether_controller::WinchCommand::Hold
 
-use super::health::Health;
+use super::health::{Health, LinkState, RxCounters};
 use super::message::{
-    CommandMessage, ConfigureMessage, ConfiguredMessage, Direction, LogBytes, Message, Verdict,
+    CommandMessage, ConfigureMessage, ConfiguredMessage, Direction, Kind, LogBytes, ParseError,
+    SensorMessage, Verdict, parse_into,
 };
 use super::monitor::LinkMonitor;
 use super::receiver::Receiver;
 use super::records::drain_records;
-use super::transmitter::{EncodeError, Transmitter};
+use super::transmitter::{ENCODED_LEN_MAX, EncodeError, Transmitter};
 use tether_controller::Problem;
 use tether_controller::{ConfigError, Controller, Mode, Tick, WinchCommand};
 
 /// Receiver, transmitter, staleness monitor and (once configured) the controller of the
-/// target.
+/// target, with the storage of the messages (module doc).
 #[derive(Debug)]
 pub struct TargetLink {
     rx: Receiver,
     tx: Transmitter,
     monitor: LinkMonitor,
+    served: Served,
+    /// The last good sensor message, decoded in place.
+    sensor: Option<SensorMessage>,
+    /// The last good configure message, decoded in place.
+    configure: Option<ConfigureMessage>,
+    /// The command answer, built in place.
+    answer: CommandMessage,
+    /// The encoded answer, lent to the caller of [`TargetLink::serve`].
+    out: [u8; ENCODED_LEN_MAX],
+}
+
+/// The controller and what the link did with it.
+#[derive(Debug)]
+struct Served {
     controller: Option<Controller>,
     last: Decided,
     unconfigured_frames: u32,
     configures: u32,
     last_configure: Option<Result<(), ConfigError>>,
+}
+
+/// A good frame's body, in its slot of the link.
+enum Inbound<'a> {
+    Sensor(&'a SensorMessage),
+    Configure(&'a ConfigureMessage),
+    Flush,
 }
 
 /// The last decision sent, repeated in the answers to flush messages.
@@ -69,64 +98,81 @@ impl TargetLink {
             rx: Receiver::new(Direction::ToTarget),
             tx: Transmitter::new(),
             monitor: LinkMonitor::new(stale_timeout_ticks),
-            controller: None,
-            last: Decided {
-                tick: Tick::new(0),
-                command: WinchCommand::Hold,
-                mode: Mode::Hold,
+            served: Served {
+                controller: None,
+                last: Decided {
+                    tick: Tick::new(0),
+                    command: WinchCommand::Hold,
+                    mode: Mode::Hold,
+                },
+                unconfigured_frames: 0,
+                configures: 0,
+                last_configure: None,
             },
-            unconfigured_frames: 0,
-            configures: 0,
-            last_configure: None,
+            sensor: None,
+            configure: None,
+            answer: CommandMessage {
+                tick: Tick::new(0),
+                winch: WinchCommand::Hold,
+                mode: Mode::Hold,
+                health: Health {
+                    rx: RxCounters::ZERO,
+                    link: LinkState::Waiting,
+                    stale_episodes: 0,
+                },
+                log: LogBytes::new(),
+            },
+            out: [0; ENCODED_LEN_MAX],
         }
     }
 
     /// Takes one byte received at target tick `now_tick`. When it completes a good frame,
-    /// acts on it (configure, step, flush) and encodes the answer into `out` (at least
-    /// [`ENCODED_LEN_MAX`](super::ENCODED_LEN_MAX) bytes), returning the encoded length.
-    pub fn serve(
-        &mut self,
-        byte: u8,
-        now_tick: u64,
-        out: &mut [u8],
-    ) -> Option<Result<usize, EncodeError>> {
-        let received = self.rx.push(byte)?.ok()?;
-        self.monitor.frame_received(now_tick);
-        let answer = match received.message {
-            Message::Configure(configure) => Message::Configured(self.configure(configure)),
-            Message::Sensor(sensor) => {
-                self.last = match &mut self.controller {
-                    Some(controller) => {
-                        let output = controller.step(sensor.tick, &sensor.inputs);
-                        Decided {
-                            tick: sensor.tick,
-                            command: output.command,
-                            mode: output.mode,
-                        }
-                    }
-                    None => {
-                        self.unconfigured_frames = self.unconfigured_frames.saturating_add(1);
-                        Decided {
-                            tick: sensor.tick,
-                            command: WinchCommand::Hold,
-                            mode: Mode::Hold,
-                        }
-                    }
-                };
-                Message::Command(self.answer())
+    /// acts on it (configure, step, flush) and returns the encoded answer, in the link's
+    /// own buffer. Never inlined, nor the step and the configuration under it: each
+    /// frame then holds only its own locals, not the sum of every path's (the stack
+    /// depth in BENCHMARKS.md).
+    #[inline(never)]
+    pub fn serve(&mut self, byte: u8, now_tick: u64) -> Option<Result<&[u8], EncodeError>> {
+        let pending = self.rx.push_frame(byte)?.ok()?;
+        let payload = self.rx.payload();
+        let inbound = match pending.kind {
+            Kind::Sensor => parse_into(payload, &mut self.sensor).map(|s| Inbound::Sensor(s)),
+            Kind::Configure => {
+                parse_into(payload, &mut self.configure).map(|c| Inbound::Configure(c))
             }
-            Message::Flush => Message::Command(self.answer()),
-            // The receiver only accepts host-to-target kinds; nothing else reaches here.
-            Message::Command(_) | Message::Configured(_) => return None,
+            Kind::Flush => parse_into::<()>(payload, &mut None).map(|_| Inbound::Flush),
+            // The receiver passes only host-to-target kinds.
+            other => Err(ParseError::UnknownKind(other.into())),
         };
-        Some(self.tx.encode(&answer, out))
+        let inbound = match inbound {
+            Ok(inbound) => inbound,
+            Err(error) => {
+                self.rx.reject(error);
+                return None;
+            }
+        };
+        self.rx.accept(pending).ok()?;
+        self.monitor.frame_received(now_tick);
+        let encoded = match inbound {
+            Inbound::Configure(message) => {
+                let answer = self.served.configure(message);
+                self.tx
+                    .encode_body(Kind::Configured, &answer, &mut self.out)
+            }
+            Inbound::Sensor(sensor) => {
+                self.served.step(sensor);
+                self.encode_answer()
+            }
+            Inbound::Flush => self.encode_answer(),
+        };
+        Some(encoded.map(|len| self.out.get(..len).unwrap_or(&[])))
     }
 
     /// The winch command to fly at target tick `now_tick`: the controller's last command
     /// while the link is fresh, `Hold` while it is waiting or stale.
     pub fn guard(&mut self, now_tick: u64) -> WinchCommand {
         self.monitor.update(now_tick);
-        self.monitor.guard(self.last.command)
+        self.monitor.guard(self.served.last.command)
     }
 
     /// The health the target reports.
@@ -140,31 +186,75 @@ impl TargetLink {
 
     /// The controller, once a valid configuration has arrived.
     pub const fn controller(&self) -> Option<&Controller> {
-        self.controller.as_ref()
+        self.served.controller.as_ref()
     }
 
     /// The tick, winch command and mode of the last answer (tick 0, `Hold`, `Hold` before
     /// any sensor message): what the firmware logs when the command or mode changes.
     pub const fn decision(&self) -> (Tick, WinchCommand, Mode) {
-        (self.last.tick, self.last.command, self.last.mode)
+        let last = &self.served.last;
+        (last.tick, last.command, last.mode)
     }
 
     /// How many configure messages were served, and the verdict on the last one (`None`
     /// before any): `Ok` when it built a controller, else the refused field.
     pub const fn configure_outcome(&self) -> (u32, Option<Result<(), ConfigError>>) {
-        (self.configures, self.last_configure)
+        (self.served.configures, self.served.last_configure)
     }
 
     /// Sensor messages answered with `Hold` because no valid configuration was in place.
     pub const fn unconfigured_frames(&self) -> u32 {
-        self.unconfigured_frames
+        self.served.unconfigured_frames
+    }
+
+    /// Fills the answer in place with the last decision and the next log records
+    /// waiting in the controller's ring, and encodes it.
+    fn encode_answer(&mut self) -> Result<usize, EncodeError> {
+        let health = self.health();
+        let last = self.served.last;
+        let answer = &mut self.answer;
+        answer.tick = last.tick;
+        answer.winch = last.command;
+        answer.mode = last.mode;
+        answer.health = health;
+        answer.log.clear();
+        if let Some(controller) = &mut self.served.controller {
+            drain_records(controller.log_mut(), &mut answer.log);
+        }
+        self.tx
+            .encode_body(Kind::Command, &self.answer, &mut self.out)
+    }
+}
+
+impl Served {
+    /// Steps the controller on `sensor` (`Hold` and counted when unconfigured).
+    #[inline(never)]
+    fn step(&mut self, sensor: &SensorMessage) {
+        self.last = match &mut self.controller {
+            Some(controller) => {
+                let output = controller.step(sensor.tick, &sensor.inputs);
+                Decided {
+                    tick: sensor.tick,
+                    command: output.command,
+                    mode: output.mode,
+                }
+            }
+            None => {
+                self.unconfigured_frames = self.unconfigured_frames.saturating_add(1);
+                Decided {
+                    tick: sensor.tick,
+                    command: WinchCommand::Hold,
+                    mode: Mode::Hold,
+                }
+            }
+        };
     }
 
     /// Validates `configure`; when valid, a fresh controller replaces any previous one.
     /// Never inlined: the new `Controller` (3 KB) passes through this frame, which
     /// would otherwise sit in `serve`'s on every sensor message.
     #[inline(never)]
-    fn configure(&mut self, configure: ConfigureMessage) -> ConfiguredMessage {
+    fn configure(&mut self, configure: &ConfigureMessage) -> ConfiguredMessage {
         let length = configure.initial_length_m;
         let outcome = if !length.is_finite() || length <= 0.0 {
             Err(ConfigError {
@@ -189,21 +279,6 @@ impl TargetLink {
         ConfiguredMessage {
             verdict,
             unconfigured_frames: self.unconfigured_frames,
-        }
-    }
-
-    /// The last decision with the next log records waiting in the controller's ring.
-    fn answer(&mut self) -> CommandMessage {
-        let mut log = LogBytes::new();
-        if let Some(controller) = &mut self.controller {
-            drain_records(controller.log_mut(), &mut log);
-        }
-        CommandMessage {
-            tick: self.last.tick,
-            winch: self.last.command,
-            mode: self.last.mode,
-            health: self.health(),
-            log,
         }
     }
 }

@@ -15,7 +15,8 @@
 //! [`frame`]: crate::link::frame
 
 use super::frame::{self, Frame, HEADER_LEN, VERSION};
-use super::message::{EmitError, Message, PAYLOAD_LEN_MAX};
+use super::message::{EmitError, Kind, Message, PAYLOAD_LEN_MAX};
+use serde::Serialize;
 
 /// Longest unstuffed frame, bytes.
 pub const FRAME_LEN_MAX: usize = frame::buffer_len(PAYLOAD_LEN_MAX);
@@ -64,12 +65,24 @@ pub fn encode_frame(
 ) -> Result<usize, EncodeError> {
     let mut raw = [0_u8; FRAME_LEN_MAX];
     let payload_len = message.emit(raw.get_mut(HEADER_LEN..).unwrap_or(&mut []))?;
+    finish_frame(&mut raw, payload_len, message.kind(), sequence, out)
+}
+
+/// Header and CRC around the `payload_len` body bytes already in `raw`, then COBS into
+/// `out` between two delimiters; returns the number of bytes written.
+fn finish_frame(
+    raw: &mut [u8; FRAME_LEN_MAX],
+    payload_len: usize,
+    kind: Kind,
+    sequence: u32,
+    out: &mut [u8],
+) -> Result<usize, EncodeError> {
     let raw = raw
         .get_mut(..frame::buffer_len(payload_len))
         .ok_or(EncodeError::PayloadTooLarge)?;
     let mut frame = Frame::new_unchecked(&mut *raw);
     frame.set_version(VERSION);
-    frame.set_kind(message.kind().into());
+    frame.set_kind(kind.into());
     frame.set_sequence(sequence);
     frame.fill_crc();
     // The delimiters are placed here: `cobs::try_encode_including_sentinels` indexes past
@@ -84,16 +97,27 @@ pub fn encode_frame(
     Ok(len + 2)
 }
 
-/// The sending end of one direction: numbers frames 0, 1, 2, … (wrapping).
-#[derive(Clone, Debug, Default)]
+/// The sending end of one direction: numbers frames 0, 1, 2, … (wrapping), and owns the
+/// unstuffed frame it builds (not on the caller's stack).
+#[derive(Clone, Debug)]
 pub struct Transmitter {
     next_sequence: u32,
+    raw: [u8; FRAME_LEN_MAX],
+}
+
+impl Default for Transmitter {
+    fn default() -> Self {
+        Self::new()
+    }
 }
 
 impl Transmitter {
     /// A transmitter whose first frame has sequence number 0.
     pub const fn new() -> Self {
-        Self { next_sequence: 0 }
+        Self {
+            next_sequence: 0,
+            raw: [0; FRAME_LEN_MAX],
+        }
     }
 
     /// The sequence number the next frame will carry.
@@ -104,7 +128,33 @@ impl Transmitter {
     /// Encodes `message` as the next frame into `out` (at least [`ENCODED_LEN_MAX`] bytes
     /// always suffice); the sequence number advances only on success.
     pub fn encode(&mut self, message: &Message, out: &mut [u8]) -> Result<usize, EncodeError> {
-        let len = encode_frame(message, self.next_sequence, out)?;
+        let payload_len = message.emit(self.raw.get_mut(HEADER_LEN..).unwrap_or(&mut []))?;
+        self.finish(payload_len, message.kind(), out)
+    }
+
+    /// Encodes `body` as the next frame of `kind` into `out`, as [`Transmitter::encode`]
+    /// does a [`Message`] of that kind, from a body the caller keeps (no message built
+    /// around it). `body` must be the body type of `kind`.
+    pub(crate) fn encode_body<T: Serialize>(
+        &mut self,
+        kind: Kind,
+        body: &T,
+        out: &mut [u8],
+    ) -> Result<usize, EncodeError> {
+        let payload = self.raw.get_mut(HEADER_LEN..).unwrap_or(&mut []);
+        let payload_len = postcard::to_slice(body, payload)
+            .map(|bytes| bytes.len())
+            .map_err(|_| EncodeError::PayloadTooLarge)?;
+        self.finish(payload_len, kind, out)
+    }
+
+    fn finish(
+        &mut self,
+        payload_len: usize,
+        kind: Kind,
+        out: &mut [u8],
+    ) -> Result<usize, EncodeError> {
+        let len = finish_frame(&mut self.raw, payload_len, kind, self.next_sequence, out)?;
         self.next_sequence = self.next_sequence.wrapping_add(1);
         Ok(len)
     }

@@ -8,11 +8,9 @@
 use core::fmt::Write;
 use cortex_m_rt::entry;
 use panic_semihosting as _;
-use tether_controller::{
-    Elements, Inputs, OrbitUpdate, Reading, Telecommand, TetherReading,
-};
 use tether_controller::Maneuver;
 use tether_controller::Tick;
+use tether_controller::{Elements, Inputs, OrbitUpdate, Reading, Telecommand, TetherReading};
 use tether_hil::link::{
     Direction, ENCODED_LEN_MAX, LinkMonitor, LinkState, Message, ReceiveError, Received, Receiver,
     SensorMessage, Transmitter, encode_frame,

@@ -37,7 +37,7 @@ use defmt_semihosting as _;
 use panic_semihosting as _;
 use tether_controller::Problem;
 use tether_controller::{Config, Mode};
-use tether_hil::link::{ENCODED_LEN_MAX, LinkState, TargetLink};
+use tether_hil::link::{LinkState, TargetLink};
 use tether_hil_firmware::{exit::exit, stack, uart::Uart};
 
 /// Target ticks without a good frame before the link is stale.
@@ -50,8 +50,9 @@ const STACK_CHECK_EVERY: u32 = 100;
 
 #[entry]
 fn main() -> ! {
-    // The link (and the controller in it) lives in a static, not on this stack.
-    static mut LINK: Option<TargetLink> = None;
+    // The link (the controller and every message in it) lives in a static, initialized
+    // at build time: built at run time, it would pass through this stack.
+    static mut LINK: TargetLink = TargetLink::new(STALE_TIMEOUT_TICKS);
     let (Some(mut uart), Some(peripherals)) = (Uart::take(), Peripherals::take()) else {
         exit(100)
     };
@@ -67,12 +68,10 @@ fn main() -> ! {
     systick.clear_current();
     systick.enable_counter();
 
-    let link = LINK.insert(TargetLink::new(STALE_TIMEOUT_TICKS));
+    let link: &'static mut TargetLink = LINK;
     let (mut answered, mut stack_high) = (0_u32, 0_usize);
     let mut configures = 0_u32;
-    // Painted after the link is built (its construction passes through this stack).
     stack::paint();
-    let mut out = [0_u8; ENCODED_LEN_MAX];
     let mut now_tick: u64 = 0;
     let mut logged = Logged::of(link);
     defmt::info!("pil firmware up: waiting for the configuration");
@@ -86,8 +85,8 @@ fn main() -> ! {
         let Some(byte) = uart.read_byte() else {
             continue;
         };
-        if let Some(Ok(len)) = link.serve(byte, now_tick, &mut out) {
-            uart.write_all(out.get(..len).unwrap_or(&[]));
+        if let Some(Ok(answer)) = link.serve(byte, now_tick) {
+            uart.write_all(answer);
             logged.log_changes(link, now_tick);
             answered = answered.wrapping_add(1);
             let (count, _) = link.configure_outcome();

@@ -25,10 +25,10 @@ use core::fmt::Write;
 use core::hint::black_box;
 use cortex_m_rt::entry;
 use panic_semihosting as _;
+use tether_controller::{Config, Controller, Maneuver, Tick};
 use tether_controller::{
     Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading,
 };
-use tether_controller::{Config, Controller, Maneuver, Tick};
 use tether_hil_firmware::{exit::exit, uart::Uart};
 
 /// μ of the Earth, m³/s² (the default configuration's).

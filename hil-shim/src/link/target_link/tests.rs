@@ -7,7 +7,7 @@ use crate::link::frame::{self, Frame};
 use crate::link::health::LinkState;
 use crate::link::records::records;
 use crate::link::{
-    ConfigureMessage, ConfiguredMessage, ENCODED_LEN_MAX, Received, SensorMessage, Verdict,
+    ConfigureMessage, ConfiguredMessage, ENCODED_LEN_MAX, Message, Received, SensorMessage, Verdict,
 };
 use tether_controller::Problem;
 use tether_controller::log::Record;
@@ -86,11 +86,9 @@ impl Host {
     /// Feeds `bytes` to the target at target tick `now`; returns every decoded answer.
     fn serve(&mut self, target: &mut TargetLink, bytes: &[u8], now: u64) -> Vec<Message> {
         let mut answers = Vec::new();
-        let mut out = [0_u8; ENCODED_LEN_MAX];
         for &byte in bytes {
-            if let Some(encoded) = target.serve(byte, now, &mut out) {
-                let len = encoded.unwrap();
-                for &answer_byte in &out[..len] {
+            if let Some(encoded) = target.serve(byte, now) {
+                for &answer_byte in encoded.unwrap() {
                     if let Some(Ok(Received { message, .. })) = self.rx.push(answer_byte) {
                         answers.push(message);
                     }
