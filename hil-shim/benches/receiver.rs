@@ -54,6 +54,7 @@ fn command(tick: u64) -> Message {
         tick: Tick::new(tick),
         winch: WinchCommand::Deploy { rate_m_s: 0.75 },
         mode: Mode::Maneuver(Maneuver::RaiseApsides),
+        expected_efficiency: Some(0.93),
         health: Health {
             rx: RxCounters {
                 accepted: 1_000,

@@ -2,7 +2,7 @@
 //! plant: starts QEMU (`mps2-an386`) on the `pil` firmware with UART0 on a local TCP
 //! socket, sends a scripted sensor frame each tick (with corrupted frames injected), and
 //! checks that every answer equals, bit for bit, what the same controller stepped on the
-//! host (the twin) decides: command, mode, tick and log records. Corrupted frames must get
+//! host (the twin) decides: command, mode, expected efficiency, tick and log records. Corrupted frames must get
 //! no answer and leave the controller untouched. At the end, the firmware's defmt log
 //! (QEMU's stdout, decoded against the ELF's table) must hold the accepted configuration
 //! and exactly one line per change of the answered mode and of the winch direction.
@@ -154,6 +154,8 @@ fn main() -> Result<(), Box<dyn Error>> {
         if got.winch.signed_rate_m_s().to_bits() != expected.command.signed_rate_m_s().to_bits()
             || got.winch != expected.command
             || got.mode != expected.mode
+            || got.expected_efficiency.map(f32::to_bits)
+                != expected.expected_efficiency.map(f32::to_bits)
             || sent != twin_records
         {
             return Err(format!(

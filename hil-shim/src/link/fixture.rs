@@ -61,6 +61,7 @@ pub fn command_body(tick: u64) -> CommandMessage {
         tick: Tick::new(tick),
         winch: WinchCommand::Deploy { rate_m_s: 0.75 },
         mode: Mode::Maneuver(Maneuver::RaiseApsides),
+        expected_efficiency: Some(0.93),
         health: Health {
             rx: RxCounters {
                 accepted: 1_000,

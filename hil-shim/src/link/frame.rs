@@ -26,8 +26,8 @@
 use crc::{CRC_32_ISCSI, Crc};
 
 /// Protocol version carried in every frame; bumped on any change of the wire layout or of a
-/// message encoding.
-pub const VERSION: u8 = 1;
+/// message encoding (2: the command message carries the expected efficiency).
+pub const VERSION: u8 = 2;
 
 /// Length of the header (version, kind, sequence), bytes.
 pub const HEADER_LEN: usize = 6;

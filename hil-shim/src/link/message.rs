@@ -8,9 +8,11 @@
 //! tick as opaque bytes). At the end [`Message::Flush`] asks for the records still in the
 //! target's ring, answered by a [`CommandMessage`] that repeats the last decision. A
 //! [`Message`] is any of these; its [`Kind`] byte goes in the frame header, its body is the
-//! frame payload. The configure, configured and flush kinds were added after the first
-//! two without changing their encodings, so the protocol [`VERSION`] stays 1 (an older
-//! peer counts the new kinds as unknown and never acts on them).
+//! frame payload. The configure, configured and flush kinds were added in version 1 after
+//! the first two without changing their encodings (an older peer counts the new kinds as
+//! unknown and never acts on them); version 2 added the command's expected efficiency,
+//! a change of an encoding, so the protocol [`VERSION`] is 2 (a version-1 peer rejects
+//! every frame, counted as `version`).
 //!
 //! Encoding: postcard 1 (stable, documented wire format: varint integers, `f32` as 4
 //! little-endian bytes, `Option` as a 0/1 tag, enums as a varint variant index). Parsing is
@@ -49,8 +51,8 @@ pub const LOG_RECORDS_MAX: usize = 5;
 /// Most log-record bytes one command message carries: whole records only.
 pub const LOG_BYTES_MAX: usize = LOG_RECORDS_MAX * tether_controller::log::RECORD_LEN;
 
-/// Most payload bytes of any message: the largest [`CommandMessage`] (304 bytes with a
-/// full log, see the test `largest_command_is_304_bytes_and_fits`) rounded up.
+/// Most payload bytes of any message: the largest [`CommandMessage`] (309 bytes with a
+/// full log, see the test `largest_command_is_309_bytes_and_fits`) rounded up.
 pub const PAYLOAD_LEN_MAX: usize = 320;
 
 /// Longest configuration field name a refusal carries, bytes (the longest `Config` field
@@ -149,6 +151,9 @@ pub struct CommandMessage {
     /// The controller mode after this tick.
     #[serde(with = "mirror::mode")]
     pub mode: Mode,
+    /// The active law's expected efficiency (`Output::expected_efficiency`: what the
+    /// PIL summary reports as SIL's does), `None` when no law reports one.
+    pub expected_efficiency: Option<f32>,
     /// Link health of the target.
     pub health: Health,
     /// The controller's log records of this tick, each in the controller's own encoding
@@ -211,6 +216,10 @@ pub struct ConfiguredMessage {
 
 /// Any message of the link.
 #[derive(Clone, Debug, PartialEq)]
+#[allow(
+    clippy::large_enum_variant,
+    reason = "no heap to box into; the target never builds a Message (it decodes into a slot per kind)"
+)]
 pub enum Message {
     /// Host to target.
     Sensor(SensorMessage),
@@ -358,24 +367,26 @@ mod tests {
         assert_eq!(tension.age_ticks, 2);
     }
 
-    /// The largest command body is 304 bytes: tick 10 (a `u64::MAX` varint), winch
-    /// command 5, mode 6 (a maneuver with its `f32`), health 61 (11 counters and the
+    /// The largest command body is 309 bytes: tick 10 (a `u64::MAX` varint), winch
+    /// command 5, mode 6 (a maneuver with its `f32`), expected efficiency 5 (tag and
+    /// `f32`), health 61 (11 counters and the
     /// episode count at 5 varint bytes each, the state 1), log 222 (a 2-byte length and
     /// five 44-byte records). It fits [`PAYLOAD_LEN_MAX`], on which every buffer size of
     /// the link rests; the exact figure catches an encoding change.
     #[test]
-    fn largest_command_is_304_bytes_and_fits() {
+    fn largest_command_is_309_bytes_and_fits() {
         let mut command = fixture::command_body(u64::MAX);
         command.mode = Mode::Maneuver(Maneuver::Freeze {
             amplitude_m_s2: -1.0,
         });
         command.health.rx = saturated_counters();
         command.health.stale_episodes = u32::MAX;
+        command.expected_efficiency = Some(1.0);
         command.log.clear();
         command.log.resize(LOG_BYTES_MAX, 0xFF).unwrap();
         let mut buffer = [0_u8; PAYLOAD_LEN_MAX];
         let len = Message::Command(command).emit(&mut buffer).unwrap();
-        assert_eq!(len, 304);
+        assert_eq!(len, 309);
     }
 
     /// The largest sensor body is 95 bytes: tick 10, α 10 and tension 10 (tag, `f32`, age

@@ -88,6 +88,7 @@ struct Decided {
     tick: Tick,
     command: WinchCommand,
     mode: Mode,
+    expected_efficiency: Option<f32>,
 }
 
 impl TargetLink {
@@ -104,6 +105,7 @@ impl TargetLink {
                     tick: Tick::new(0),
                     command: WinchCommand::Hold,
                     mode: Mode::Hold,
+                    expected_efficiency: None,
                 },
                 unconfigured_frames: 0,
                 configures: 0,
@@ -115,6 +117,7 @@ impl TargetLink {
                 tick: Tick::new(0),
                 winch: WinchCommand::Hold,
                 mode: Mode::Hold,
+                expected_efficiency: None,
                 health: Health {
                     rx: RxCounters::ZERO,
                     link: LinkState::Waiting,
@@ -216,6 +219,7 @@ impl TargetLink {
         answer.tick = last.tick;
         answer.winch = last.command;
         answer.mode = last.mode;
+        answer.expected_efficiency = last.expected_efficiency;
         answer.health = health;
         answer.log.clear();
         if let Some(controller) = &mut self.served.controller {
@@ -237,6 +241,7 @@ impl Served {
                     tick: sensor.tick,
                     command: output.command,
                     mode: output.mode,
+                    expected_efficiency: output.expected_efficiency,
                 }
             }
             None => {
@@ -245,6 +250,7 @@ impl Served {
                     tick: sensor.tick,
                     command: WinchCommand::Hold,
                     mode: Mode::Hold,
+                    expected_efficiency: None,
                 }
             }
         };

@@ -19,9 +19,8 @@
 //! answered (an answered one would be taken for the next tick's answer:
 //! [`HostError::WrongTick`]).
 //!
-//! Assumptions and limitations: the target's command frame carries no expected
-//! efficiency, so a PIL `summary.json` has none (`expected_efficiency` is null) where the
-//! SIL one may; `commands.log` and `timeseries.csv` are unaffected.
+//! Assumptions and limitations: the target's command frame carries the law's expected
+//! efficiency, so a PIL `summary.json` reports it as the SIL one does.
 //!
 //! The firmware's defmt log: QEMU's stdout (the `pil` firmware's `defmt-semihosting`
 //! frames) is collected for the whole run and decoded at the end against the firmware
@@ -249,7 +248,7 @@ impl<S: Read + Write> FlightComputer for TargetComputer<S> {
         Ok(Decision {
             command: answer.winch,
             mode: answer.mode,
-            expected_efficiency: None,
+            expected_efficiency: answer.expected_efficiency,
         })
     }
 }
