@@ -40,6 +40,8 @@ pub mod records;
 pub mod target_link;
 /// Frame encoding and the sending sequence counter.
 pub mod transmitter;
+/// The target's bodies in postcard's encoding, without a panicking path.
+mod writer;
 
 #[cfg(test)]
 mod fixture;

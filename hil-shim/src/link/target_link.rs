@@ -159,8 +159,7 @@ impl TargetLink {
         let encoded = match inbound {
             Inbound::Configure(message) => {
                 let answer = self.served.configure(message);
-                self.tx
-                    .encode_body(Kind::Configured, &answer, &mut self.out)
+                self.tx.encode_configured(&answer, &mut self.out)
             }
             Inbound::Sensor(sensor) => {
                 self.served.step(sensor);
@@ -225,8 +224,7 @@ impl TargetLink {
         if let Some(controller) = &mut self.served.controller {
             drain_records(controller.log_mut(), &mut answer.log);
         }
-        self.tx
-            .encode_body(Kind::Command, &self.answer, &mut self.out)
+        self.tx.encode_command(&self.answer, &mut self.out)
     }
 }
 

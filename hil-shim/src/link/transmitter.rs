@@ -15,8 +15,10 @@
 //! [`frame`]: crate::link::frame
 
 use super::frame::{self, Frame, HEADER_LEN, VERSION};
-use super::message::{EmitError, Kind, Message, PAYLOAD_LEN_MAX};
-use serde::Serialize;
+use super::message::{
+    CommandMessage, ConfiguredMessage, EmitError, Kind, Message, PAYLOAD_LEN_MAX,
+};
+use super::writer::{write_command, write_configured};
 
 /// Longest unstuffed frame, bytes.
 pub const FRAME_LEN_MAX: usize = frame::buffer_len(PAYLOAD_LEN_MAX);
@@ -132,20 +134,31 @@ impl Transmitter {
         self.finish(payload_len, message.kind(), out)
     }
 
-    /// Encodes `body` as the next frame of `kind` into `out`, as [`Transmitter::encode`]
-    /// does a [`Message`] of that kind, from a body the caller keeps (no message built
-    /// around it). `body` must be the body type of `kind`.
-    pub(crate) fn encode_body<T: Serialize>(
+    /// Encodes `command` as the next frame into `out`, the bytes [`Transmitter::encode`]
+    /// gives `Message::Command`, from a body the caller keeps (no message built around
+    /// it) and without a panicking path (the body by the link's own postcard writer).
+    pub fn encode_command(
         &mut self,
-        kind: Kind,
-        body: &T,
+        command: &CommandMessage,
         out: &mut [u8],
     ) -> Result<usize, EncodeError> {
         let payload = self.raw.get_mut(HEADER_LEN..).unwrap_or(&mut []);
-        let payload_len = postcard::to_slice(body, payload)
-            .map(|bytes| bytes.len())
-            .map_err(|_| EncodeError::PayloadTooLarge)?;
-        self.finish(payload_len, kind, out)
+        let payload_len =
+            write_command(command, payload).map_err(|_| EncodeError::PayloadTooLarge)?;
+        self.finish(payload_len, Kind::Command, out)
+    }
+
+    /// Encodes `configured` as the next frame into `out`, as [`Transmitter::encode_command`]
+    /// does a command.
+    pub fn encode_configured(
+        &mut self,
+        configured: &ConfiguredMessage,
+        out: &mut [u8],
+    ) -> Result<usize, EncodeError> {
+        let payload = self.raw.get_mut(HEADER_LEN..).unwrap_or(&mut []);
+        let payload_len =
+            write_configured(configured, payload).map_err(|_| EncodeError::PayloadTooLarge)?;
+        self.finish(payload_len, Kind::Configured, out)
     }
 
     fn finish(

@@ -1,15 +1,16 @@
-//! Link-time proof that the shim's receive path cannot panic: the receiver (every byte
-//! path, every rejection, postcard decoding of both message kinds), the staleness
-//! monitor, the winch driver and the encoder, linked with `panic-never`, whose panic
-//! handler is an undefined symbol. If any panicking branch survived optimisation (release,
-//! fat LTO) this binary would not link. Inputs go through `black_box`, so no path is
-//! folded away as constant.
+//! Link-time proof that the shim's target side cannot panic: the receiver (every byte
+//! path, every rejection, postcard decoding of both message kinds), the transmitter of the
+//! target's answers (command and configured frames: header, CRC, COBS and the link's own
+//! postcard writer), the staleness monitor, the winch driver and the encoder, linked with
+//! `panic-never`, whose panic handler is an undefined symbol. If any panicking branch
+//! survived optimisation (release, fat LTO) this binary would not link. Inputs go through
+//! `black_box`, so no path is folded away as constant.
 //!
-//! Not covered: the transmitter. postcard 1.2's varint writers (`varint.rs`, `out[i]` in
-//! a loop over a value's 7-bit groups) keep bounds checks that cannot fail (at most
-//! ⌈bits/7⌉ groups into an array of exactly that length) but that the compiler does not
-//! remove, so a binary that encodes does not link here. The transmitter only encodes
-//! messages the target built itself, never line input.
+//! The transmitter's bodies are written by `link/writer.rs`, not by postcard: postcard
+//! 1.2's varint writers (`varint.rs`, `out[i]` in a loop over a value's 7-bit groups) keep
+//! bounds checks that cannot fail but that the compiler does not remove. Not covered: the
+//! host's messages (`Transmitter::encode` of a sensor or configure message, by postcard),
+//! which the target never sends.
 //!
 //! Run under QEMU it prints one line and exits 0 (expected output: `no_panic.out`).
 #![no_std]
@@ -22,8 +23,12 @@ use embedded_hal::digital::{ErrorType, OutputPin, PinState};
 use embedded_hal::pwm::{self, SetDutyCycle};
 use panic_never as _;
 use tether_controller::WinchCommand;
+use tether_controller::{Maneuver, Mode, Problem, Tick};
 use tether_hil::adapter::{EncoderConfig, WinchConfig, WinchDriver};
-use tether_hil::link::{Direction, LinkMonitor, Receiver};
+use tether_hil::link::{
+    CommandMessage, ConfiguredMessage, Direction, ENCODED_LEN_MAX, Health, LinkMonitor, Receiver,
+    Transmitter, Verdict,
+};
 use tether_hil_firmware::{exit::exit, uart::Uart};
 
 /// An output pin whose level goes nowhere the optimiser can see.
@@ -76,6 +81,34 @@ fn main() -> ! {
     }
     black_box(rx.counters());
 
+    let mut tx = Transmitter::new();
+    let mut out = [0_u8; ENCODED_LEN_MAX];
+    let mut log = tether_hil::link::message::LogBytes::new();
+    let _ = log.extend_from_slice(black_box(&LINE));
+    let answer = CommandMessage {
+        tick: Tick::new(black_box(7)),
+        winch: black_box(WinchCommand::Retrieve { rate_m_s: 0.25 }),
+        mode: black_box(Mode::Maneuver(Maneuver::Freeze {
+            amplitude_m_s2: -3e-4,
+        })),
+        expected_efficiency: black_box(Some(0.9)),
+        health: Health {
+            rx: *rx.counters(),
+            link: black_box(tether_hil::link::LinkState::Fresh),
+            stale_episodes: black_box(2),
+        },
+        log,
+    };
+    let _ = black_box(tx.encode_command(black_box(&answer), &mut out));
+    let refused = ConfiguredMessage {
+        verdict: Verdict::refused(tether_controller::ConfigError {
+            field: black_box("lambda1"),
+            problem: black_box(Problem::OutOfRange),
+        }),
+        unconfigured_frames: black_box(3),
+    };
+    let _ = black_box(tx.encode_configured(black_box(&refused), black_box(&mut out[..])));
+
     let mut monitor = LinkMonitor::new(black_box(3));
     monitor.frame_received(black_box(1));
     black_box(monitor.update(black_box(5)));
@@ -109,7 +142,7 @@ fn main() -> ! {
     }
 
     if let Some(mut uart) = Uart::take() {
-        "no_panic: receiver, monitor, winch driver and encoder linked without a panic handler\n"
+        "no_panic: receiver, transmitter, monitor, winch driver and encoder linked without a panic handler\n"
             .bytes()
             .for_each(|byte| uart.write_byte(byte));
     }
