@@ -16,10 +16,11 @@
 //! `pil-defmt.log`; with the feature `rtt` the same lines go to `defmt-rtt` for a real
 //! board.
 //!
-//! Stack: painted once the link is built (`stack.rs`); the high-water mark is logged
-//! after each configuration (which builds the controller) and the stack repainted, then
-//! read every 100th answer and logged when it grew ("stack high water N bytes
-//! stepping"). The link and the controller live in a static, not on `main`'s stack.
+//! Stack: painted at start (`stack.rs`); the high-water mark is logged after each
+//! configuration (which builds the controller) and the stack repainted, then read every
+//! 100th answer and logged when it grew ("stack high water N bytes stepping"). The link,
+//! the controller and every message live in a static initialized at build time, not on
+//! `main`'s stack.
 //!
 //! Run by the host: `tether-sim pil` (the scenario's plant in the loop) and
 //! `cargo run --release -p tether-hil --features std --example pil_twin -- <this ELF>`
