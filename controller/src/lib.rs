@@ -21,18 +21,22 @@
 //! ```
 //!
 //! Dependencies and where each earns its place:
-//! - `libm`: every transcendental function (sin, atan2, sqrt, pow…) so the host and the
-//!   Cortex-M compute the same bits; `core` has none of them.
-//! - `nalgebra` (no_std, `libm-force`): `Vector2` for the position/velocity fix to
-//!   elements conversion (`kepler.rs`), where dot, norm and the 2-D cross product read as
-//!   the formulas do.
+//! - `libm`: the transcendental functions off the tick's hot path (`acosf`, `powf`,
+//!   `sqrtf`…), the same bits on the host and the Cortex-M; `core` has none of them. On the
+//!   tick path sin, cos and atan2 are `math.rs`'s `f32` functions (libm's `f32` ones compute
+//!   in soft-float `f64` on the M4F), and orbit updates use the double-`f32` arithmetic of
+//!   `kepler/wide.rs`, so no `f64` code is linked.
 //! - `heapless`: the fixed-capacity ring of the command log (`log.rs`); its `Deque` needs
 //!   no atomics, so it builds for thumbv6m.
-//! - `crc`: the table-driven CRC-32 of the log header and records.
+//! - `crc`: the CRC-32 of the log header and records, computed bit by bit (`NoTable`): it
+//!   runs when the log is drained, not in the step, and a table would cost 1 KiB of flash.
 //! - `defmt` (optional feature): `Format` on the public types and the trace macros of
 //!   `fmt.rs`.
-//! - `micromath` is not used: libm's accuracy costs nothing the tick budget needs, and
-//!   no approximation error had to be accepted.
+//! - `nalgebra` is no longer used: the fix-to-elements conversion is written in
+//!   double-`f32` components, which nalgebra's `f32`/`f64` vectors do not carry.
+//! - `micromath` is not used: its `f32` sine (maximum error 1.1e-3) changed the laws'
+//!   decisions; `math.rs`'s functions stay within 8e-8 at the cost of a few dozen
+//!   instructions.
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(unnameable_types)]
@@ -99,7 +103,7 @@ pub use config::{
 pub use controller::Controller;
 pub use estimator::{Freshness, SETTLE_MEASUREMENTS, SpinEstimate};
 pub use input::{Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading};
-pub use kepler::OrbitState;
+pub use kepler::{ANGLE_MAX_RAD, OrbitState};
 pub use law::switching::transition_time_s;
 pub use maneuver::Maneuver;
 pub use mode::{Limit, Mode, ModeKind, Rejection, StopReason};
