@@ -16,6 +16,10 @@
 
 use core::fmt;
 
+/// Valid configurations drawn from random words (property tests, fuzz targets).
+#[cfg(any(test, feature = "generate"))]
+mod generate;
+
 /// What the controller does in safe mode (tension or spin rate over its limit).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
