@@ -31,6 +31,10 @@ use crate::winch::WinchLimiter;
 
 /// The reference length of the averaging condition for each law.
 mod averaging;
+/// The snapshot a reset restores from: save, checks, restore.
+mod snapshot;
+
+pub use snapshot::{Restored, SNAPSHOT_MAX_LEN, SNAPSHOT_VERSION, SaveError, Staleness};
 
 /// The flight controller state.
 #[derive(Clone, Debug)]

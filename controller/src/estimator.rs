@@ -84,10 +84,11 @@ pub struct TetherEstimate {
 /// α–β tracker of the spin angle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpinTracker {
-    phase: u32,
-    rate_rad_s: f32,
-    measurements: u8,
-    last_seen: Option<Tick>,
+    // pub(crate): saved and restored by the controller's snapshot (`controller/snapshot.rs`).
+    pub(crate) phase: u32,
+    pub(crate) rate_rad_s: f32,
+    pub(crate) measurements: u8,
+    pub(crate) last_seen: Option<Tick>,
 }
 
 fn to_units(rad: f32) -> u32 {
@@ -210,9 +211,10 @@ impl Default for SpinTracker {
 /// Last valid winch encoder reading.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TetherTracker {
-    length_m: f32,
-    rate_m_s: f32,
-    last_seen: Option<Tick>,
+    // pub(crate): saved and restored by the controller's snapshot (`controller/snapshot.rs`).
+    pub(crate) length_m: f32,
+    pub(crate) rate_m_s: f32,
+    pub(crate) last_seen: Option<Tick>,
 }
 
 impl TetherTracker {

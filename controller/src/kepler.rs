@@ -84,20 +84,21 @@ impl core::error::Error for OrbitError {}
 /// An orbit the controller can propagate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Orbit {
-    semi_major_axis_m: f32,
-    eccentricity: f32,
-    argument_of_perigee_rad: f32,
-    mean_motion_rad_s: f32,
-    epoch: Tick,
-    phase_at_epoch: u64,
-    phase_per_tick: u64,
+    // pub(crate): saved and restored by the controller's snapshot (`controller/snapshot.rs`).
+    pub(crate) semi_major_axis_m: f32,
+    pub(crate) eccentricity: f32,
+    pub(crate) argument_of_perigee_rad: f32,
+    pub(crate) mean_motion_rad_s: f32,
+    pub(crate) epoch: Tick,
+    pub(crate) phase_at_epoch: u64,
+    pub(crate) phase_per_tick: u64,
     /// √(1 + e), √(1 − e): the half-angle form of f.
-    sqrt_one_plus_e: f32,
-    sqrt_one_minus_e: f32,
+    pub(crate) sqrt_one_plus_e: f32,
+    pub(crate) sqrt_one_minus_e: f32,
     /// n/(1 − e²)^{3/2}: ḟ = this·(1 + e cos f)².
-    rate_scale_rad_s: f32,
+    pub(crate) rate_scale_rad_s: f32,
     /// ḟ at perigee, n(1 + e)²/(1 − e²)^{3/2}.
-    max_true_anomaly_rate_rad_s: f32,
+    pub(crate) max_true_anomaly_rate_rad_s: f32,
 }
 
 /// The orbit quantities at one tick.

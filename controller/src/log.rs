@@ -92,7 +92,7 @@ pub const MAGIC: [u8; 4] = *b"TTLG";
 /// Build id written into the header: the crate version, zero padded to 8 bytes.
 pub const BUILD_ID: [u8; 8] = build_id(env!("CARGO_PKG_VERSION"));
 
-const CRC32: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
+pub(crate) const CRC32: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
 
 const fn build_id(s: &str) -> [u8; 8] {
     let bytes = s.as_bytes();
@@ -306,9 +306,10 @@ fn f32_at(b: &[u8], at: usize) -> f32 {
 /// The ring of the newest [`LOG_CAPACITY`] records, with overflow counting.
 #[derive(Clone, Debug, Default)]
 pub struct CommandLog {
-    ring: Deque<Record, LOG_CAPACITY>,
-    next_sequence: u32,
-    dropped: u32,
+    // pub(crate): saved and restored by the controller's snapshot (`controller/snapshot.rs`).
+    pub(crate) ring: Deque<Record, LOG_CAPACITY>,
+    pub(crate) next_sequence: u32,
+    pub(crate) dropped: u32,
 }
 
 impl CommandLog {

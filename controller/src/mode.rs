@@ -224,11 +224,20 @@ pub enum StopReason {
     /// boot or a gap, 2 s at 10 Hz): a law that uses α or α̇ is refused with this reason
     /// (not queued); the ground sends it again once the estimate has converged.
     NotConverged,
+    /// After a reset, the saved controller state was too old to resume from (the tick
+    /// clock went back, or `alpha_timeout_ticks` or more passed since it was saved) or
+    /// was saved under another configuration: a maneuver is not resumed (the mode goes
+    /// to hold; safe and idle stay). See `controller/snapshot.rs`.
+    StaleSnapshot,
+    /// After a reset, no saved controller state could be read (none, or damaged: bad
+    /// checksum, unknown version, a field no writer produces): the controller starts
+    /// in hold.
+    DamagedSnapshot,
 }
 
 impl StopReason {
     /// Every reason, in code order (a test checks it against [`StopReason::code`]).
-    pub const ALL: [Self; 10] = [
+    pub const ALL: [Self; 12] = [
         Self::StaleAlpha,
         Self::StaleOrbit,
         Self::StaleLength,
@@ -239,6 +248,8 @@ impl StopReason {
         Self::NonFinite,
         Self::LengthOutOfRange,
         Self::NotConverged,
+        Self::StaleSnapshot,
+        Self::DamagedSnapshot,
     ];
 
     /// Stable one-byte code used in the command log (new reasons are appended).
@@ -254,6 +265,8 @@ impl StopReason {
             Self::NonFinite => 7,
             Self::LengthOutOfRange => 8,
             Self::NotConverged => 9,
+            Self::StaleSnapshot => 10,
+            Self::DamagedSnapshot => 11,
         }
     }
 
@@ -275,6 +288,8 @@ impl StopReason {
             Self::NonFinite => "NonFinite",
             Self::LengthOutOfRange => "LengthOutOfRange",
             Self::NotConverged => "NotConverged",
+            Self::StaleSnapshot => "StaleSnapshot",
+            Self::DamagedSnapshot => "DamagedSnapshot",
         }
     }
 }

@@ -1,0 +1,41 @@
+//! Link-time proof that saving and restoring the controller's snapshot have no panicking
+//! path: steps, saves into a buffer, damages a byte the optimiser cannot predict and
+//! restores, on inputs it cannot see (`black_box`), with a panic handler that cannot
+//! link. Its own binary, so the step's size figures (`main.rs`) do not include it.
+#![no_std]
+#![no_main]
+#![forbid(unsafe_code)]
+
+use core::hint::black_box;
+
+use cortex_m_rt::entry;
+use panic_never as _;
+use tether_controller::controller::SNAPSHOT_MAX_LEN;
+use tether_controller::{Config, Controller, Inputs, Tick};
+
+#[entry]
+fn main() -> ! {
+    let Ok(cfg) = black_box(Config::default()).validate() else {
+        loop {
+            core::hint::spin_loop();
+        }
+    };
+    let mut controller = Controller::new(cfg, black_box(7_000.0));
+    let mut bytes = [0u8; SNAPSHOT_MAX_LEN];
+    let mut tick = black_box(0u64);
+    loop {
+        let inputs: Inputs = black_box(Inputs::default());
+        black_box(controller.step(Tick::new(tick), &inputs));
+        if let Ok(n) = controller.save(Tick::new(tick), &mut bytes) {
+            let at = black_box(n);
+            if let Some(b) = bytes.get_mut(at % SNAPSHOT_MAX_LEN) {
+                *b ^= black_box(0u8);
+            }
+        }
+        let (restored, outcome) =
+            Controller::restore(cfg, black_box(&bytes), Tick::new(tick), black_box(7_000.0));
+        black_box(outcome);
+        controller = restored;
+        tick = tick.wrapping_add(1);
+    }
+}
