@@ -583,7 +583,7 @@ mod tests {
         }
         assert_eq!(ModeKind::from_code(12), None);
         assert_eq!(ModeKind::from_code(200), None);
-        assert_eq!(StopReason::from_code(10), None);
+        assert_eq!(StopReason::from_code(12), None);
         assert_eq!(Limit::from_code(3), None);
         let names: Vec<&str> = ModeKind::ALL.iter().map(|k| k.name()).collect();
         assert_eq!(

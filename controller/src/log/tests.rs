@@ -208,9 +208,9 @@ fn fields_no_writer_produces_are_bad() {
         Ok(record(3, Reason::Stop(StopReason::NotConverged)))
     );
     assert_eq!(
-        Record::decode(&patched(stop, 15, &[10])),
+        Record::decode(&patched(stop, 15, &[12])),
         Err(DecodeError::BadField),
-        "stop reason 10"
+        "stop reason 12"
     );
     // A record without an orbit carries f = NaN: that is written, so it reads back.
     let mut no_orbit = record(3, Reason::Law);
@@ -219,11 +219,14 @@ fn fields_no_writer_produces_are_bad() {
 }
 
 /// The codes appended for new reasons leave the earlier encodings unchanged: every stop
-/// reason's code is its index in `StopReason::ALL`, the new `NotConverged` last (9).
+/// reason's code is its index in `StopReason::ALL`, `NotConverged` 9, then the
+/// snapshot's `StaleSnapshot` 10 and `DamagedSnapshot` 11.
 #[test]
 fn new_stop_reason_is_appended() {
     let bytes = record(1, Reason::Stop(StopReason::NotConverged)).encode();
     assert_eq!(bytes[14..16], [2, 9]);
     let bytes = record(1, Reason::Stop(StopReason::LengthOutOfRange)).encode();
     assert_eq!(bytes[14..16], [2, 8]);
+    let bytes = record(1, Reason::Stop(StopReason::DamagedSnapshot)).encode();
+    assert_eq!(bytes[14..16], [2, 11]);
 }
