@@ -96,7 +96,9 @@ mod winch_monitor;
 pub use config::{
     Config, ConfigError, Field, Problem, Range, SafeReaction, ValidConfig, WINCH_LIMIT_MAX,
 };
-pub use controller::Controller;
+pub use controller::{
+    Controller, Restored, SNAPSHOT_MAX_LEN, SNAPSHOT_VERSION, SaveError, Staleness,
+};
 pub use estimator::{Freshness, SETTLE_MEASUREMENTS, SpinEstimate};
 pub use input::{Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading};
 pub use kepler::OrbitState;

@@ -10,8 +10,7 @@ use core::hint::black_box;
 
 use cortex_m_rt::entry;
 use panic_never as _;
-use tether_controller::controller::SNAPSHOT_MAX_LEN;
-use tether_controller::{Config, Controller, Inputs, Tick};
+use tether_controller::{Config, Controller, Inputs, SNAPSHOT_MAX_LEN, Tick};
 
 #[entry]
 fn main() -> ! {
