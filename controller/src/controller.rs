@@ -35,6 +35,8 @@ mod averaging;
 /// The snapshot a reset restores from: save, checks, restore.
 mod snapshot;
 
+#[cfg(feature = "flash")]
+pub use snapshot::flash::{RamFlash, RamFlashError, SnapshotStore, StoreError, block_on};
 pub use snapshot::{Restored, SNAPSHOT_MAX_LEN, SNAPSHOT_VERSION, SaveError, Staleness};
 
 /// The flight controller state.

@@ -99,6 +99,8 @@ pub use config::{
 pub use controller::{
     Controller, Restored, SNAPSHOT_MAX_LEN, SNAPSHOT_VERSION, SaveError, Staleness,
 };
+#[cfg(feature = "flash")]
+pub use controller::{RamFlash, RamFlashError, SnapshotStore, StoreError, block_on};
 pub use estimator::{Freshness, SETTLE_MEASUREMENTS, SpinEstimate};
 pub use input::{Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading};
 pub use kepler::OrbitState;

@@ -4,7 +4,7 @@
 //! most [`SNAPSHOT_MAX_LEN`] bytes; [`Controller::restore`] reads them back after a
 //! reset, checks them and tells what it found ([`Restored`]). The controller stays
 //! sans-IO: where the bytes live (NOR flash through `embedded-storage`, see
-//! [`crate::persist`] with the `flash` feature) is the caller's business, and neither
+//! `flash.rs` with the `flash` feature) is the caller's business, and neither
 //! call is on the path of [`Controller::step`].
 //!
 //! Saved: the mode with its maneuver and target; the orbit with its receipt tick (so its
@@ -541,6 +541,10 @@ impl Orbit {
         max_true_anomaly_rate_rad_s: 0.0,
     };
 }
+
+/// The snapshot in NOR flash through `sequential-storage`.
+#[cfg(feature = "flash")]
+pub mod flash;
 
 #[cfg(test)]
 mod tests;
