@@ -63,7 +63,8 @@ pub const HISTORY_TICKS: usize = 64;
 /// The limiter's memory: the last commanded rates and the length acted on.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WinchLimiter {
-    rate_m_s: f32,
+    // pub(crate): set by the controller's snapshot restore (`controller/snapshot.rs`).
+    pub(crate) rate_m_s: f32,
     length_m: f32,
     history: [f32; HISTORY_TICKS],
     newest: usize,

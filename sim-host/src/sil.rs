@@ -20,6 +20,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 pub mod pil;
 /// Rows, orbit means and the angular-momentum drift of a run.
 mod recorder;
+/// The flight computer with a flash that survives a reset (the `reset` fault).
+pub mod reset;
 /// Sensor model: noisy, late, dropping α; quantized encoder; uplinked orbit elements.
 pub mod sensor;
 /// Telecommands and fault windows on the tick clock.
@@ -30,7 +32,7 @@ mod truth;
 use recorder::Recorder;
 pub use recorder::{Row, WindowMean};
 use tether_controller::log::{Header, Record};
-use tether_controller::{Controller, Inputs, Mode, Tick, WinchCommand};
+use tether_controller::{Controller, Inputs, Mode, Restored, Tick, WinchCommand};
 pub use timeline::{Timeline, WinchFaults};
 pub use truth::{mean_anomaly, truth_of};
 
@@ -88,6 +90,9 @@ pub struct Flight {
     pub expected_efficiency: Option<f32>,
     /// Mean elements (and spin momentum) over consecutive whole orbits, from every tick.
     pub means: Vec<WindowMean>,
+    /// What each restart after a `reset` fault found: the time it booted at, s, and the
+    /// restore's outcome.
+    pub restores: Vec<(f64, Restored)>,
 }
 
 /// The energy account of a run, per unit total mass: E at the start and at the end
@@ -143,6 +148,28 @@ pub trait FlightComputer {
         inputs: &Inputs,
         records: &mut Vec<Record>,
     ) -> Result<Decision, Self::Error>;
+
+    /// Plans a power loss (the `reset` fault): the snapshot save of the next step stops
+    /// after `bytes` bytes. A computer that keeps nothing across a reset ignores it.
+    fn cut_power_after(&mut self, bytes: usize) {
+        let _ = bytes;
+    }
+
+    /// Power back at `now` after a reset (the tether at `length_m`, as its encoder would
+    /// say at boot): the flight code rebuilt from what it kept, the records the restore
+    /// logged appended to `records`. `None`: this computer is not reset (it flies on).
+    ///
+    /// # Errors
+    /// `Self::Error` when the restart could not be carried out.
+    fn restart(
+        &mut self,
+        now: Tick,
+        length_m: f32,
+        records: &mut Vec<Record>,
+    ) -> Result<Option<Restored>, Self::Error> {
+        let _ = (now, length_m, records);
+        Ok(None)
+    }
 }
 
 /// The flight code in this process.
@@ -175,8 +202,20 @@ impl FlightComputer for Controller {
 /// [`Flight::outcome`].
 pub fn fly(scenario: &Scenario, options: &RunOptions<'_>) -> Result<Flight, RunError> {
     let config = controller_config(scenario).validate()?;
-    let mut controller = Controller::new(config, scenario.tether.length_m as f32);
-    fly_with(scenario, options, &mut controller)
+    let length_m = scenario.tether.length_m as f32;
+    if scenario
+        .faults
+        .iter()
+        .any(|f| f.kind == crate::scenario::FaultKind::Reset)
+    {
+        fly_with(
+            scenario,
+            options,
+            &mut reset::OnBoard::new(config, length_m),
+        )
+    } else {
+        fly_with(scenario, options, &mut Controller::new(config, length_m))
+    }
 }
 
 /// Flies `scenario` closed-loop with the flight code on `computer` (configured by the
@@ -207,6 +246,9 @@ pub fn fly_with<C: FlightComputer>(
     let progress_every = (ticks / 200).max(1);
     let mut ended: Option<Outcome> = None;
     let mut ran = 0;
+    let mut restores = Vec::new();
+    // While the computer is off after a reset: the tick it boots at, and its last decision.
+    let mut off: Option<(u64, Decision)> = None;
     let interrupted = || {
         options
             .interrupt
@@ -225,9 +267,36 @@ pub fn fly_with<C: FlightComputer>(
         let mut inputs = sensors.measure(Tick::new(k), &truth, timeline.sensor_faults(k));
         inputs.telecommand = timeline.telecommand_due(k);
         let logged = records.len();
-        let out = computer
-            .step(Tick::new(k), &inputs, &mut records)
-            .map_err(|e| RunError::FlightComputer(Box::new(e)))?;
+        let failed = |e| RunError::FlightComputer(Box::new(e));
+        if off.is_some_and(|(boot, _)| boot == k) {
+            let length_m = truth.length_m as f32;
+            let now = Tick::new(k);
+            if let Some(r) = computer
+                .restart(now, length_m, &mut records)
+                .map_err(failed)?
+            {
+                restores.push((t, r));
+            }
+            off = None;
+        }
+        let out = match off {
+            // Off: the drive stops the reel; the telecommand of this tick is lost.
+            Some((_, last)) => Decision {
+                command: WinchCommand::Hold,
+                ..last
+            },
+            None => {
+                let reset = timeline.reset_at(k);
+                if let Some((bytes, _)) = reset {
+                    computer.cut_power_after(bytes);
+                }
+                let out = computer
+                    .step(Tick::new(k), &inputs, &mut records)
+                    .map_err(failed)?;
+                off = reset.map(|(_, down)| (k + 1 + down, out));
+                out
+            }
+        };
         expected_efficiency = out.expected_efficiency.or(expected_efficiency);
         for record in records.get(logged..).unwrap_or_default() {
             log.extend_from_slice(&record.encode());
@@ -271,6 +340,7 @@ pub fn fly_with<C: FlightComputer>(
         expected_efficiency,
         rows: recorder.rows,
         means: recorder.means,
+        restores,
         log,
         records,
         ticks: ran,

@@ -11,10 +11,13 @@
 //! age keeps counting on the tick clock); the α tracker (phase, rate, measurements, last
 //! measurement tick) and the encoder tracker (last reading and its tick); the fault bits
 //! of the last step; the length the winch limiter acted on; the command log's ring,
-//! next sequence number and dropped count. Not saved, rebuilt on restore: the winch is
-//! taken as stopped (a drive that loses its controller stops: its rate, the limiter's
-//! history and the stall monitor start from rest, the last command is hold), and the
-//! averaging cache is recomputed.
+//! next sequence number and dropped count, and the rate it last commanded. The winch
+//! drive is taken to brake the reel at `winch_accel_max_m_s2` while the computer is off
+//! (what a drive told to stop does), so a restored limiter starts from the saved rate
+//! brought toward zero by a·Δt for each tick of the outage (from rest when the age is
+//! unknown: a clock that went back, another configuration, a damaged snapshot); the
+//! limiter's history of rates and the stall monitor start empty, and the averaging cache
+//! is recomputed.
 //!
 //! Fresh or stale, against the tick clock and the configuration: a snapshot saved at
 //! tick s and restored for a first step at tick n is fresh when s ≤ n < s +
@@ -34,7 +37,7 @@
 //!
 //! Layout (little-endian), version [`SNAPSHOT_VERSION`]: magic `TTSN`, version u16,
 //! total length u16, configuration CRC u32, saved tick u64; mode code u8 and maneuver
-//! parameter f32 (0 without one); faults u16; winch length f32; encoder tracker length
+//! parameter f32 (0 without one); faults u16; winch length f32 and rate f32; encoder tracker length
 //! f32, rate f32, last tick (flag u8, u64); α tracker phase u32, rate f32, measurements
 //! u8, last tick (flag u8, u64); orbit (flag u8, receipt tick u64, a, e, ω, n f32, epoch
 //! u64, phase at epoch u64, phase per tick u64, √(1+e), √(1−e), ḟ scale, ḟ max f32;
@@ -60,7 +63,7 @@ pub const SNAPSHOT_VERSION: u16 = 1;
 
 const MAGIC: [u8; 4] = *b"TTSN";
 /// Bytes before the log records.
-const FIXED_LEN: usize = 20 + 5 + 2 + 4 + 17 + 18 + 65 + 9;
+const FIXED_LEN: usize = 20 + 5 + 2 + 8 + 17 + 18 + 65 + 9;
 /// Bytes of the largest snapshot: a full log ring.
 pub const SNAPSHOT_MAX_LEN: usize = FIXED_LEN + LOG_CAPACITY * RECORD_LEN + 4;
 
@@ -268,6 +271,7 @@ struct Saved {
     mode: Mode,
     faults: Faults,
     winch_length_m: f32,
+    winch_rate_m_s: f32,
     tether: (f32, f32, Option<Tick>),
     spin: SpinTracker,
     orbit: Option<(Orbit, Tick)>,
@@ -329,6 +333,7 @@ fn decode(bytes: &[u8]) -> Result<Saved, DecodeError> {
         return Err(DecodeError::BadField);
     }
     let winch_length_m = r.f32()?;
+    let winch_rate_m_s = r.f32()?;
     let tether = (r.f32()?, r.f32()?, r.tick()?);
     let spin = SpinTracker {
         phase: r.u32().ok_or(t)?,
@@ -356,6 +361,7 @@ fn decode(bytes: &[u8]) -> Result<Saved, DecodeError> {
         mode,
         faults,
         winch_length_m,
+        winch_rate_m_s,
         tether,
         spin,
         orbit,
@@ -398,6 +404,7 @@ impl Controller {
         w.f32(parameter(&self.mode));
         w.u16(self.faults.0);
         w.f32(self.winch.length_m());
+        w.f32(self.winch.rate_m_s());
         w.f32(self.tether.length_m);
         w.f32(self.tether.rate_m_s);
         w.tick(self.tether.last_seen);
@@ -484,6 +491,9 @@ impl Controller {
             Some(age) if age >= timeout => Restored::Stale(Staleness::TooOld { age_ticks: age }),
             Some(age) => Restored::Resumed { age_ticks: age },
         };
+        if let Some(age) = now.since(saved.saved_at) {
+            c.braked(saved.winch_rate_m_s, age.saturating_sub(1));
+        }
         match outcome {
             Restored::Resumed { age_ticks } => {
                 coast(&mut c.spin, age_ticks.saturating_sub(1), &c.cfg);
@@ -497,6 +507,25 @@ impl Controller {
         (c, outcome)
     }
 
+    /// The limiter's rate after `ticks` of braking from `rate_m_s` at the acceleration
+    /// limit (module doc), and the last command that rate continues.
+    fn braked(&mut self, rate_m_s: f32, ticks: u64) {
+        let c = self.cfg.config();
+        let loss = c.winch_accel_max_m_s2 * self.cfg.tick_s() * ticks as f32;
+        let speed = (rate_m_s.abs() - loss).max(0.0).min(c.winch_rate_max_m_s);
+        let rate = if speed > 0.0 {
+            speed.copysign(rate_m_s)
+        } else {
+            0.0
+        };
+        self.winch.rate_m_s = rate;
+        self.last_command = match rate {
+            r if r > 0.0 => WinchCommand::Deploy { rate_m_s: r },
+            r if r < 0.0 => WinchCommand::Retrieve { rate_m_s: -r },
+            _ => WinchCommand::Hold,
+        };
+    }
+
     /// Logs why a restored controller holds.
     fn held(&mut self, now: Tick, reason: StopReason) {
         info!("restored: {}", reason.name());
@@ -505,7 +534,7 @@ impl Controller {
             tick: now,
             sequence: 0,
             mode_code: self.mode.code(),
-            command: WinchCommand::Hold,
+            command: self.last_command,
             reason: Reason::Stop(reason),
             faults: self.faults,
             alpha_rad: self.spin.estimate(now, &self.cfg).alpha_rad,

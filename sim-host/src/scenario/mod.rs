@@ -326,6 +326,13 @@ pub enum FaultKind {
     /// The winch encoder's readings arrive `magnitude` ticks late, with that age (for
     /// `duration_s`; whole ticks, 1 to 1 000).
     EncoderLate,
+    /// The flight computer loses power at the tick of `at_s`, after that tick's step and
+    /// command, while it saves its snapshot to flash: `magnitude` bytes of that save reach
+    /// the flash (0: none; more than the save's length: all). It is off for `duration_s`
+    /// (the winch drive stops the reel meanwhile), then boots and restores from the
+    /// flash: it resumes when the snapshot is fresh, else it holds with the reason logged
+    /// (`StaleSnapshot`, `DamagedSnapshot`).
+    Reset,
 }
 
 /// A fault at a time on the timeline.

@@ -112,6 +112,15 @@ impl Timeline {
         }
     }
 
+    /// The reset starting at tick `k`, if any: the bytes of the tick's snapshot save that
+    /// reach the flash and the ticks the computer stays off after tick `k`.
+    pub fn reset_at(&self, k: u64) -> Option<(usize, u64)> {
+        self.faults
+            .iter()
+            .find(|w| w.kind == FaultKind::Reset && w.from == k)
+            .map(|w| (w.magnitude.round() as usize, w.to.saturating_sub(w.from)))
+    }
+
     /// What the winch is made to do at tick `k`.
     pub fn winch_faults(&self, k: u64) -> WinchFaults {
         WinchFaults {

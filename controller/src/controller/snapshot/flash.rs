@@ -132,6 +132,11 @@ impl<S: NorFlash> SnapshotStore<S> {
         Controller::restore(cfg, bytes, now, length_m)
     }
 
+    /// The flash (to cut its power, or read it).
+    pub fn flash_mut(&mut self) -> &mut S {
+        self.map.flash()
+    }
+
     /// The flash back (a reset keeps the flash, not the store).
     pub fn into_flash(self) -> S {
         self.map.destroy().0

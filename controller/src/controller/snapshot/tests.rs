@@ -67,6 +67,14 @@ impl Plant {
         out
     }
 
+    /// `ticks` of outage: the drive brakes the reel by `step_m_s` a tick (a·Δt).
+    fn brake(&mut self, ticks: u64, step_m_s: f32) {
+        for _ in 0..ticks {
+            self.rate_m_s = self.rate_m_s.signum() * (self.rate_m_s.abs() - step_m_s).max(0.0);
+            self.pass(1);
+        }
+    }
+
     /// `ticks` of time with the winch at its rate.
     fn pass(&mut self, ticks: u64) {
         for _ in 0..ticks {
@@ -110,27 +118,35 @@ fn records(log: &mut CommandLog) -> Vec<Record> {
     core::iter::from_fn(|| log.pop()).collect()
 }
 
-/// Mid-maneuver power loss: the snapshot of the last step, the winch stopped by its
-/// drive over 5 ticks of outage, the controller rebuilt from the snapshot. It resumes
+/// Mid-maneuver power loss: the snapshot of the last step, the reel braked by its drive
+/// at a·Δt a tick over 5 ticks of outage, the controller rebuilt from the snapshot. It resumes
 /// (same mode, same log), the maneuver finishes at its target (TargetReached logged),
 /// and the log's sequence numbers run on without a gap across the reset. Catches a
 /// restore that loses the mode, the log, the orbit (the reel-to stops StaleOrbit) or
-/// the α tracker (a reset restarts it: nothing uses α here, but `resumed_spin_law`).
+/// the α tracker (a reset restarts it: nothing uses α here, but `resumed_spin_law`),
+/// or that starts the limiter from rest under a braking reel (a 38 m/s rate step: 40 → 2).
 #[test]
 fn maneuver_reset_resumes_and_finishes() {
     let (ctl, mut plant) = mid_maneuver(100);
     let bytes = saved(&ctl, plant.tick - 1);
     let before: Vec<Record> = ctl.log.ring.iter().copied().collect();
-    plant.rate_m_s = 0.0;
-    plant.pass(5);
+    plant.brake(5, 2.0);
     let (mut back, restored) = Controller::restore(cfg(), &bytes, Tick::new(plant.tick), 1.0);
     assert_eq!(restored, Restored::Resumed { age_ticks: 6 });
     assert_eq!(back.mode(), ctl.mode());
     let mut log = records(&mut back.log);
     assert_eq!(log, before);
     let mut finished = None;
+    let mut prev = plant.rate_m_s;
     for _ in 0..1_000 {
         let out = plant.step(&mut back, None);
+        // The restored limiter takes up the braked reel within a·Δt.
+        assert!(
+            (plant.rate_m_s - prev).abs() <= 2.0 * 1.01,
+            "{prev} -> {}",
+            plant.rate_m_s
+        );
+        prev = plant.rate_m_s;
         if out.mode == Mode::Hold {
             finished = Some(plant.length_m);
             break;
@@ -185,8 +201,7 @@ fn resumed_spin_law() {
         .estimate(Tick::new(plant.tick - 1), &ctl.cfg)
         .rate_rad_s;
     let bytes = saved(&ctl, plant.tick - 1);
-    plant.rate_m_s = 0.0;
-    plant.pass(4);
+    plant.brake(4, 100.0);
     let (mut back, restored) = Controller::restore(cfg(), &bytes, Tick::new(plant.tick), 1.0);
     assert_eq!(restored, Restored::Resumed { age_ticks: 5 });
     let out = plant.step(&mut back, None);

@@ -1,0 +1,92 @@
+//! The flight computer with a flash that survives a reset (the `reset` fault).
+//!
+//! [`OnBoard`] is the controller in this process with the firmware's persistence loop:
+//! each tick it steps, sends its log records to the ground, then saves its snapshot
+//! (`Controller::save`) into a NOR flash in RAM (`RamFlash`, four 4 KiB pages) through
+//! the controller's `SnapshotStore` (sequential-storage). A `reset` fault cuts the power
+//! during that save after a chosen number of bytes; while the computer is off the runner
+//! stops the reel; at power-on the computer restores from the flash
+//! (`SnapshotStore::restore`), which resumes, or holds with its reason logged.
+//!
+//! The runner flies this computer only when the scenario has a `reset` fault: saving a
+//! snapshot every tick costs a few kilobytes of flash traffic a tick, which a run without
+//! resets need not pay (its flight is the same either way: saving changes nothing the
+//! controller decides).
+
+use crate::sil::{Decision, FlightComputer};
+use std::convert::Infallible;
+use tether_controller::log::Record;
+use tether_controller::{
+    Controller, Inputs, RamFlash, Restored, SnapshotStore, Tick, ValidConfig, block_on,
+};
+
+/// Bytes of the simulated flash: four 4 KiB erase pages, each holding one full snapshot.
+pub const FLASH_LEN: usize = 4 * 4_096;
+
+/// The simulated flash.
+pub type Flash = RamFlash<FLASH_LEN>;
+
+/// The controller with its snapshot in flash (module doc).
+pub struct OnBoard {
+    controller: Controller,
+    store: SnapshotStore<Flash>,
+    config: ValidConfig,
+}
+
+impl OnBoard {
+    /// The computer at first boot: a new controller (`Controller::new`) and an erased flash.
+    pub fn new(config: ValidConfig, length_m: f32) -> Self {
+        let store = SnapshotStore::new(Flash::new(), 0..FLASH_LEN as u32);
+        Self {
+            controller: Controller::new(config, length_m),
+            // The range is whole pages of the flash: a valid map configuration.
+            store: store.unwrap_or_else(|e| unreachable!("flash range: {e:?}")),
+            config,
+        }
+    }
+
+    /// The controller as it is now.
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+
+    /// The flash.
+    pub fn flash_mut(&mut self) -> &mut Flash {
+        self.store.flash_mut()
+    }
+}
+
+impl FlightComputer for OnBoard {
+    type Error = Infallible;
+
+    fn step(
+        &mut self,
+        now: Tick,
+        inputs: &Inputs,
+        records: &mut Vec<Record>,
+    ) -> Result<Decision, Self::Error> {
+        let decision = FlightComputer::step(&mut self.controller, now, inputs, records)?;
+        // A save cut by a power loss leaves the previous snapshot: nothing to do here.
+        let _ = block_on(self.store.save(&self.controller, now));
+        Ok(decision)
+    }
+
+    fn cut_power_after(&mut self, bytes: usize) {
+        self.flash_mut().cut_after(bytes);
+    }
+
+    fn restart(
+        &mut self,
+        now: Tick,
+        length_m: f32,
+        records: &mut Vec<Record>,
+    ) -> Result<Option<Restored>, Self::Error> {
+        self.flash_mut().power_on();
+        let (controller, restored) = block_on(self.store.restore(self.config, now, length_m));
+        self.controller = controller;
+        while let Some(record) = self.controller.log_mut().pop() {
+            records.push(record);
+        }
+        Ok(Some(restored))
+    }
+}
