@@ -1,12 +1,17 @@
 //! The flight computer with a flash that survives a reset (the `reset` fault).
 //!
 //! [`OnBoard`] is the controller in this process with the firmware's persistence loop:
-//! each tick it steps, sends its log records to the ground, then saves its snapshot
-//! (`Controller::save`) into a NOR flash in RAM (`RamFlash`, four 4 KiB pages) through
-//! the controller's `SnapshotStore` (sequential-storage). A `reset` fault cuts the power
-//! during that save after a chosen number of bytes; while the computer is off the runner
-//! stops the reel; at power-on the computer restores from the flash
-//! (`SnapshotStore::restore`), which resumes, or holds with its reason logged.
+//! each tick it steps, saves its snapshot (`Controller::save`, the log ring included)
+//! into a NOR flash in RAM (`RamFlash`, four 4 KiB pages) through the controller's
+//! `SnapshotStore` (sequential-storage), and only then sends the tick's log records to
+//! the ground: what the ground has, the flash has. A `reset` fault cuts the power during
+//! that save after a chosen number of bytes: the tick's records and decisions are lost
+//! with it (an engage accepted in that tick is neither flown nor reported, and the
+//! ground sends it again). While the computer is off the runner stops the reel; at
+//! power-on the computer restores from the flash (`SnapshotStore::restore`), which
+//! resumes, or holds with its reason logged, and sends the restored ring: the ground
+//! drops records it already has by their sequence number (a damaged snapshot starts a
+//! new log, numbered from 0, whose records all go down).
 //!
 //! The runner flies this computer only when the scenario has a `reset` fault: saving a
 //! snapshot every tick costs a few kilobytes of flash traffic a tick, which a run without
@@ -31,6 +36,24 @@ pub struct OnBoard {
     controller: Controller,
     store: SnapshotStore<Flash>,
     config: ValidConfig,
+    /// The sequence number of the last record sent to the ground.
+    sent: Option<u32>,
+}
+
+impl OnBoard {
+    /// Sends the ring's records to the ground, less those it has (`fresh_log`: a new
+    /// log numbered from 0, all sent).
+    fn send(&mut self, records: &mut Vec<Record>, fresh_log: bool) {
+        if fresh_log {
+            self.sent = None;
+        }
+        while let Some(record) = self.controller.log_mut().pop() {
+            if self.sent.is_none_or(|last| record.sequence > last) {
+                self.sent = Some(record.sequence);
+                records.push(record);
+            }
+        }
+    }
 }
 
 impl OnBoard {
@@ -42,6 +65,7 @@ impl OnBoard {
             // The range is whole pages of the flash: a valid map configuration.
             store: store.unwrap_or_else(|e| unreachable!("flash range: {e:?}")),
             config,
+            sent: None,
         }
     }
 
@@ -65,10 +89,17 @@ impl FlightComputer for OnBoard {
         inputs: &Inputs,
         records: &mut Vec<Record>,
     ) -> Result<Decision, Self::Error> {
-        let decision = FlightComputer::step(&mut self.controller, now, inputs, records)?;
-        // A save cut by a power loss leaves the previous snapshot: nothing to do here.
-        let _ = block_on(self.store.save(&self.controller, now));
-        Ok(decision)
+        let out = self.controller.step(now, inputs);
+        // A save cut by a power loss leaves the previous snapshot; this tick's records
+        // die with the RAM.
+        if block_on(self.store.save(&self.controller, now)).is_ok() {
+            self.send(records, false);
+        }
+        Ok(Decision {
+            command: out.command,
+            mode: out.mode,
+            expected_efficiency: out.expected_efficiency,
+        })
     }
 
     fn cut_power_after(&mut self, bytes: usize) {
@@ -84,9 +115,7 @@ impl FlightComputer for OnBoard {
         self.flash_mut().power_on();
         let (controller, restored) = block_on(self.store.restore(self.config, now, length_m));
         self.controller = controller;
-        while let Some(record) = self.controller.log_mut().pop() {
-            records.push(record);
-        }
+        self.send(records, matches!(restored, Restored::Damaged(_)));
         Ok(Some(restored))
     }
 }

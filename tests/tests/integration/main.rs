@@ -20,6 +20,8 @@ mod maneuvers;
 mod module_graph;
 /// The README's built-in table against the runs it quotes.
 mod readme;
+/// The reset fault: power lost at any tick, mid-write; the controller rebuilt from flash.
+mod reset;
 /// The energy jump of a retrieval equals the winch's work and grows with the spin.
 mod retrieval;
 /// Faults end in their documented reaction and are logged; runs repeat bit for bit.
