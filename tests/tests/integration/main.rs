@@ -12,6 +12,8 @@ mod cartesian;
 mod conservation;
 /// The winch encoder silent, NaN or late in closed loop: limits kept, reaction logged.
 mod encoder_faults;
+/// Every fault kind in every mode ends in its documented, logged state (docs/fault-matrix.md).
+mod fault_matrix;
 /// The plant driven tick by tick through the winch.
 mod lockstep;
 /// Each law moves its target the right way at the averaged-model rate, in closed loop.
