@@ -1,6 +1,6 @@
 //! The flight computer with a flash that survives a reset (the `reset` fault).
 //!
-//! [`OnBoard`] is the controller in this process with the firmware's persistence loop:
+//! [`OnBoard`](crate::sil::reset::OnBoard) is the controller in this process with the firmware's persistence loop:
 //! each tick it steps, saves its snapshot (`Controller::save`, the log ring included)
 //! into a NOR flash in RAM (`RamFlash`, four 4 KiB pages) through the controller's
 //! `SnapshotStore` (sequential-storage), and only then sends the tick's log records to
