@@ -1,8 +1,8 @@
 //! Sequences of `Controller::step` with inputs drawn from the fuzz bytes.
 //!
-//! A case is a configuration (`Config::generate` over words of the fuzz bytes: any
-//! configuration `validate` accepts, wide or near the defaults; the default when the
-//! words give none), a starting length, a mode and up to `STEPS_MAX` steps. Every value that reaches the
+//! A case is a configuration (the default one with the winch limits and the tether range
+//! drawn from raw `f32` bits; one that does not validate falls back to the default), a
+//! starting length, a mode and up to `STEPS_MAX` steps. Every value that reaches the
 //! controller is drawn from raw bits, so NaN, ∞, subnormals and huge values all occur.
 //!
 //! - Free mode: every input arbitrary, the encoder included, the clock jumping by
@@ -181,19 +181,28 @@ struct Step {
     tick_jump: u8,
 }
 
-/// The case's mode and starting length; its configuration follows from the next bytes.
+/// The configuration of a case: the default, with the winch limits and the tether range
+/// drawn from raw bits when they validate.
 #[derive(Arbitrary, Debug)]
 struct Setup {
     consistent: bool,
+    limits: Option<[u32; 4]>,
     start_bits: u32,
 }
 
-/// A valid configuration from the fuzz bytes (`Config::generate`: 64-bit words, zeros
-/// once the bytes run out), the default when they give none.
-fn config(u: &mut Unstructured<'_>) -> Config {
-    Config::generate(|| u64::arbitrary(u).unwrap_or(0))
-        .map(|valid| *valid.config())
-        .unwrap_or_default()
+fn config(setup: &Setup) -> Config {
+    let mut c = Config::default();
+    if let Some([rate, accel, lo, hi]) = setup.limits {
+        let mut d = c;
+        d.winch_rate_max_m_s = f32::from_bits(rate);
+        d.winch_accel_max_m_s2 = f32::from_bits(accel);
+        d.tether_min_m = f32::from_bits(lo);
+        d.tether_max_m = f32::from_bits(hi);
+        if d.validate().is_ok() {
+            c = d;
+        }
+    }
+    c
 }
 
 /// Distance tolerance of `f32` lengths near `l`, m: 1 mm plus four ulps.
@@ -203,7 +212,7 @@ fn slack(l: f32) -> f32 {
 
 fn check(u: &mut Unstructured<'_>) -> arbitrary::Result<()> {
     let setup = Setup::arbitrary(u)?;
-    let c = config(u);
+    let c = config(&setup);
     let valid = c.validate().expect("the default or a validated config");
     let dt = valid.tick_s();
     let (lo, hi) = (c.tether_min_m, c.tether_max_m);
