@@ -373,7 +373,8 @@ fn decode(bytes: &[u8]) -> Result<Saved, DecodeError> {
 /// change): the phase advances by α̇·Δt a tick, as `SpinTracker::update` predicts.
 fn coast(spin: &mut SpinTracker, ticks: u64, cfg: &ValidConfig) {
     let turns =
-        f64::from(spin.rate_rad_s) * cfg.tick_s_f64() * ticks as f64 / core::f64::consts::TAU;
+        f64::from(spin.rate_rad_s) * (f64::from(cfg.config().tick_period_us) * 1e-6) * ticks as f64
+            / core::f64::consts::TAU;
     let fraction = turns - libm::floor(turns);
     // `as` saturates; fraction < 1, so at most 2³² − 1 units.
     let units = (fraction * 4_294_967_296.0) as u64 as u32;

@@ -153,8 +153,11 @@ fn telecommand(kind: u8, fraction: f32, c: &Config) -> Option<Telecommand> {
 fn orbit(cfg: &ValidConfig) -> OrbitUpdate {
     let c = cfg.config();
     let floor = f64::from(c.body_radius_m) + f64::from(c.perigee_floor_altitude_m);
-    let quarter =
-        libm::cbrt(c.mu_m3_s2 * (cfg.tick_s_f64() / core::f64::consts::FRAC_PI_2).powi(2));
+    let quarter = libm::cbrt(
+        c.mu_m3_s2
+            * ((f64::from(cfg.config().tick_period_us) * 1e-6) / core::f64::consts::FRAC_PI_2)
+                .powi(2),
+    );
     OrbitUpdate::Elements(Elements {
         semi_major_axis_m: 2.0 * floor.max(quarter),
         eccentricity: 0.01,
