@@ -16,11 +16,10 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 use tether_controller::log::Record;
 use tether_controller::{Config, Controller, Maneuver, Mode, Tick, WinchCommand};
-use tether_controller::{
-    Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading,
-};
+use tether_controller::{Elements, Inputs, OrbitUpdate, StateFix, Telecommand};
 use tether_hil::host::{HostLink, Qemu, defmt_log};
 use tether_hil::link::records::records;
+use tether_hil::script::{self, World};
 
 /// Initial tether length both controllers start from, m (sent to the target).
 const INITIAL_LENGTH_M: f32 = 5_000.0;
@@ -28,15 +27,6 @@ const INITIAL_LENGTH_M: f32 = 5_000.0;
 const CORRUPT_EVERY: u64 = 25;
 /// Longest wait for QEMU to connect or answer.
 const TIMEOUT: Duration = Duration::from_secs(10);
-
-/// A deterministic pseudo-random number in [0, 1) for tick `k` and stream `salt`
-/// (SplitMix64), so the script is the same on every run.
-fn noise(k: u64, salt: u64) -> f32 {
-    let mut z = k.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ salt.wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    ((z ^ (z >> 31)) >> 40) as f32 / (1_u64 << 24) as f32
-}
 
 /// Scripted inputs of tick `k`, meant to take the controller through many paths on both
 /// processors: α turning at about 0.5 rad/s with noise and one dropout in 13 ticks; the
@@ -46,8 +36,6 @@ fn noise(k: u64, salt: u64) -> f32 {
 /// and a position/velocity fix every 250 ticks (the `f64` paths); telecommands through the
 /// laws (spin up, raise apsides, advance perigee, constant force, idle, abort, clear safe).
 fn inputs(k: u64, length_m: f32, rate_m_s: f32) -> Inputs {
-    // Readings 0, 1 or 2 ticks old.
-    let age_ticks = (k % 3) as u32;
     let telecommand = match k {
         100 => Some(Telecommand::Engage(Maneuver::SpinUp {
             target_rate_rad_s: 0.6,
@@ -63,11 +51,10 @@ fn inputs(k: u64, length_m: f32, rate_m_s: f32) -> Inputs {
         1_700 => Some(Telecommand::Engage(Maneuver::LowerApsides)),
         _ => None,
     };
-    let alpha = (k as f32 * 0.05 + 0.002 * noise(k, 1)) % std::f32::consts::TAU;
     let tension = match k {
-        1_100..1_105 => 5_000.0,
-        _ if k % 97 == 50 => f32::NAN,
-        _ => 100.0 + 10.0 * noise(k, 2),
+        1_100..1_105 => Some(5_000.0),
+        _ if k % 97 == 50 => Some(f32::NAN),
+        _ => None,
     };
     let orbit = if k == 0 {
         Some(OrbitUpdate::Elements(Elements {
@@ -87,25 +74,17 @@ fn inputs(k: u64, length_m: f32, rate_m_s: f32) -> Inputs {
     } else {
         None
     };
-    Inputs {
-        alpha_rad: (k % 13 != 7).then_some(Reading {
-            value: alpha,
-            age_ticks,
-        }),
-        tether: Some(Reading {
-            value: TetherReading {
-                length_m: length_m + 0.01 * (noise(k, 3) - 0.5),
-                rate_m_s: rate_m_s + 0.001 * (noise(k, 4) - 0.5),
-            },
-            age_ticks,
-        }),
-        tension_n: Some(Reading {
-            value: tension,
-            age_ticks,
-        }),
-        orbit,
-        telecommand,
-    }
+    script::inputs(
+        k,
+        World {
+            alpha_rad: k as f32 * 0.05,
+            length_m,
+            rate_m_s,
+            tension_override_n: tension,
+            orbit,
+            telecommand,
+        },
+    )
 }
 
 /// The controller's tick period, s, from the configuration both sides use.

@@ -57,3 +57,5 @@ pub mod adapter;
 pub mod host;
 /// The serial link protocol: frames, messages, receiver, transmitter, staleness.
 pub mod link;
+/// Scripted sensor readings for target runs without a plant (PIL twin, step cost).
+pub mod script;

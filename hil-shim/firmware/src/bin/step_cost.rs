@@ -26,9 +26,8 @@ use core::hint::black_box;
 use cortex_m_rt::entry;
 use panic_semihosting as _;
 use tether_controller::{Config, Controller, Maneuver, Tick};
-use tether_controller::{
-    Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading,
-};
+use tether_controller::{Elements, Inputs, OrbitUpdate, StateFix, Telecommand};
+use tether_hil::script::{self, World};
 use tether_hil_firmware::{exit::exit, uart::Uart};
 
 /// μ of the Earth, m³/s² (the default configuration's).
@@ -137,14 +136,6 @@ fn step_end() {
     black_box(0x454E_4421_u32);
 }
 
-/// A deterministic pseudo-random number in [0, 1) (SplitMix64 of tick and stream).
-fn noise(k: u64, salt: u64) -> f32 {
-    let mut z = k.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ salt.wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    ((z ^ (z >> 31)) >> 40) as f32 / (1_u64 << 24) as f32
-}
-
 /// The orbit update of the flight's tick `k` (controller tick `now`), if any: elements at a = 7 000 km with the mean anomaly
 /// stepped by 2π/15 per update, or (every other update) the same orbit as a fix.
 fn orbit_update(k: u64, now: u64, e: f64) -> Option<OrbitUpdate> {
@@ -186,38 +177,29 @@ fn orbit_update(k: u64, now: u64, e: f64) -> Option<OrbitUpdate> {
 
 /// The inputs of the flight's tick `k` (controller tick `now`).
 fn inputs(flight: &Flight, k: u64, now: u64, alpha: f32, length_m: f32, rate_m_s: f32) -> Inputs {
-    let age_ticks = (k % 3) as u32;
     let telecommand = flight
         .script
         .iter()
         .find(|(at, _)| *at == k)
         .map(|&(_, tc)| tc);
-    let tension = if flight.over_tension.contains(&k) {
-        5_000.0
+    let tension_override_n = if flight.over_tension.contains(&k) {
+        Some(5_000.0)
     } else if flight.nan_tension.contains(&k) {
-        f32::NAN
+        Some(f32::NAN)
     } else {
-        100.0 + 10.0 * noise(k, 2)
+        None
     };
-    Inputs {
-        alpha_rad: (k % 13 != 7).then_some(Reading {
-            value: (alpha + 0.002 * noise(k, 1)) % TAU,
-            age_ticks,
-        }),
-        tether: Some(Reading {
-            value: TetherReading {
-                length_m: length_m + 0.01 * (noise(k, 3) - 0.5),
-                rate_m_s: rate_m_s + 0.001 * (noise(k, 4) - 0.5),
-            },
-            age_ticks,
-        }),
-        tension_n: Some(Reading {
-            value: tension,
-            age_ticks,
-        }),
-        orbit: orbit_update(k, now, flight.eccentricity),
-        telecommand,
-    }
+    script::inputs(
+        k,
+        World {
+            alpha_rad: alpha,
+            length_m,
+            rate_m_s,
+            tension_override_n,
+            orbit: orbit_update(k, now, flight.eccentricity),
+            telecommand,
+        },
+    )
 }
 
 /// Flies `flight` with `config`, printing `tick mode update` per step (update: 0 none,
