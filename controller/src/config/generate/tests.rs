@@ -291,7 +291,7 @@ proptest! {
 /// The property above is not vacuous: on 300 generated configurations with one fixed
 /// script (reel to three quarters of the range; the tension over its limit, so safe
 /// mode deploys to l_max where configured; safe cleared; reel to a quarter), the tether
-/// moves in a good share of them (measured 0.xx; most others have a body or tick no
+/// moves in most of them (measured 178 of 300, 0.593; the others have a body or tick no
 /// orbit update fits, so every law is refused, or a winch too slow to move an `f32`
 /// length).
 #[test]
@@ -308,7 +308,7 @@ fn generated_configs_fly() {
         .unwrap();
     let share = moved.iter().filter(|m| **m).count() as f64 / moved.len() as f64;
     std::eprintln!("moved in {share:.3} of {}", moved.len());
-    assert!(share >= 0.13, "{share}");
+    assert!(share >= 0.57, "{share}");
 }
 
 /// Found by `generated_configs_keep_the_guarantees` (draws near the defaults): with a
