@@ -20,6 +20,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 pub mod pil;
 /// Rows, orbit means and the angular-momentum drift of a run.
 mod recorder;
+/// The flight computer with a flash that survives a reset (the `reset` fault).
+pub mod reset;
 /// Sensor model: noisy, late, dropping α; quantized encoder; uplinked orbit elements.
 pub mod sensor;
 /// Telecommands and fault windows on the tick clock.
@@ -30,7 +32,7 @@ mod truth;
 use recorder::Recorder;
 pub use recorder::{Row, WindowMean};
 use tether_controller::log::{Header, Record};
-use tether_controller::{Controller, Inputs, Mode, Tick, WinchCommand};
+use tether_controller::{Controller, Inputs, Mode, Restored, Tick, WinchCommand};
 pub use timeline::{Timeline, WinchFaults};
 pub use truth::{mean_anomaly, truth_of};
 
@@ -88,6 +90,9 @@ pub struct Flight {
     pub expected_efficiency: Option<f32>,
     /// Mean elements (and spin momentum) over consecutive whole orbits, from every tick.
     pub means: Vec<WindowMean>,
+    /// What each restart after a `reset` fault found: the time it booted at, s, and the
+    /// restore's outcome.
+    pub restores: Vec<(f64, Restored)>,
 }
 
 /// The energy account of a run, per unit total mass: E at the start and at the end
@@ -143,6 +148,28 @@ pub trait FlightComputer {
         inputs: &Inputs,
         records: &mut Vec<Record>,
     ) -> Result<Decision, Self::Error>;
+
+    /// Plans a power loss (the `reset` fault): the snapshot save of the next step stops
+    /// after `bytes` bytes. A computer that keeps nothing across a reset ignores it.
+    fn cut_power_after(&mut self, bytes: usize) {
+        let _ = bytes;
+    }
+
+    /// Power back at `now` after a reset (the tether at `length_m`, as its encoder would
+    /// say at boot): the flight code rebuilt from what it kept, the records the restore
+    /// logged appended to `records`. `None`: this computer is not reset (it flies on).
+    ///
+    /// # Errors
+    /// `Self::Error` when the restart could not be carried out.
+    fn restart(
+        &mut self,
+        now: Tick,
+        length_m: f32,
+        records: &mut Vec<Record>,
+    ) -> Result<Option<Restored>, Self::Error> {
+        let _ = (now, length_m, records);
+        Ok(None)
+    }
 }
 
 /// The flight code in this process.
@@ -175,8 +202,20 @@ impl FlightComputer for Controller {
 /// [`Flight::outcome`].
 pub fn fly(scenario: &Scenario, options: &RunOptions<'_>) -> Result<Flight, RunError> {
     let config = controller_config(scenario).validate()?;
-    let mut controller = Controller::new(config, scenario.tether.length_m as f32);
-    fly_with(scenario, options, &mut controller)
+    let length_m = scenario.tether.length_m as f32;
+    if scenario
+        .faults
+        .iter()
+        .any(|f| f.kind == crate::scenario::FaultKind::Reset)
+    {
+        fly_with(
+            scenario,
+            options,
+            &mut reset::OnBoard::new(config, length_m),
+        )
+    } else {
+        fly_with(scenario, options, &mut Controller::new(config, length_m))
+    }
 }
 
 /// Flies `scenario` closed-loop with the flight code on `computer` (configured by the
@@ -236,6 +275,9 @@ struct Lockstep<'s> {
     records: Vec<Record>,
     expected_efficiency: Option<f32>,
     ran: u64,
+    restores: Vec<(f64, Restored)>,
+    /// While the computer is off after a reset: the tick it boots at, its last decision.
+    off: Option<(u64, Decision)>,
 }
 
 impl<'s> Lockstep<'s> {
@@ -261,6 +303,8 @@ impl<'s> Lockstep<'s> {
             records: Vec::new(),
             expected_efficiency: None,
             ran: 0,
+            restores: Vec::new(),
+            off: None,
             plant,
         })
     }
@@ -281,9 +325,7 @@ impl<'s> Lockstep<'s> {
             .measure(Tick::new(k), &truth, self.timeline.sensor_faults(k));
         inputs.telecommand = self.timeline.telecommand_due(k);
         let logged = self.records.len();
-        let out = computer
-            .step(Tick::new(k), &inputs, &mut self.records)
-            .map_err(|e| RunError::FlightComputer(Box::new(e)))?;
+        let out = self.decide(k, t, &inputs, truth.length_m as f32, computer)?;
         self.expected_efficiency = out.expected_efficiency.or(self.expected_efficiency);
         for record in self.records.get(logged..).unwrap_or_default() {
             self.log.extend_from_slice(&record.encode());
@@ -306,6 +348,43 @@ impl<'s> Lockstep<'s> {
             .advance_to(t + self.tick_s)
             .err()
             .map(|stop| plant_stop(stop, t)))
+    }
+
+    /// The computer's decision at tick k (time `t`): its step, with a `reset` fault's
+    /// power loss planned when one starts at k; while it is off after a reset, the last
+    /// decision with the reel stopped (this tick's telecommand is lost); at its boot
+    /// tick, its restart first (the tether at `length_m`).
+    fn decide<C: FlightComputer>(
+        &mut self,
+        k: u64,
+        t: f64,
+        inputs: &Inputs,
+        length_m: f32,
+        computer: &mut C,
+    ) -> Result<Decision, RunError> {
+        let failed = |e| RunError::FlightComputer(Box::new(e));
+        if self.off.is_some_and(|(boot, _)| boot == k) {
+            let restarted = computer
+                .restart(Tick::new(k), length_m, &mut self.records)
+                .map_err(failed)?;
+            self.restores.extend(restarted.map(|r| (t, r)));
+            self.off = None;
+        }
+        if let Some((_, last)) = self.off {
+            return Ok(Decision {
+                command: WinchCommand::Hold,
+                ..last
+            });
+        }
+        let reset = self.timeline.reset_at(k);
+        if let Some((bytes, _)) = reset {
+            computer.cut_power_after(bytes);
+        }
+        let out = computer
+            .step(Tick::new(k), inputs, &mut self.records)
+            .map_err(failed)?;
+        self.off = reset.map(|(_, down)| (k + 1 + down, out));
+        Ok(out)
     }
 
     /// The flight as it ended: `ended` when the run stopped early, else the first
@@ -333,6 +412,7 @@ impl<'s> Lockstep<'s> {
             expected_efficiency: self.expected_efficiency,
             rows: self.recorder.rows,
             means: self.recorder.means,
+            restores: self.restores,
             log: self.log,
             records: self.records,
             ticks: self.ran,

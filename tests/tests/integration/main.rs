@@ -12,6 +12,8 @@ mod cartesian;
 mod conservation;
 /// The winch encoder silent, NaN or late in closed loop: limits kept, reaction logged.
 mod encoder_faults;
+/// Every fault kind in every mode ends in its documented, logged state (docs/fault-matrix.md).
+mod fault_matrix;
 /// The plant driven tick by tick through the winch.
 mod lockstep;
 /// Each law moves its target the right way at the averaged-model rate, in closed loop.
@@ -20,6 +22,8 @@ mod maneuvers;
 mod module_graph;
 /// The README's built-in table against the runs it quotes.
 mod readme;
+/// The reset fault: power lost at any tick, mid-write; the controller rebuilt from flash.
+mod reset;
 /// The energy jump of a retrieval equals the winch's work and grows with the spin.
 mod retrieval;
 /// Faults end in their documented reaction and are logged; runs repeat bit for bit.
