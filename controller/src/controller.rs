@@ -20,7 +20,7 @@ use crate::fmt::info;
 use crate::input::{Inputs, OrbitUpdate, Reading, Telecommand};
 use crate::kepler::{Orbit, OrbitState};
 use crate::law::{self, LawInputs, LawOutput, LawResult, Sense};
-use crate::log::{CommandKind, CommandLog, Reason, Record, Verdict};
+use crate::log::{CommandKind, CommandLog, Profile, Reason, Record, Verdict};
 use crate::maneuver::Maneuver;
 use crate::mode::{Event, Mode, Rejection, StopReason, next_mode};
 use crate::output::{Output, WinchCommand};
@@ -47,6 +47,8 @@ pub struct Controller {
     log: CommandLog,
     faults: Faults,
     last_command: WinchCommand,
+    /// The rate profile of the last law record: a command it does not predict is logged.
+    profile: Profile,
     longest: Option<Longest>,
 }
 
@@ -123,6 +125,7 @@ impl Controller {
             log: CommandLog::new(),
             faults: Faults::default(),
             last_command: WinchCommand::Hold,
+            profile: Profile::new(),
             longest: None,
             cfg,
         }
@@ -183,7 +186,15 @@ impl Controller {
             });
         let (command, limited) = self.winch.step(reading, target, &self.cfg);
         self.monitor.planned(now, self.winch.rate_m_s());
-        if !same_direction(command, self.last_command) {
+        let rate = command.signed_rate_m_s();
+        if !self.profile.follows(rate) || !same_direction(command, self.last_command) {
+            let c = self.cfg.config();
+            self.profile = Profile::restart(
+                self.last_command.signed_rate_m_s(),
+                rate,
+                c.winch_accel_max_m_s2 * self.cfg.tick_s(),
+                c.winch_rate_max_m_s,
+            );
             self.record(&snap, command, Reason::Law);
         }
         self.last_command = command;
@@ -484,6 +495,7 @@ impl Controller {
             sequence: 0,
             mode_code: self.mode.code(),
             command,
+            step_m_s: self.profile.step_m_s(),
             reason,
             faults: snap.faults,
             alpha_rad: snap.spin.alpha_rad,

@@ -1,22 +1,26 @@
 //! The winch command log: a fixed-capacity ring of records and its binary encoding.
 //!
-//! Summary: the controller appends a [`Record`](crate::log::Record) on every change of winch command
-//! direction, every mode transition, every telecommand (accepted or rejected), every
-//! orbit update and every newly raised fault. The ring ([`CommandLog`](crate::log::CommandLog), heapless, no
-//! heap) keeps the newest [`LOG_CAPACITY`](crate::log::LOG_CAPACITY) records; when full the oldest is dropped and
-//! counted, and sequence numbers are consecutive, so a reader sees every loss as a gap.
+//! Summary: the controller appends a [`Record`](crate::log::Record) whenever the winch
+//! command leaves the rate profile of the last law record (so every tick's command can be
+//! rebuilt from the log: [`Profile`](crate::log::Profile)), on every mode transition, every
+//! telecommand (accepted or rejected), every orbit update and every newly raised fault.
+//! The ring ([`CommandLog`](crate::log::CommandLog), heapless, no heap) keeps the newest
+//! [`LOG_CAPACITY`](crate::log::LOG_CAPACITY) records; when full the oldest is dropped and
+//! counted (the count goes into the header's `dropped before` field when the ring is
+//! drained), and sequence numbers are consecutive, so a reader sees every loss as a gap.
 //! The same module encodes and decodes the bytes (no alloc), so the host log tool reads
 //! exactly this layout.
 //!
-//! Byte layout (little-endian; format version [`FORMAT_VERSION`](crate::log::FORMAT_VERSION)):
+//! Byte layout (little-endian; format version [`FORMAT_VERSION`](crate::log::FORMAT_VERSION);
+//! the named ranges of `log/field.rs` are this table in code):
 //!
 //! Header, [`HEADER_LEN`](crate::log::HEADER_LEN) = 72 bytes:
 //!
 //! | offset | size | field |
 //! |---|---|---|
 //! | 0 | 4 | magic `b"TTLG"` |
-//! | 4 | 2 | format version (u16) |
-//! | 6 | 2 | record length (u16, 44) |
+//! | 4 | 2 | format version (u16, 2) |
+//! | 6 | 2 | record length (u16, 52) |
 //! | 8 | 8 | build id (ASCII, zero padded) |
 //! | 16 | 4 | λ₁ (f32) |
 //! | 20 | 4 | l_min, m (f32) |
@@ -29,36 +33,44 @@
 //! | 52 | 4 | perigee floor altitude, m (f32) |
 //! | 56 | 4 | spin rate limit, rad/s (f32) |
 //! | 60 | 4 | tension limit, N (f32) |
-//! | 64 | 4 | records dropped before the first record that follows (u32) |
+//! | 64 | 4 | records the ring dropped before the first record that follows (u32) |
 //! | 68 | 4 | CRC-32/ISO-HDLC of bytes 0..68 |
 //!
-//! Record, [`RECORD_LEN`](crate::log::RECORD_LEN) = 44 bytes, each with its own CRC:
+//! Record, [`RECORD_LEN`](crate::log::RECORD_LEN) = 52 bytes, each with its own sync word
+//! and CRC:
 //!
 //! | offset | size | field |
 //! |---|---|---|
-//! | 0 | 8 | tick (u64) |
-//! | 8 | 4 | sequence number (u32, +1 per record, wrapping) |
-//! | 12 | 1 | mode code (0 idle, 1 hold, 2–9 maneuver, 10 safe, 11 reel to length; `Mode::code`) |
-//! | 13 | 1 | command (0 hold, 1 deploy, 2 retrieve) |
-//! | 14 | 1 | reason kind (0 law, 1 telecommand, 2 stop fault, 3 over limit, 4 target reached, 5 orbit update) |
-//! | 15 | 1 | reason code (telecommand 0 idle, 1 hold, 2 engage, 3 abort, 4 clear safe; stop reason 0–9, `StopReason::code`; limit 0–2, `Limit::code`) |
-//! | 16 | 1 | verdict (0 none, 1 accepted, 2 rejected) |
-//! | 17 | 1 | rejection (0 in safe, 1 not in safe, 2 law refused, 3 limit active, 4 bad orbit; 0 if none) |
-//! | 18 | 1 | rejection detail (stop reason or limit code) |
-//! | 19 | 1 | maneuver code of an engage telecommand (`Maneuver::code`, 0 otherwise) |
-//! | 20 | 2 | active faults (u16, `Faults` bits) |
-//! | 22 | 2 | reserved, zero |
-//! | 24 | 4 | commanded rate, m/s, signed (f32) |
-//! | 28 | 4 | α acted on, rad (f32) |
-//! | 32 | 4 | f acted on, rad (f32; NaN when no orbit) |
-//! | 36 | 4 | l acted on, m (f32) |
-//! | 40 | 4 | CRC-32/ISO-HDLC of bytes 0..40 |
+//! | 0 | 4 | sync word `b"TTRC"` ([`SYNC`](crate::log::SYNC)) |
+//! | 4 | 8 | tick (u64) |
+//! | 12 | 4 | sequence number (u32, +1 per record, wrapping) |
+//! | 16 | 1 | mode code (0 idle, 1 hold, 2–9 maneuver, 10 safe, 11 reel to length; `Mode::code`) |
+//! | 17 | 1 | command (0 hold, 1 deploy, 2 retrieve) |
+//! | 18 | 1 | reason kind (0 law, 1 telecommand, 2 stop fault, 3 over limit, 4 target reached, 5 orbit update) |
+//! | 19 | 1 | reason code (telecommand 0 idle, 1 hold, 2 engage, 3 abort, 4 clear safe; stop reason 0–9, `StopReason::code`; limit 0–2, `Limit::code`) |
+//! | 20 | 1 | verdict (0 none, 1 accepted, 2 rejected) |
+//! | 21 | 1 | rejection (0 in safe, 1 not in safe, 2 law refused, 3 limit active, 4 bad orbit; 0 if none) |
+//! | 22 | 1 | rejection detail (stop reason or limit code) |
+//! | 23 | 1 | maneuver code of an engage telecommand (`Maneuver::code`, 0 otherwise) |
+//! | 24 | 2 | active faults (u16, `Faults` bits) |
+//! | 26 | 2 | reserved, zero |
+//! | 28 | 4 | commanded rate, m/s, signed (f32) |
+//! | 32 | 4 | profile step: the rate's change per tick until the next law record, m/s (f32: 0 or ±a·Δt) |
+//! | 36 | 4 | α acted on, rad (f32) |
+//! | 40 | 4 | f acted on, rad (f32; NaN when no orbit) |
+//! | 44 | 4 | l acted on, m (f32) |
+//! | 48 | 4 | CRC-32/ISO-HDLC of bytes 0..48 |
 //!
-//! A reader decodes the header, then records until one fails its CRC or a field check,
-//! and reports the byte offset where the damage starts ([`RecordReader::damage_offset`](crate::log::RecordReader::damage_offset)).
+//! A law record is written in the step after the limiter, with that tick's command; the
+//! other records are written before it and carry the previous tick's command and step.
 //!
-//! Parameters: [`LOG_CAPACITY`](crate::log::LOG_CAPACITY). The `crc` crate provides the table-driven CRC (1 KiB of
-//! table in flash).
+//! A reader ([`RecordReader`](crate::log::RecordReader)) decodes the header, then yields
+//! each record, or a [`Damage`](crate::log::Damage): the byte range from a record that fails
+//! its sync word, CRC or a field check to the next sync word that starts a valid record
+//! (or the end of the bytes), so one damaged record loses only itself.
+//!
+//! Parameters: [`LOG_CAPACITY`](crate::log::LOG_CAPACITY). The `crc` crate provides the
+//! table-driven CRC (1 KiB of table in flash).
 
 use crc::{CRC_32_ISO_HDLC, Crc};
 use heapless::Deque;
@@ -67,12 +79,21 @@ use crate::config::Config;
 use crate::input::Telecommand;
 use crate::mode::{Limit, ModeKind, Rejection, StopReason};
 
-pub use header::{Header, RecordReader};
+pub use header::Header;
+pub use profile::{Profile, step_for, step_is_written};
+pub use reader::{Damage, RecordReader};
 
 /// Byte codes of the record enums.
 mod code;
-/// The header and the reader.
+/// Byte ranges of the header's and the record's fields (public: a ground tool names the
+/// bytes it compares with them).
+pub mod field;
+/// The header.
 mod header;
+/// The rate profile that rebuilds every tick's command from the law records.
+mod profile;
+/// The reader that skips damaged records and resynchronises.
+mod reader;
 /// Record encoding and decoding.
 mod record;
 use crate::output::WinchCommand;
@@ -82,17 +103,25 @@ use crate::time::Tick;
 /// Records kept in the ring.
 pub const LOG_CAPACITY: usize = 64;
 /// Encoding format version.
-pub const FORMAT_VERSION: u16 = 1;
+pub const FORMAT_VERSION: u16 = 2;
 /// Header length, bytes.
 pub const HEADER_LEN: usize = 72;
 /// Record length, bytes.
-pub const RECORD_LEN: usize = 44;
+pub const RECORD_LEN: usize = 52;
 /// Header magic.
 pub const MAGIC: [u8; 4] = *b"TTLG";
+/// The sync word that starts every record.
+pub const SYNC: [u8; 4] = *b"TTRC";
 /// Build id written into the header: the crate version, zero padded to 8 bytes.
 pub const BUILD_ID: [u8; 8] = build_id(env!("CARGO_PKG_VERSION"));
 
 const CRC32: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
+
+/// CRC-32/ISO-HDLC of `bytes`, the checksum of the header and of every record (a tool
+/// that builds or repairs a log computes it with this).
+pub fn checksum(bytes: &[u8]) -> u32 {
+    CRC32.checksum(bytes)
+}
 
 const fn build_id(s: &str) -> [u8; 8] {
     let bytes = s.as_bytes();
@@ -200,7 +229,9 @@ impl CommandKind {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Reason {
-    /// The active law (through the limiter) changed the command direction.
+    /// The command left the profile of the previous law record (another rate than it
+    /// predicts, bit for bit) or changed direction: the record holds this tick's
+    /// command and the profile's new step.
     Law,
     /// A telecommand and its verdict.
     Telecommand(CommandKind, Verdict),
@@ -224,8 +255,11 @@ pub struct Record {
     pub sequence: u32,
     /// Mode code after the event (`Mode::code`).
     pub mode_code: u8,
-    /// The winch command of this step.
+    /// The winch command: this tick's in a law record, the previous tick's otherwise.
     pub command: WinchCommand,
+    /// The profile's per-tick rate change from this record on, m/s
+    /// ([`Profile`]: 0 or ±a·Δt).
+    pub step_m_s: f32,
     /// Why it was written.
     pub reason: Reason,
     /// Active fault bits.
@@ -248,11 +282,15 @@ pub enum DecodeError {
     BadMagic,
     /// A format version or record length this reader does not know.
     UnsupportedVersion,
+    /// A record does not start with the sync word [`SYNC`].
+    BadSync,
     /// The checksum does not match.
     BadChecksum,
-    /// A field holds a value that no version-1 writer produces: an unknown code, a
+    /// A field holds a value that no version-2 writer produces: an unknown code, a
     /// rate that is not finite or does not match the command, an undefined fault bit,
-    /// a non-zero reserved or unused byte, a length or α that is not finite.
+    /// a non-zero reserved or unused byte, a length or α that is not finite, a profile
+    /// step that is not finite (and, read with its header by [`RecordReader`], a step
+    /// other than 0 or ±a·Δt, or a non-zero step in a law record at rest or at ±v_max).
     BadField,
 }
 
@@ -264,6 +302,7 @@ impl core::fmt::Display for DecodeError {
             Self::UnsupportedVersion => {
                 "a format version or record length this reader does not know"
             }
+            Self::BadSync => "no sync word where a record starts",
             Self::BadChecksum => "the CRC does not match",
             Self::BadField => "a field holds a value no writer produces",
         })
@@ -285,21 +324,23 @@ impl core::fmt::Display for EncodeError {
 
 impl core::error::Error for EncodeError {}
 
-fn put(out: &mut [u8], at: usize, bytes: &[u8]) {
-    if let Some(dst) = out.get_mut(at..at + bytes.len()) {
+/// Writes `bytes` into the field `at` of `out` (nothing if they do not fit exactly).
+fn put(out: &mut [u8], at: core::ops::Range<usize>, bytes: &[u8]) {
+    if let Some(dst) = out.get_mut(at).filter(|d| d.len() == bytes.len()) {
         dst.copy_from_slice(bytes);
     }
 }
 
-fn take<const N: usize>(bytes: &[u8], at: usize) -> [u8; N] {
+/// The bytes of the field `at` of `bytes` (zeros if `at` is not `N` bytes inside them).
+fn take<const N: usize>(bytes: &[u8], at: core::ops::Range<usize>) -> [u8; N] {
     let mut out = [0u8; N];
-    if let Some(src) = bytes.get(at..at + N) {
+    if let Some(src) = bytes.get(at).filter(|s| s.len() == N) {
         out.copy_from_slice(src);
     }
     out
 }
 
-fn f32_at(b: &[u8], at: usize) -> f32 {
+fn f32_at(b: &[u8], at: core::ops::Range<usize>) -> f32 {
     f32::from_le_bytes(take(b, at))
 }
 

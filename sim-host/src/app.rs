@@ -187,7 +187,9 @@ impl AppError {
             },
             Self::Log(e) => match e {
                 logbook::LogError::Io { .. } => IO,
-                logbook::LogError::Header { .. } => INVALID_INPUT,
+                logbook::LogError::Header { .. } | logbook::LogError::Damaged { .. } => {
+                    INVALID_INPUT
+                }
             },
             Self::Output(e) => match e {
                 OutputError::NotEmpty(_) | OutputError::NotAFolder(_) => INVALID_INPUT,
@@ -577,11 +579,22 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<(), AppError> {
 /// `tether-sim log ...`.
 fn log(cmd: &LogCommand) -> Result<Finished, AppError> {
     match cmd {
-        LogCommand::Inspect { file } => emit(&logbook::inspect(&Log::read(file)?))?,
+        LogCommand::Inspect { file, json } => {
+            let log = Log::read(file)?;
+            emit(&if *json {
+                logbook::inspect_json(&log)
+            } else {
+                logbook::inspect(&log)
+            })?;
+        }
         LogCommand::Export {
             file, ulog: false, ..
         } => {
-            emit(&logbook::export_csv(&Log::read(file)?))?;
+            let log = Log::read(file)?;
+            emit(&logbook::export_csv(&log))?;
+            if let Some(damaged) = log.damaged(file) {
+                return Err(damaged.into());
+            }
         }
         LogCommand::Export {
             file, ulog: true, ..
@@ -594,19 +607,30 @@ fn log(cmd: &LogCommand) -> Result<Finished, AppError> {
             };
             let bytes = ulog::encode(about, &log.header, &log.records, &[], log.tick_s());
             emit_bytes(&bytes)?;
+            if let Some(damaged) = log.damaged(file) {
+                return Err(damaged.into());
+            }
         }
         LogCommand::Plot { file, out } => {
             let log = Log::read(file)?;
             std::fs::create_dir_all(out).map_err(io(out))?;
             figures::of_log(out, &log)?;
         }
-        LogCommand::Diff { a, b } => match logbook::diff(&Log::read(a)?, &Log::read(b)?) {
-            None => emit("identical\n")?,
-            Some(difference) => {
-                emit(&format!("{difference}\n"))?;
+        LogCommand::Diff { a, b, json } => {
+            let (a, b) = (Log::read(a)?, Log::read(b)?);
+            let differ = !logbook::compare(&a, &b).identical;
+            if *json {
+                emit(&logbook::diff_json(&a, &b))?;
+            } else {
+                match logbook::diff(&a, &b) {
+                    None => emit("identical\n")?,
+                    Some(difference) => emit(&format!("{difference}\n"))?,
+                }
+            }
+            if differ {
                 return Ok(Finished::NotNominal);
             }
-        },
+        }
     }
     Ok(Finished::Nominal)
 }

@@ -23,7 +23,8 @@ Exit codes:
   1    ran, outcome not nominal: a law refused or stopped, safe mode, the surface reached,
        an averaged propagation stopped, a campaign with such a run; `log diff`: logs differ
   2    usage error (the command line could not be parsed)
-  3    invalid input: scenario, log, shard file, option value, a non-empty --out
+  3    invalid input: scenario, log, shard file, option value, a non-empty --out;
+       `log export` of a damaged log (the valid records are written, the damage on stderr)
   4    I/O failure: a file or the link to the target could not be read or written
   5    internal error (please report it)
   130  interrupted by SIGINT or SIGTERM: what was flown is written, marked interrupted";
@@ -136,10 +137,14 @@ pub struct PilArgs {
 /// `log` subcommands.
 #[derive(Debug, Subcommand)]
 pub enum LogCommand {
-    /// Header, configuration, counts, extremes, switching-phase errors, gaps, completeness.
+    /// Header, configuration, counts, extremes, switching-phase errors, gaps, overflow,
+    /// every damaged byte range.
     Inspect {
         /// The command log file.
         file: PathBuf,
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
     },
     /// Every record on stdout: as CSV, or as a ULog file (pyulog, PlotJuggler, Flight
     /// Review).
@@ -163,12 +168,15 @@ pub enum LogCommand {
         #[arg(long)]
         out: PathBuf,
     },
-    /// The first record where two logs differ.
+    /// Every field where two logs differ, byte for byte (exit 1 if they differ).
     Diff {
         /// First log.
         a: PathBuf,
         /// Second log.
         b: PathBuf,
+        /// Print the comparison as JSON.
+        #[arg(long)]
+        json: bool,
     },
 }
 

@@ -2,9 +2,12 @@
 //!
 //! The bytes are decoded by the flight code's own decoder (`tether_controller::log`), so
 //! the ground tool reads exactly the layout the controller writes. A log is read up to
-//! its last valid record: a truncated or corrupted file is reported with the byte offset
-//! where the damage starts, never a crash.
+//! its end: a damaged record is skipped and reported by byte range, the reader
+//! resynchronises on the next record's sync word and keeps every valid record, never a
+//! crash.
 
+/// Every tick's commanded rate rebuilt from the law records.
+mod commands;
 /// `diff`: two logs compared byte for byte.
 mod diff;
 /// `export`: every record as CSV.
@@ -13,19 +16,22 @@ mod export;
 mod gaps;
 /// `inspect`: the log's header, counts, extremes and decisions as text.
 mod inspect;
-/// Names of modes and reasons as the tool prints them.
+/// The fields of the header and the record, for comparing and printing their bytes.
+mod layout;
+/// Names of modes, reasons and faults, and exact times, as the tool prints them.
 mod names;
 /// A log file read into memory, and how much of it was valid.
 mod read;
 /// The transitions of the bang-bang laws and their switching-phase errors.
 mod switching;
 
-pub use diff::diff;
+pub use commands::{commanded_rates, ticks_covered};
+pub use diff::{Comparison, Difference, compare, diff, diff_json};
 pub use export::export_csv;
 pub use gaps::{Gap, gaps, tick_steps_back};
-pub use inspect::inspect;
-pub use names::{mode_name, reason_name};
-pub use read::{Completeness, Log, LogError};
+pub use inspect::{Inspection, inspect, inspect_json, inspection};
+pub use names::{fault_names, mode_name, reason_name, seconds};
+pub use read::{Log, LogError, describe_damage};
 pub use switching::{Switch, switches};
 
 #[cfg(test)]

@@ -273,6 +273,7 @@ mod tests {
             sequence: 0,
             mode_code,
             command: WinchCommand::Hold,
+            step_m_s: 0.0,
             reason,
             faults: Faults::default(),
             alpha_rad: 0.0,

@@ -27,6 +27,7 @@ for i, r in enumerate(records):
     assert int(cmd["sequence"][i]) == int(r["sequence"]), (i, "sequence")
     # The records' f32 values, printed shortest by the CSV, read back as f32.
     assert cmd["rate_m_s"][i] == np.float32(r["rate_m_s"]), (i, "rate")
+    assert cmd["step_m_s"][i] == np.float32(r["step_m_s"]), (i, "step")
     assert cmd["length_m"][i] == np.float32(r["length_m"]), (i, "length")
     assert int(cmd["faults"][i]) == int(r["faults"]), (i, "faults")
     assert int(cmd["timestamp"][i]) == round(float(r["t_s"]) * 1e6), (i, "timestamp")

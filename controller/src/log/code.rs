@@ -32,7 +32,7 @@ pub(super) fn verdict_from(b: [u8; 3]) -> Option<Verdict> {
     }
 }
 
-/// (kind, code, verdict, rejection, detail, maneuver) bytes 14..20.
+/// (kind, code, verdict, rejection, detail, maneuver): the reason field, bytes 18..24.
 pub(super) fn reason_bytes(r: Reason) -> [u8; 6] {
     let none = [0u8; 3];
     let (kind, code, v, maneuver) = match r {

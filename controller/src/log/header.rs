@@ -1,8 +1,8 @@
-//! The log header (configuration snapshot) and the reader that stops at damage.
+//! The log header: the configuration snapshot a reader needs.
 
+use super::field::header as field;
 use super::{
-    BUILD_ID, CRC32, DecodeError, FORMAT_VERSION, HEADER_LEN, MAGIC, RECORD_LEN, Record, f32_at,
-    put, take,
+    BUILD_ID, CRC32, DecodeError, FORMAT_VERSION, HEADER_LEN, MAGIC, RECORD_LEN, f32_at, put, take,
 };
 use crate::config::Config;
 
@@ -61,29 +61,41 @@ impl Header {
     /// The header's bytes (layout in the module doc).
     pub fn encode(&self) -> [u8; HEADER_LEN] {
         let mut b = [0u8; HEADER_LEN];
-        put(&mut b, 0, &MAGIC);
-        put(&mut b, 4, &FORMAT_VERSION.to_le_bytes());
-        put(&mut b, 6, &(RECORD_LEN as u16).to_le_bytes());
-        put(&mut b, 8, &self.build_id);
+        put(&mut b, field::MAGIC, &MAGIC);
+        put(&mut b, field::VERSION, &FORMAT_VERSION.to_le_bytes());
+        put(
+            &mut b,
+            field::RECORD_LEN,
+            &(RECORD_LEN as u16).to_le_bytes(),
+        );
+        put(&mut b, field::BUILD_ID, &self.build_id);
         let floats = [
-            (16, self.lambda1),
-            (20, self.tether_min_m),
-            (24, self.tether_max_m),
-            (28, self.winch_rate_max_m_s),
-            (32, self.winch_accel_max_m_s2),
-            (48, self.body_radius_m),
-            (52, self.perigee_floor_altitude_m),
-            (56, self.spin_rate_max_rad_s),
-            (60, self.tension_max_n),
+            (field::LAMBDA1, self.lambda1),
+            (field::TETHER_MIN, self.tether_min_m),
+            (field::TETHER_MAX, self.tether_max_m),
+            (field::WINCH_RATE_MAX, self.winch_rate_max_m_s),
+            (field::WINCH_ACCEL_MAX, self.winch_accel_max_m_s2),
+            (field::BODY_RADIUS, self.body_radius_m),
+            (field::PERIGEE_FLOOR, self.perigee_floor_altitude_m),
+            (field::SPIN_RATE_MAX, self.spin_rate_max_rad_s),
+            (field::TENSION_MAX, self.tension_max_n),
         ];
         for (at, v) in floats {
             put(&mut b, at, &v.to_le_bytes());
         }
-        put(&mut b, 36, &self.tick_period_us.to_le_bytes());
-        put(&mut b, 40, &self.mu_m3_s2.to_le_bytes());
-        put(&mut b, 64, &self.dropped_before.to_le_bytes());
-        let crc = CRC32.checksum(b.get(..68).unwrap_or(&[]));
-        put(&mut b, 68, &crc.to_le_bytes());
+        put(
+            &mut b,
+            field::TICK_PERIOD,
+            &self.tick_period_us.to_le_bytes(),
+        );
+        put(&mut b, field::MU, &self.mu_m3_s2.to_le_bytes());
+        put(
+            &mut b,
+            field::DROPPED_BEFORE,
+            &self.dropped_before.to_le_bytes(),
+        );
+        let crc = CRC32.checksum(b.get(field::CHECKED).unwrap_or(&[]));
+        put(&mut b, field::CRC, &crc.to_le_bytes());
         b
     }
 
@@ -93,87 +105,38 @@ impl Header {
     /// Any [`DecodeError`].
     pub fn decode(bytes: &[u8]) -> Result<Self, DecodeError> {
         let b = bytes.get(..HEADER_LEN).ok_or(DecodeError::Truncated)?;
-        if take::<4>(b, 0) != MAGIC {
+        if take::<4>(b, field::MAGIC) != MAGIC {
             return Err(DecodeError::BadMagic);
         }
-        let version = u16::from_le_bytes(take(b, 4));
-        let record_len = u16::from_le_bytes(take(b, 6));
+        let version = u16::from_le_bytes(take(b, field::VERSION));
+        let record_len = u16::from_le_bytes(take(b, field::RECORD_LEN));
         if version != FORMAT_VERSION || usize::from(record_len) != RECORD_LEN {
             return Err(DecodeError::UnsupportedVersion);
         }
-        if CRC32.checksum(b.get(..68).unwrap_or(&[])) != u32::from_le_bytes(take(b, 68)) {
+        let crc = u32::from_le_bytes(take(b, field::CRC));
+        if CRC32.checksum(b.get(field::CHECKED).unwrap_or(&[])) != crc {
             return Err(DecodeError::BadChecksum);
         }
         Ok(Self {
-            build_id: take(b, 8),
-            lambda1: f32_at(b, 16),
-            tether_min_m: f32_at(b, 20),
-            tether_max_m: f32_at(b, 24),
-            winch_rate_max_m_s: f32_at(b, 28),
-            winch_accel_max_m_s2: f32_at(b, 32),
-            tick_period_us: u32::from_le_bytes(take(b, 36)),
-            mu_m3_s2: f64::from_le_bytes(take(b, 40)),
-            body_radius_m: f32_at(b, 48),
-            perigee_floor_altitude_m: f32_at(b, 52),
-            spin_rate_max_rad_s: f32_at(b, 56),
-            tension_max_n: f32_at(b, 60),
-            dropped_before: u32::from_le_bytes(take(b, 64)),
+            build_id: take(b, field::BUILD_ID),
+            lambda1: f32_at(b, field::LAMBDA1),
+            tether_min_m: f32_at(b, field::TETHER_MIN),
+            tether_max_m: f32_at(b, field::TETHER_MAX),
+            winch_rate_max_m_s: f32_at(b, field::WINCH_RATE_MAX),
+            winch_accel_max_m_s2: f32_at(b, field::WINCH_ACCEL_MAX),
+            tick_period_us: u32::from_le_bytes(take(b, field::TICK_PERIOD)),
+            mu_m3_s2: f64::from_le_bytes(take(b, field::MU)),
+            body_radius_m: f32_at(b, field::BODY_RADIUS),
+            perigee_floor_altitude_m: f32_at(b, field::PERIGEE_FLOOR),
+            spin_rate_max_rad_s: f32_at(b, field::SPIN_RATE_MAX),
+            tension_max_n: f32_at(b, field::TENSION_MAX),
+            dropped_before: u32::from_le_bytes(take(b, field::DROPPED_BEFORE)),
         })
     }
-}
 
-/// Reads records after a header until the bytes end or a record is damaged.
-#[derive(Clone, Debug)]
-pub struct RecordReader<'a> {
-    bytes: &'a [u8],
-    offset: usize,
-    damage: Option<(usize, DecodeError)>,
-}
-
-impl<'a> RecordReader<'a> {
-    /// Decodes the header of a log and returns it with a reader of its records.
-    ///
-    /// # Errors
-    /// The header's [`DecodeError`].
-    pub fn new(bytes: &'a [u8]) -> Result<(Header, Self), DecodeError> {
-        let header = Header::decode(bytes)?;
-        Ok((
-            header,
-            Self {
-                bytes,
-                offset: HEADER_LEN,
-                damage: None,
-            },
-        ))
-    }
-
-    /// Byte offset where the first damaged (or truncated) record starts, and why; `None`
-    /// while every record so far was valid.
-    pub fn damage_offset(&self) -> Option<(usize, DecodeError)> {
-        self.damage
-    }
-}
-
-impl Iterator for RecordReader<'_> {
-    type Item = Record;
-
-    fn next(&mut self) -> Option<Record> {
-        if self.damage.is_some() {
-            return None;
-        }
-        let rest = self.bytes.get(self.offset..)?;
-        if rest.is_empty() {
-            return None;
-        }
-        match Record::decode(rest) {
-            Ok(r) => {
-                self.offset += RECORD_LEN;
-                Some(r)
-            }
-            Err(e) => {
-                self.damage = Some((self.offset, e));
-                None
-            }
-        }
+    /// The writer's slew per tick a·Δt, m/s, as the controller computes it (the one
+    /// non-zero step magnitude a record may carry).
+    pub fn accel_step_m_s(&self) -> f32 {
+        self.winch_accel_max_m_s2 * (self.tick_period_us as f32 * 1e-6)
     }
 }

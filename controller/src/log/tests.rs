@@ -1,6 +1,9 @@
-//! Log tests: golden layout, round trips, overflow, damage detection.
+//! Log tests: the format pinned by literal bytes (real CRCs), round trips, overflow,
+//! damage detection and resynchronisation, the rate profile.
 
+use super::field::record as field;
 use super::*;
+use proptest::prelude::*;
 use std::vec::Vec;
 
 fn record(k: u64, reason: Reason) -> Record {
@@ -9,6 +12,7 @@ fn record(k: u64, reason: Reason) -> Record {
         sequence: 0,
         mode_code: 4,
         command: WinchCommand::Retrieve { rate_m_s: 12.5 },
+        step_m_s: -2.0,
         reason,
         faults: Faults(Faults::STALE_ALPHA),
         alpha_rad: 1.25,
@@ -17,33 +21,107 @@ fn record(k: u64, reason: Reason) -> Record {
     }
 }
 
-/// A known record encodes to fixed bytes (golden vector): the layout is the format.
+/// The check value of CRC-32/ISO-HDLC (the zlib, PNG and Ethernet CRC): the algorithm
+/// the log names, not another 32-bit CRC (iSCSI's check value is 0xE3069283).
+#[test]
+fn crc_is_iso_hdlc() {
+    assert_eq!(CRC32.checksum(b"123456789"), 0xCBF4_3926);
+}
+
+/// A known record as bytes, CRC included, computed outside this code (Python's
+/// `zlib.crc32` of bytes 0..48): the layout and the checksum are the format.
 static RECORD_BYTES: [u8; RECORD_LEN] = [
+    0x54, 0x54, 0x52, 0x43, // sync "TTRC"
     7, 0, 0, 0, 0, 0, 0, 0, // tick
     0, 0, 0, 0, // sequence
-    4, 2, // mode, command
+    4, 2, // mode raise-apsides, command retrieve
     1, 2, 2, 2, 3, 4, // telecommand engage, rejected, law refused, perigee floor, maneuver 4
-    1, 0, 0, 0, // faults, reserved
-    0, 0, 0x48, 0xc1, // −12.5
-    0, 0, 0xa0, 0x3f, // 1.25
-    0, 0, 0x40, 0x40, // 3.0
-    0, 0xc0, 0xda, 0x45, // 7000
-    0, 0, 0, 0, // crc, patched in the test
+    1, 0, 0, 0, // faults (stale α), reserved
+    0, 0, 0x48, 0xc1, // rate −12.5
+    0, 0, 0x00, 0xc0, // step −2.0
+    0, 0, 0xa0, 0x3f, // α 1.25
+    0, 0, 0x40, 0x40, // f 3.0
+    0, 0xc0, 0xda, 0x45, // l 7000
+    0x1e, 0x61, 0x69, 0x65, // CRC-32/ISO-HDLC
 ];
+
+fn golden_reason() -> Reason {
+    Reason::Telecommand(
+        CommandKind::Engage(4),
+        Verdict::Rejected(Rejection::LawRefused(StopReason::PerigeeFloor)),
+    )
+}
 
 #[test]
 fn record_layout_matches_golden_bytes() {
-    let reason = Reason::Telecommand(
-        CommandKind::Engage(4),
-        Verdict::Rejected(Rejection::LawRefused(StopReason::PerigeeFloor)),
-    );
-    let bytes = record(7, reason).encode();
-    assert_eq!(bytes[..40], RECORD_BYTES[..40]);
+    assert_eq!(record(7, golden_reason()).encode(), RECORD_BYTES);
     assert_eq!(
-        u32::from_le_bytes(bytes[40..].try_into().unwrap()),
-        CRC32.checksum(&bytes[..40])
+        Record::decode(&RECORD_BYTES),
+        Ok(record(7, golden_reason()))
     );
-    assert_eq!(Record::decode(&bytes), Ok(record(7, reason)));
+}
+
+/// A known header as bytes, CRC included (Python's `zlib.crc32` of bytes 0..68).
+static HEADER_BYTES: [u8; HEADER_LEN] = [
+    0x54, 0x54, 0x4c, 0x47, // magic "TTLG"
+    0x02, 0x00, 0x34, 0x00, // version 2, record length 52
+    0x30, 0x2e, 0x31, 0x2e, 0x30, 0, 0, 0, // build id "0.1.0"
+    0x00, 0x00, 0x80, 0x3e, // λ1 0.25
+    0x00, 0x00, 0x7a, 0x45, // l_min 4000
+    0x00, 0x40, 0x1c, 0x46, // l_max 10000
+    0x00, 0x00, 0x48, 0x42, // rate limit 50
+    0x00, 0x00, 0xa0, 0x41, // acceleration limit 20
+    0xa0, 0x86, 0x01, 0x00, // tick 100 000 µs
+    0x00, 0x54, 0xda, 0x5b, 0x66, 0xa8, 0xf6, 0x42, // μ 3.986004418e14
+    0x32, 0xa5, 0xc2, 0x4a, // body radius 6 378 137
+    0x00, 0x7c, 0x92, 0x48, // perigee floor 300 000
+    0x00, 0x00, 0x00, 0x40, // spin rate limit 2
+    0x28, 0x6b, 0x6e, 0x4e, // tension limit 1e9
+    0x05, 0x00, 0x00, 0x00, // dropped before: 5
+    0x41, 0x5a, 0x83, 0x5c, // CRC-32/ISO-HDLC
+];
+
+fn golden_header() -> Header {
+    Header {
+        build_id: *b"0.1.0\0\0\0",
+        lambda1: 0.25,
+        tether_min_m: 4_000.0,
+        tether_max_m: 10_000.0,
+        winch_rate_max_m_s: 50.0,
+        winch_accel_max_m_s2: 20.0,
+        tick_period_us: 100_000,
+        mu_m3_s2: 3.986_004_418e14,
+        body_radius_m: 6_378_137.0,
+        perigee_floor_altitude_m: 300_000.0,
+        spin_rate_max_rad_s: 2.0,
+        tension_max_n: 1e9,
+        dropped_before: 5,
+    }
+}
+
+#[test]
+fn header_layout_matches_golden_bytes() {
+    assert_eq!(golden_header().encode(), HEADER_BYTES);
+    assert_eq!(Header::decode(&HEADER_BYTES), Ok(golden_header()));
+}
+
+/// A flipped bit that only the CRC can see (a mantissa bit of a float, in the header's
+/// λ1, l_max and tension limit, and its CRC bytes) is `BadChecksum`; so is one in a
+/// record's α. A header whose CRC check were removed would decode these.
+#[test]
+fn crc_alone_catches_a_flipped_value_bit() {
+    for at in [16, 25, 61, 70] {
+        let mut h = HEADER_BYTES;
+        h[at] ^= 0x01;
+        assert_eq!(
+            Header::decode(&h),
+            Err(DecodeError::BadChecksum),
+            "byte {at}"
+        );
+    }
+    let mut r = RECORD_BYTES;
+    r[field::ALPHA.start] ^= 0x01;
+    assert_eq!(Record::decode(&r), Err(DecodeError::BadChecksum));
 }
 
 /// Every reason kind survives the round trip.
@@ -71,7 +149,8 @@ fn all_reasons_round_trip() {
     }
 }
 
-/// Overflow drops the oldest, counts it, and leaves a sequence gap a reader can see.
+/// Overflow drops the oldest, counts it, leaves a sequence gap a reader can see, and
+/// writes the count into the header of the drain.
 #[test]
 fn ring_overflow_counted_never_silent() {
     let mut log = CommandLog::new();
@@ -80,46 +159,97 @@ fn ring_overflow_counted_never_silent() {
     }
     assert_eq!(log.len(), LOG_CAPACITY);
     assert_eq!(log.dropped(), 5);
-    assert_eq!(log.pop().map(|r| r.sequence), Some(5));
+    let mut buf = [0u8; HEADER_LEN + RECORD_LEN];
+    assert_eq!(
+        log.drain_into(&Config::default(), &mut buf),
+        Ok(HEADER_LEN + RECORD_LEN)
+    );
+    let (header, mut reader) = RecordReader::new(&buf).unwrap();
+    assert_eq!(header.dropped_before, 5);
+    assert_eq!(reader.next().map(|r| r.map(|r| r.sequence)), Some(Ok(5)));
 }
 
-/// A drained log decodes back; a flipped byte in record 3 stops the reader at that
-/// record's first byte, after the 3 valid ones.
-#[test]
-fn reader_stops_at_damage_and_reports_offset() {
+/// Ten law records of the default configuration as a drained log (steps 0 and ±a·Δt).
+fn ten_records() -> Vec<u8> {
     let mut log = CommandLog::new();
+    let step = Header::new(&Config::default(), 0).accel_step_m_s();
     for k in 0..10 {
-        log.push(record(k, Reason::Law));
+        let mut r = record(k, Reason::Law);
+        r.step_m_s = if k % 2 == 0 { -step } else { 0.0 };
+        if k % 2 == 1 {
+            r.command = WinchCommand::Hold;
+        }
+        log.push(r);
     }
-    let cfg = Config::default();
-    let mut buf = [0u8; HEADER_LEN + 10 * RECORD_LEN];
-    let n = log.drain_into(&cfg, &mut buf).unwrap();
-    assert_eq!(n, buf.len());
+    let mut buf = std::vec![0u8; HEADER_LEN + 10 * RECORD_LEN];
+    assert_eq!(log.drain_into(&Config::default(), &mut buf), Ok(buf.len()));
     assert!(log.is_empty());
-    let (header, reader) = RecordReader::new(&buf).unwrap();
-    assert_eq!(header, Header::new(&cfg, 0));
-    assert_eq!(reader.count(), 10);
+    buf
+}
 
-    let at = HEADER_LEN + 3 * RECORD_LEN + 17;
-    buf[at] ^= 0x40;
-    let (_, mut reader) = RecordReader::new(&buf).unwrap();
-    let seqs: Vec<u32> = reader.by_ref().map(|r| r.sequence).collect();
-    assert_eq!(seqs, [0, 1, 2]);
-    assert_eq!(
-        reader.damage_offset(),
-        Some((HEADER_LEN + 3 * RECORD_LEN, DecodeError::BadChecksum))
-    );
+fn read(bytes: &[u8]) -> (Vec<u32>, Vec<Damage>) {
+    let (_, reader) = RecordReader::new(bytes).unwrap();
+    let (mut seqs, mut damage) = (Vec::new(), Vec::new());
+    for item in reader {
+        match item {
+            Ok(r) => seqs.push(r.sequence),
+            Err(d) => damage.push(d),
+        }
+    }
+    (seqs, damage)
+}
 
-    let (_, mut short) = RecordReader::new(&buf[..HEADER_LEN + RECORD_LEN + 5]).unwrap();
-    assert_eq!(short.by_ref().count(), 1);
-    assert_eq!(
-        short.damage_offset(),
-        Some((HEADER_LEN + RECORD_LEN, DecodeError::Truncated))
-    );
+/// A flipped bit of record 3's α (which only its CRC sees) loses record 3 alone: the
+/// reader reports bytes of record 3 as damaged with `BadChecksum` and reads records 4–9.
+/// A flip in the sync word is `BadSync`; a cut inside record 1 keeps record 0 and
+/// reports the rest as `Truncated`; three stray bytes between records 5 and 6 are one
+/// damaged span of three bytes and lose nothing.
+#[test]
+fn reader_skips_damage_and_resynchronises() {
+    let buf = ten_records();
+    assert_eq!(read(&buf), ((0..10).collect(), Vec::new()));
+    let at = |i: usize| HEADER_LEN + i * RECORD_LEN;
 
-    buf[2] = b'X';
+    let mut flipped = buf.clone();
+    flipped[at(3) + field::ALPHA.start + 1] ^= 0x10;
+    let expected: Vec<u32> = (0..10).filter(|&i| i != 3).collect();
+    let damage = Damage {
+        start: at(3),
+        end: at(4),
+        error: DecodeError::BadChecksum,
+    };
+    assert_eq!(read(&flipped), (expected.clone(), std::vec![damage]));
+
+    let mut sync = buf.clone();
+    sync[at(3) + 2] ^= 0x01;
+    let damage = Damage {
+        error: DecodeError::BadSync,
+        ..damage
+    };
+    assert_eq!(read(&sync), (expected, std::vec![damage]));
+
+    let cut = &buf[..at(1) + 5];
+    let damage = Damage {
+        start: at(1),
+        end: at(1) + 5,
+        error: DecodeError::Truncated,
+    };
+    assert_eq!(read(cut), (std::vec![0], std::vec![damage]));
+
+    let mut stray = buf[..at(6)].to_vec();
+    stray.extend_from_slice(&[0x54, 0x54, 0x52]);
+    stray.extend_from_slice(&buf[at(6)..]);
+    let damage = Damage {
+        start: at(6),
+        end: at(6) + 3,
+        error: DecodeError::BadSync,
+    };
+    assert_eq!(read(&stray), ((0..10).collect(), std::vec![damage]));
+
+    let mut magic = buf;
+    magic[2] = b'X';
     assert_eq!(
-        RecordReader::new(&buf).map(|_| ()),
+        RecordReader::new(&magic).map(|_| ()),
         Err(DecodeError::BadMagic)
     );
 }
@@ -147,8 +277,8 @@ fn drain_writes_whole_records_only() {
 /// field check can refuse it.
 fn patched(mut bytes: [u8; RECORD_LEN], at: usize, patch: &[u8]) -> [u8; RECORD_LEN] {
     bytes[at..at + patch.len()].copy_from_slice(patch);
-    let crc = CRC32.checksum(&bytes[..40]);
-    bytes[40..].copy_from_slice(&crc.to_le_bytes());
+    let crc = CRC32.checksum(&bytes[field::CHECKED]);
+    bytes[field::CRC].copy_from_slice(&crc.to_le_bytes());
     bytes
 }
 
@@ -156,7 +286,7 @@ fn patched(mut bytes: [u8; RECORD_LEN], at: usize, patch: &[u8]) -> [u8; RECORD_
 /// NaN, a hold with a rate, undefined fault bits (0xff00), non-zero reserved bytes, an
 /// engage with maneuver code 200 (or naming idle), a maneuver byte on a non-engage
 /// telecommand, an accepted verdict with a rejection code, a mode code 12, a length
-/// that is not finite, a stop reason code 10. Before, all but the mode code decoded.
+/// that is not finite, a step that is not finite, a stop reason code 10, a hold at −0.
 #[test]
 fn fields_no_writer_produces_are_bad() {
     let engage = Reason::Telecommand(CommandKind::Engage(4), Verdict::Accepted);
@@ -167,23 +297,55 @@ fn fields_no_writer_produces_are_bad() {
     let deploy = deploy.encode();
     assert!(Record::decode(&deploy).is_ok());
     assert_eq!(
-        Record::decode(&patched(deploy, 24, &f32::INFINITY.to_le_bytes())),
+        Record::decode(&patched(
+            deploy,
+            field::RATE.start,
+            &f32::INFINITY.to_le_bytes()
+        )),
         Err(DecodeError::BadField),
         "deploy at +inf"
     );
-    let cases: [(&str, usize, &[u8]); 12] = [
-        ("retrieve at NaN", 24, &f32::NAN.to_le_bytes()),
-        ("hold with a rate", 13, &[0]),
-        ("fault bits 0xff00", 20, &[0, 0xff]),
-        ("reserved byte 22", 22, &[1]),
-        ("reserved byte 23", 23, &[0x80]),
-        ("engage maneuver 200", 19, &[200]),
-        ("engage naming idle", 19, &[0]),
-        ("accepted with a rejection", 17, &[2]),
-        ("mode code 12", 12, &[12]),
-        ("length +inf", 36, &f32::INFINITY.to_le_bytes()),
-        ("alpha NaN", 28, &f32::NAN.to_le_bytes()),
-        ("anomaly -inf", 32, &f32::NEG_INFINITY.to_le_bytes()),
+    let mut hold = record(3, engage);
+    hold.command = WinchCommand::Hold;
+    let hold = hold.encode();
+    assert!(Record::decode(&hold).is_ok());
+    assert_eq!(
+        Record::decode(&patched(hold, field::RATE.start, &(-0.0f32).to_le_bytes())),
+        Err(DecodeError::BadField),
+        "hold at -0"
+    );
+    let reason = field::REASON.start;
+    let cases: [(&str, usize, &[u8]); 14] = [
+        (
+            "retrieve at NaN",
+            field::RATE.start,
+            &f32::NAN.to_le_bytes(),
+        ),
+        ("hold with a rate", field::COMMAND, &[0]),
+        ("fault bits 0xff00", field::FAULTS.start, &[0, 0xff]),
+        ("reserved byte 26", field::RESERVED.start, &[1]),
+        ("reserved byte 27", field::RESERVED.start + 1, &[0x80]),
+        ("engage maneuver 200", reason + 5, &[200]),
+        ("engage naming idle", reason + 5, &[0]),
+        ("accepted with a rejection", reason + 3, &[2]),
+        ("mode code 12", field::MODE, &[12]),
+        (
+            "length +inf",
+            field::LENGTH.start,
+            &f32::INFINITY.to_le_bytes(),
+        ),
+        ("alpha NaN", field::ALPHA.start, &f32::NAN.to_le_bytes()),
+        (
+            "anomaly -inf",
+            field::ANOMALY.start,
+            &f32::NEG_INFINITY.to_le_bytes(),
+        ),
+        ("step NaN", field::STEP.start, &f32::NAN.to_le_bytes()),
+        (
+            "step -inf",
+            field::STEP.start,
+            &f32::NEG_INFINITY.to_le_bytes(),
+        ),
     ];
     for (what, at, patch) in cases {
         assert_eq!(
@@ -198,7 +360,7 @@ fn fields_no_writer_produces_are_bad() {
     )
     .encode();
     assert_eq!(
-        Record::decode(&patched(abort, 19, &[4])),
+        Record::decode(&patched(abort, reason + 5, &[4])),
         Err(DecodeError::BadField),
         "maneuver byte on an abort"
     );
@@ -208,7 +370,7 @@ fn fields_no_writer_produces_are_bad() {
         Ok(record(3, Reason::Stop(StopReason::NotConverged)))
     );
     assert_eq!(
-        Record::decode(&patched(stop, 15, &[10])),
+        Record::decode(&patched(stop, reason + 1, &[10])),
         Err(DecodeError::BadField),
         "stop reason 10"
     );
@@ -218,12 +380,133 @@ fn fields_no_writer_produces_are_bad() {
     assert!(Record::decode(&no_orbit.encode()).is_ok());
 }
 
+/// Read with its header, a record's step must be one the writer's winch takes: 0 or
+/// ±a·Δt (here ±2 m/s a tick), and 0 in a law record that holds or cruises at ±v_max.
+/// A step of 1.0, of a·Δt one ulp off, or −2.0 in a law hold are `BadField`.
+#[test]
+fn steps_no_writer_produces_are_bad() {
+    let header = Header::new(&Config::default(), 0);
+    let step = header.accel_step_m_s();
+    let with = |command: WinchCommand, step_m_s: f32, reason: Reason| {
+        let mut bytes = header.encode().to_vec();
+        let mut r = record(1, reason);
+        r.command = command;
+        r.step_m_s = step_m_s;
+        bytes.extend_from_slice(&r.encode());
+        let (_, mut reader) = RecordReader::new(&bytes).unwrap();
+        reader
+            .next()
+            .map(|item| item.map(|_| ()).map_err(|d| d.error))
+    };
+    let moving = WinchCommand::Deploy { rate_m_s: 3.0 };
+    let cruise = WinchCommand::Retrieve { rate_m_s: 50.0 };
+    let ok = Some(Ok(()));
+    let bad = Some(Err(DecodeError::BadField));
+    assert_eq!(with(moving, step, Reason::Law), ok);
+    assert_eq!(with(moving, -step, Reason::Law), ok);
+    assert_eq!(with(moving, 0.0, Reason::Law), ok);
+    assert_eq!(with(moving, 1.0, Reason::Law), bad);
+    assert_eq!(
+        with(moving, f32::from_bits(step.to_bits() + 1), Reason::Law),
+        bad
+    );
+    assert_eq!(with(WinchCommand::Hold, -step, Reason::Law), bad);
+    assert_eq!(with(cruise, step, Reason::Law), bad);
+    // An event record carries the step in force, which may end a ramp at rest.
+    assert_eq!(with(WinchCommand::Hold, -step, Reason::TargetReached), ok);
+}
+
+/// The profile predicts a ramp of ±a·Δt bit for bit (the limiter's `prev + a * dt`),
+/// misses anything else, and replays the same rates a reader rebuilds.
+#[test]
+fn profile_follows_ramps_and_misses_the_rest() {
+    let (step, v_max) = (2.0f32 * 0.1, 50.0f32);
+    let mut p = Profile::restart(0.0, step, step, v_max);
+    assert_eq!(p.step_m_s(), step);
+    let mut replay = p;
+    let mut v = step;
+    for _ in 0..100 {
+        v += step;
+        assert!(p.follows(v));
+        assert_eq!(replay.next_rate().to_bits(), v.to_bits());
+    }
+    assert!(!p.follows(v + step * 0.5));
+    assert_eq!(step_for(v, v_max, step, v_max), 0.0);
+    assert_eq!(step_for(1.0, 0.0, step, v_max), 0.0);
+    assert_eq!(step_for(1.0, 0.5, step, v_max), -step);
+    assert_eq!(step_for(0.5, 0.5, step, v_max), 0.0);
+    assert!(!Profile::new().follows(-0.0), "−0 is not the held rate");
+}
+
+proptest! {
+    /// Any bytes after a valid header: the reader never panics, and its items cover the
+    /// bytes after the header exactly once, in order (records of `RECORD_LEN` bytes and
+    /// damaged spans that end where the next item starts).
+    #[test]
+    fn reader_partitions_any_bytes(tail in prop::collection::vec(any::<u8>(), 0..600)) {
+        let mut bytes = HEADER_BYTES.to_vec();
+        bytes.extend_from_slice(&tail);
+        let (_, reader) = RecordReader::new(&bytes).unwrap();
+        let mut at = HEADER_LEN;
+        for item in reader {
+            match item {
+                Ok(r) => {
+                    prop_assert_eq!(&r.encode()[..], &bytes[at..at + RECORD_LEN]);
+                    at += RECORD_LEN;
+                }
+                Err(d) => {
+                    prop_assert_eq!(d.start, at);
+                    prop_assert!(d.end > d.start);
+                    at = d.end;
+                }
+            }
+        }
+        prop_assert_eq!(at, bytes.len());
+    }
+
+    /// A valid record with damaged content under a recomputed CRC (so the CRC passes
+    /// and only the field checks can refuse it): it decodes to a record that encodes
+    /// back to the same bytes, or it is `BadField`, never `BadChecksum`; between two
+    /// valid records it is one damaged span of exactly its bytes, or a record.
+    #[test]
+    fn crc_valid_damaged_records_are_fields_or_records(
+        at in 4usize..48,
+        value in any::<u8>(),
+        tick in any::<u64>(),
+    ) {
+        let header = golden_header();
+        let step = header.accel_step_m_s();
+        let mut r = record(tick, Reason::Law);
+        r.step_m_s = -step;
+        let mut damaged = r.encode();
+        damaged[at] = value;
+        let crc = CRC32.checksum(&damaged[field::CHECKED]);
+        damaged[field::CRC].copy_from_slice(&crc.to_le_bytes());
+        match Record::decode(&damaged) {
+            Ok(back) => prop_assert_eq!(back.encode(), damaged),
+            Err(e) => prop_assert_eq!(e, DecodeError::BadField),
+        }
+        let mut bytes = HEADER_BYTES.to_vec();
+        bytes.extend_from_slice(&r.encode());
+        bytes.extend_from_slice(&damaged);
+        bytes.extend_from_slice(&r.encode());
+        let (_, reader) = RecordReader::new(&bytes).unwrap();
+        let items: Vec<_> = reader.collect();
+        prop_assert_eq!(items.len(), 3);
+        prop_assert!(items[0].is_ok() && items[2].is_ok());
+        if let Err(d) = items[1] {
+            prop_assert_eq!((d.start, d.end), (HEADER_LEN + RECORD_LEN, HEADER_LEN + 2 * RECORD_LEN));
+            prop_assert_eq!(d.error, DecodeError::BadField);
+        }
+    }
+}
+
 /// The codes appended for new reasons leave the earlier encodings unchanged: every stop
 /// reason's code is its index in `StopReason::ALL`, the new `NotConverged` last (9).
 #[test]
 fn new_stop_reason_is_appended() {
     let bytes = record(1, Reason::Stop(StopReason::NotConverged)).encode();
-    assert_eq!(bytes[14..16], [2, 9]);
+    assert_eq!(bytes[field::REASON][..2], [2, 9]);
     let bytes = record(1, Reason::Stop(StopReason::LengthOutOfRange)).encode();
-    assert_eq!(bytes[14..16], [2, 8]);
+    assert_eq!(bytes[field::REASON][..2], [2, 8]);
 }

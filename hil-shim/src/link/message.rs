@@ -210,6 +210,9 @@ pub struct ConfiguredMessage {
 }
 
 /// Any message of the link.
+// The command message holds its log records by value (no heap on the target): with the
+// 52-byte records of log format 2 it is over 200 bytes larger than the others.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum Message {
     /// Host to target.

@@ -54,6 +54,7 @@ mod tests {
             sequence: 0,
             mode_code: 4,
             command: WinchCommand::Deploy { rate_m_s: 0.5 },
+            step_m_s: 0.0,
             reason: Reason::TargetReached,
             faults: Faults(0),
             alpha_rad: 1.25,

@@ -1,20 +1,278 @@
-use super::{Completeness, Gap, Log, gaps, mode_name, reason_name, switches, tick_steps_back};
+use super::{
+    Gap, Log, commanded_rates, fault_names, gaps, mode_name, reason_name, seconds, switches,
+    tick_steps_back, ticks_covered,
+};
+use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use tether_controller::StopReason;
-use tether_controller::log::{RECORD_LEN, Reason, Record};
+use tether_controller::log::{FORMAT_VERSION, Header, RECORD_LEN, Reason, Record};
+use tether_controller::{Faults, StopReason};
+
+/// What `log inspect` reports, as text ([`inspect`]) or JSON ([`inspect_json`]). `f32`
+/// values stay `f32`, so both print them at the precision they have.
+#[derive(Debug, Clone, Serialize)]
+pub struct Inspection {
+    /// Format version and record length of this reader.
+    pub format_version: u16,
+    /// Record length, bytes.
+    pub record_len: usize,
+    /// The writer's build id.
+    pub build: String,
+    /// The header as written.
+    pub header: HeaderFields,
+    /// File length, bytes.
+    pub file_bytes: usize,
+    /// Valid records.
+    pub records: usize,
+    /// Damaged spans: `start`, `end` (bytes) and why.
+    pub damage: Vec<DamageSpan>,
+    /// Records the ring dropped before the first (the header's overflow count).
+    pub dropped_before: u32,
+    /// First and last tick of the records, and the time between, s.
+    pub span: Option<Span>,
+    /// Sequence gaps, records lost in them, steps back.
+    pub gaps: Gaps,
+    /// Record counts by command, mode and reason.
+    pub by_command: BTreeMap<String, u64>,
+    /// Record counts by mode.
+    pub by_mode: BTreeMap<String, u64>,
+    /// Record counts by reason.
+    pub by_reason: BTreeMap<String, u64>,
+    /// The commanded rate over every tick the law records rebuild, m/s (min, max).
+    pub rate_m_s: Option<(f32, f32)>,
+    /// The length acted on in the records, m (min, max).
+    pub length_m: Option<(f32, f32)>,
+    /// Every fault seen in a record, by name.
+    pub faults_seen: String,
+    /// Stale-α stops.
+    pub stale_alpha_stops: usize,
+    /// The bang-bang laws' transitions, without the engage transition and trims.
+    pub switching: Option<Switching>,
+}
+
+/// The header's configuration values, as written (`f32` stays `f32`).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct HeaderFields {
+    /// λ₁.
+    pub lambda1: f32,
+    /// l_min, m.
+    pub tether_min_m: f32,
+    /// l_max, m.
+    pub tether_max_m: f32,
+    /// Winch rate limit, m/s.
+    pub winch_rate_max_m_s: f32,
+    /// Winch acceleration limit, m/s².
+    pub winch_accel_max_m_s2: f32,
+    /// Tick period, µs.
+    pub tick_period_us: u32,
+    /// μ, m³/s².
+    pub mu_m3_s2: f64,
+    /// Body radius, m.
+    pub body_radius_m: f32,
+    /// Perigee floor altitude, m.
+    pub perigee_floor_altitude_m: f32,
+    /// Spin rate limit, rad/s.
+    pub spin_rate_max_rad_s: f32,
+    /// Tension limit, N.
+    pub tension_max_n: f32,
+}
+
+impl HeaderFields {
+    fn of(h: &Header) -> Self {
+        Self {
+            lambda1: h.lambda1,
+            tether_min_m: h.tether_min_m,
+            tether_max_m: h.tether_max_m,
+            winch_rate_max_m_s: h.winch_rate_max_m_s,
+            winch_accel_max_m_s2: h.winch_accel_max_m_s2,
+            tick_period_us: h.tick_period_us,
+            mu_m3_s2: h.mu_m3_s2,
+            body_radius_m: h.body_radius_m,
+            perigee_floor_altitude_m: h.perigee_floor_altitude_m,
+            spin_rate_max_rad_s: h.spin_rate_max_rad_s,
+            tension_max_n: h.tension_max_n,
+        }
+    }
+}
+
+/// A damaged span, for printing.
+#[derive(Debug, Clone, Serialize)]
+pub struct DamageSpan {
+    /// First byte.
+    pub start: usize,
+    /// One past the last byte.
+    pub end: usize,
+    /// Why the record there was refused.
+    pub error: String,
+}
+
+/// The ticks the records cover.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Span {
+    /// Lowest tick.
+    pub first_tick: u64,
+    /// Highest tick.
+    pub last_tick: u64,
+    /// Time between them, s.
+    pub duration_s: f64,
+    /// Times the tick went back from one record to the next.
+    pub tick_steps_back: usize,
+}
+
+/// Sequence gaps.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Gaps {
+    /// Gaps of any kind.
+    pub gaps: usize,
+    /// Records missing in forward gaps.
+    pub records_lost: u64,
+    /// Gaps where the sequence went back (repeated or reordered records).
+    pub steps_back: usize,
+}
+
+/// Switching-phase errors of the transitions.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Switching {
+    /// Transitions counted.
+    pub transitions: usize,
+    /// Mean |error|, rad.
+    pub mean_error_rad: f64,
+    /// Worst |error|, rad.
+    pub worst_error_rad: f64,
+}
+
+/// The report of a log.
+pub fn inspection(log: &Log) -> Inspection {
+    let h = log.header;
+    let (by_command, by_mode, by_reason) = counts(&log.records);
+    let rates = commanded_rates(&log.records, ticks_covered(&log.records));
+    Inspection {
+        format_version: FORMAT_VERSION,
+        record_len: RECORD_LEN,
+        build: String::from_utf8_lossy(&h.build_id)
+            .trim_end_matches('\0')
+            .to_owned(),
+        header: HeaderFields::of(&h),
+        file_bytes: log.bytes.len(),
+        records: log.records.len(),
+        damage: log
+            .damage
+            .iter()
+            .map(|d| DamageSpan {
+                start: d.start,
+                end: d.end,
+                error: d.error.to_string(),
+            })
+            .collect(),
+        dropped_before: h.dropped_before,
+        span: span(log),
+        gaps: gap_counts(&log.records),
+        by_command,
+        by_mode,
+        by_reason,
+        rate_m_s: extremes(rates.iter().copied()),
+        length_m: extremes(log.records.iter().map(|r| r.length_m)),
+        faults_seen: fault_names(Faults(log.records.iter().fold(0, |f, r| f | r.faults.0))),
+        stale_alpha_stops: log
+            .records
+            .iter()
+            .filter(|r| matches!(r.reason, Reason::Stop(StopReason::StaleAlpha)))
+            .count(),
+        switching: switching(&log.records),
+    }
+}
+
+fn span(log: &Log) -> Option<Span> {
+    let first = log.records.iter().map(|r| r.tick).min()?;
+    let last = log.records.iter().map(|r| r.tick).max()?;
+    let ticks = last.saturating_since(first);
+    Some(Span {
+        first_tick: first.count(),
+        last_tick: last.count(),
+        duration_s: seconds(ticks, log.header.tick_period_us),
+        tick_steps_back: tick_steps_back(&log.records),
+    })
+}
+
+fn gap_counts(records: &[Record]) -> Gaps {
+    let all = gaps(records);
+    let (lost, back) = all
+        .iter()
+        .map(|&g| Gap::of(g))
+        .fold((0u64, 0usize), |(lost, back), g| match g {
+            Gap::Lost(n) => (lost.saturating_add(u64::from(n)), back),
+            Gap::Back => (lost, back + 1),
+        });
+    Gaps {
+        gaps: all.len(),
+        records_lost: lost,
+        steps_back: back,
+    }
+}
+
+type Counts = BTreeMap<String, u64>;
+
+fn counts(records: &[Record]) -> (Counts, Counts, Counts) {
+    let (mut command, mut mode, mut reason) = (Counts::new(), Counts::new(), Counts::new());
+    for r in records {
+        *command.entry(r.command.name().to_owned()).or_default() += 1;
+        *mode.entry(mode_name(r.mode_code).to_owned()).or_default() += 1;
+        *reason.entry(reason_name(&r.reason)).or_default() += 1;
+    }
+    (command, mode, reason)
+}
+
+fn switching(records: &[Record]) -> Option<Switching> {
+    let errors: Vec<f64> = switches(records)
+        .iter()
+        .map(|s| s.error_rad.abs())
+        .collect();
+    (!errors.is_empty()).then(|| Switching {
+        transitions: errors.len(),
+        mean_error_rad: errors.iter().sum::<f64>() / errors.len() as f64,
+        worst_error_rad: errors.iter().copied().fold(0.0, f64::max),
+    })
+}
+
+fn extremes(values: impl Iterator<Item = f32>) -> Option<(f32, f32)> {
+    values.fold(None, |acc, v| match acc {
+        None => Some((v, v)),
+        Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+    })
+}
+
+/// The `log inspect` report as JSON.
+pub fn inspect_json(log: &Log) -> String {
+    serde_json::to_string_pretty(&inspection(log)).unwrap_or_default() + "\n"
+}
 
 /// The `log inspect` report as text.
 pub fn inspect(log: &Log) -> String {
-    let h = &log.header;
+    let i = inspection(log);
     let mut s = String::new();
-    let build = String::from_utf8_lossy(&h.build_id)
-        .trim_end_matches('\0')
-        .to_owned();
+    header_lines(&mut s, &i);
+    file_lines(&mut s, &i);
+    let counts = [
+        ("by command", &i.by_command),
+        ("by mode", &i.by_mode),
+        ("by reason", &i.by_reason),
+    ];
+    for (title, counts) in counts {
+        let _ = writeln!(s, "{title}");
+        for (k, n) in counts {
+            let _ = writeln!(s, "  {n:>8}  {k}");
+        }
+    }
+    value_lines(&mut s, &i);
+    s
+}
+
+fn header_lines(s: &mut String, i: &Inspection) {
+    let h = &i.header;
     let _ = writeln!(
         s,
-        "format      version {} (record {RECORD_LEN} bytes), build {build}",
-        tether_controller::log::FORMAT_VERSION
+        "format      version {} (record {} bytes), build {}",
+        i.format_version, i.record_len, i.build
     );
     let _ = writeln!(
         s,
@@ -33,106 +291,78 @@ pub fn inspect(log: &Log) -> String {
         "limits      perigee floor {} m  spin {} rad/s  tension {} N",
         h.perigee_floor_altitude_m, h.spin_rate_max_rad_s, h.tension_max_n
     );
-    let completeness = match log.completeness {
-        Completeness::Complete => "complete".to_owned(),
-        Completeness::Truncated { at_byte } => format!("truncated at byte {at_byte}"),
-        Completeness::Malformed { at_byte, error } => {
-            format!("malformed at byte {at_byte} ({error:?})")
-        }
-    };
-    let _ = writeln!(
-        s,
-        "file        {} records, {completeness}",
-        log.records.len()
-    );
-    let (Some(first), Some(last)) = (log.records.first(), log.records.last()) else {
-        return s;
-    };
-    let (lo, hi) = log
-        .records
-        .iter()
-        .fold((first.tick, last.tick), |(lo, hi), r| {
-            (lo.min(r.tick), hi.max(r.tick))
-        });
-    let span = hi.saturating_since(lo) as f64 * log.tick_s();
-    let back = tick_steps_back(&log.records);
-    let back = if back == 0 {
-        String::new()
-    } else {
-        format!("; the tick goes back {back} times")
-    };
-    let _ = writeln!(
-        s,
-        "duration    ticks {}–{} ({span:.1} s){back}",
-        lo.count(),
-        hi.count()
-    );
-    let all_gaps = gaps(&log.records);
-    let (lost, back) =
-        all_gaps
-            .iter()
-            .map(|&g| Gap::of(g))
-            .fold((0u64, 0usize), |(lost, back), g| match g {
-                Gap::Lost(n) => (lost + u64::from(n), back),
-                Gap::Back => (lost, back + 1),
-            });
-    let back = if back == 0 {
-        String::new()
-    } else {
-        format!(", {back} steps back (repeated or out-of-order records)")
-    };
-    let _ = writeln!(
-        s,
-        "gaps        {} gaps, {lost} records lost{back}; {} dropped before the first",
-        all_gaps.len(),
-        h.dropped_before
-    );
-    let mut by = |title: &str, key: &dyn Fn(&Record) -> String| {
-        let mut counts: BTreeMap<String, u64> = BTreeMap::new();
-        for r in &log.records {
-            *counts.entry(key(r)).or_default() += 1;
-        }
-        let _ = writeln!(s, "{title}");
-        for (k, n) in counts {
-            let _ = writeln!(s, "  {n:>8}  {k}");
-        }
-    };
-    by("by command", &|r| r.command.name().to_owned());
-    by("by mode", &|r| mode_name(r.mode_code).to_owned());
-    by("by reason", &|r| reason_name(&r.reason));
-    let rates = log
-        .records
-        .iter()
-        .map(|r| f64::from(r.command.signed_rate_m_s()));
-    let lengths = log.records.iter().map(|r| f64::from(r.length_m));
-    let (rmin, rmax) = extremes(rates);
-    let (lmin, lmax) = extremes(lengths);
-    let _ = writeln!(s, "rate        {rmin} … {rmax} m/s (commanded, signed)");
-    let _ = writeln!(s, "length      {lmin} … {lmax} m (acted on)");
-    let dropouts = log
-        .records
-        .iter()
-        .filter(|r| matches!(r.reason, Reason::Stop(StopReason::StaleAlpha)))
-        .count();
-    let _ = writeln!(s, "dropouts    {dropouts} stale-α stops");
-    let sw = switches(&log.records);
-    if !sw.is_empty() {
-        let errs: Vec<f64> = sw.iter().map(|x| x.error_rad.abs()).collect();
-        let mean = errs.iter().sum::<f64>() / errs.len() as f64;
-        let worst = errs.iter().copied().fold(0.0, f64::max);
-        let _ = writeln!(
-            s,
-            "switching   {} transitions; midpoint error against the ideal phase: mean {:.4} rad, worst {:.4} rad",
-            sw.len(),
-            mean,
-            worst
-        );
-    }
-    s
 }
 
-fn extremes(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-        (lo.min(v), hi.max(v))
-    })
+fn file_lines(s: &mut String, i: &Inspection) {
+    let state = if i.damage.is_empty() {
+        "complete".to_owned()
+    } else {
+        let bytes: usize = i.damage.iter().map(|d| d.end - d.start).sum();
+        let mut text: Vec<String> = i
+            .damage
+            .iter()
+            .take(10)
+            .map(|d| format!("bytes {}..{} ({})", d.start, d.end, d.error))
+            .collect();
+        if i.damage.len() > 10 {
+            text.push(format!("and {} more", i.damage.len() - 10));
+        }
+        let text = text.join(", ");
+        format!(
+            "DAMAGED: {bytes} bytes skipped in {} spans: {text}",
+            i.damage.len()
+        )
+    };
+    let _ = writeln!(
+        s,
+        "file        {} bytes, {} records, {state}",
+        i.file_bytes, i.records
+    );
+    let _ = writeln!(
+        s,
+        "overflow    {} records dropped by the ring before the first",
+        i.dropped_before
+    );
+    if let Some(span) = i.span {
+        let back = match span.tick_steps_back {
+            0 => String::new(),
+            n => format!("; the tick goes back {n} times"),
+        };
+        let _ = writeln!(
+            s,
+            "duration    ticks {}–{} ({} s){back}",
+            span.first_tick, span.last_tick, span.duration_s
+        );
+    }
+    let g = i.gaps;
+    let back = match g.steps_back {
+        0 => String::new(),
+        n => format!(", {n} steps back (repeated or out-of-order records)"),
+    };
+    let _ = writeln!(
+        s,
+        "gaps        {} gaps, {} records lost{back}",
+        g.gaps, g.records_lost
+    );
+}
+
+fn value_lines(s: &mut String, i: &Inspection) {
+    if let Some((lo, hi)) = i.rate_m_s {
+        let _ = writeln!(
+            s,
+            "rate        {lo} … {hi} m/s (commanded, signed, every tick)"
+        );
+    }
+    if let Some((lo, hi)) = i.length_m {
+        let _ = writeln!(s, "length      {lo} … {hi} m (acted on)");
+    }
+    let _ = writeln!(s, "faults      {}", i.faults_seen);
+    let _ = writeln!(s, "dropouts    {} stale-α stops", i.stale_alpha_stops);
+    if let Some(sw) = i.switching {
+        let _ = writeln!(
+            s,
+            "switching   {} transitions (engage and trims left out); midpoint error against the ideal phase: mean {:.4} rad, worst {:.4} rad",
+            sw.transitions, sw.mean_error_rad, sw.worst_error_rad
+        );
+    }
 }

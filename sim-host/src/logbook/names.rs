@@ -1,5 +1,5 @@
 use tether_controller::log::{CommandKind, Reason, Verdict};
-use tether_controller::{ModeKind, Rejection};
+use tether_controller::{Faults, ModeKind, Rejection};
 
 /// Stable short name of a mode code (`ModeKind::name`), `unknown` for a code no writer
 /// produces.
@@ -39,4 +39,42 @@ pub fn reason_name(reason: &Reason) -> String {
         Reason::TargetReached => "target reached".to_owned(),
         Reason::OrbitUpdate(v) => format!("orbit update ({})", verdict(v)),
     }
+}
+
+/// The fault bits and their names, in bit order.
+const FAULT_NAMES: [(u16, &str); 8] = [
+    (Faults::STALE_ALPHA, "stale-alpha"),
+    (Faults::STALE_LENGTH, "stale-length"),
+    (Faults::STALE_ORBIT, "stale-orbit"),
+    (Faults::NON_FINITE, "non-finite"),
+    (Faults::TENSION, "tension"),
+    (Faults::SPIN_RATE, "spin-rate"),
+    (Faults::SPIN_TOO_SLOW, "spin-too-slow"),
+    (Faults::WINCH_TRACKING, "winch-tracking"),
+];
+
+/// The names of the set fault bits, `+` separated (`none` when clear; an undefined bit
+/// as `bit N`).
+pub fn fault_names(faults: Faults) -> String {
+    let names: Vec<String> = (0..16)
+        .map(|bit| 1u16 << bit)
+        .filter(|&b| faults.0 & b != 0)
+        .map(|b| {
+            FAULT_NAMES.iter().find(|(x, _)| *x == b).map_or_else(
+                || format!("bit {}", b.trailing_zeros()),
+                |(_, n)| (*n).to_owned(),
+            )
+        })
+        .collect();
+    if names.is_empty() {
+        "none".to_owned()
+    } else {
+        names.join("+")
+    }
+}
+
+/// The time of `tick` on a clock of `period_us`, s, exact in decimal (`2613.9`, never
+/// `2613.8999999999996`): the whole µs count divided once.
+pub fn seconds(tick: u64, period_us: u32) -> f64 {
+    (u128::from(tick) * u128::from(period_us)) as f64 / 1e6
 }

@@ -1,36 +1,21 @@
-use tether_controller::log::{DecodeError, HEADER_LEN, Header, Record, RecordReader};
+use tether_controller::log::{Damage, DecodeError, HEADER_LEN, Header, Record, RecordReader};
 
-/// How much of a log could be read.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Completeness {
-    /// Every byte belongs to a valid record.
-    Complete,
-    /// The file ends inside a record starting at this byte.
-    Truncated {
-        /// Offset of the partial record.
-        at_byte: usize,
-    },
-    /// A record starting at this byte fails its checksum or holds an impossible field.
-    Malformed {
-        /// Offset of the bad record.
-        at_byte: usize,
-        /// What was wrong.
-        error: DecodeError,
-    },
-}
-
-/// A log read into memory.
+/// A log read into memory: every valid record, and every damaged span by byte range.
 #[derive(Debug, Clone)]
 pub struct Log {
     /// The header.
     pub header: Header,
     /// The valid records, in file order.
     pub records: Vec<Record>,
-    /// Whether the whole file was valid.
-    pub completeness: Completeness,
+    /// The damaged spans, in file order: bytes that hold no valid record (a record that
+    /// failed its sync word, CRC or a field check, up to the next valid record; a file
+    /// that ends inside a record).
+    pub damage: Vec<Damage>,
+    /// The file's bytes.
+    pub bytes: Vec<u8>,
 }
 
-/// Why a log could not be read at all.
+/// Why a log could not be read, or was read with damage.
 #[derive(Debug, thiserror::Error)]
 pub enum LogError {
     /// The file could not be read.
@@ -42,33 +27,66 @@ pub enum LogError {
         source: std::io::Error,
     },
     /// The header is missing or damaged: nothing can be trusted.
-    #[error("{path}: bad header ({error:?}) in bytes 0..{HEADER_LEN}")]
+    #[error("{path}: bad header in bytes 0..{HEADER_LEN}: {error}")]
     Header {
         /// The file.
         path: String,
         /// What was wrong.
         error: DecodeError,
     },
+    /// Some records are damaged: what was valid was used, these spans were skipped.
+    #[error("{path}: {} damaged, records there skipped: {}", damaged_bytes(.damage), describe_damage(.damage))]
+    Damaged {
+        /// The file.
+        path: String,
+        /// The damaged spans.
+        damage: Vec<Damage>,
+    },
+}
+
+/// Bytes in damaged spans, as text (`52 bytes in 1 span`).
+fn damaged_bytes(damage: &[Damage]) -> String {
+    let bytes: usize = damage.iter().map(|d| d.end - d.start).sum();
+    let spans = damage.len();
+    format!(
+        "{bytes} bytes in {spans} span{}",
+        if spans == 1 { "" } else { "s" }
+    )
+}
+
+/// Every damaged span as `bytes A..B (why)`, comma separated (the first 10, then a count).
+pub fn describe_damage(damage: &[Damage]) -> String {
+    let mut parts: Vec<String> = damage
+        .iter()
+        .take(10)
+        .map(|d| format!("bytes {}..{} ({})", d.start, d.end, d.error))
+        .collect();
+    if damage.len() > 10 {
+        parts.push(format!("and {} more", damage.len() - 10));
+    }
+    parts.join(", ")
 }
 
 impl Log {
-    /// Decodes a log from its bytes.
+    /// Decodes a log from its bytes, skipping damaged records (see [`Log::damage`]).
     ///
     /// # Errors
-    /// The header's decode error (a damaged record is not an error: see
-    /// [`Log::completeness`]).
+    /// The header's decode error (a damaged record is not an error here).
     pub fn parse(bytes: &[u8]) -> Result<Self, DecodeError> {
-        let (header, mut reader) = RecordReader::new(bytes)?;
-        let records: Vec<Record> = reader.by_ref().collect();
-        let completeness = match reader.damage_offset() {
-            None => Completeness::Complete,
-            Some((at_byte, DecodeError::Truncated)) => Completeness::Truncated { at_byte },
-            Some((at_byte, error)) => Completeness::Malformed { at_byte, error },
-        };
+        let (header, reader) = RecordReader::new(bytes)?;
+        let mut records = Vec::new();
+        let mut damage = Vec::new();
+        for item in reader {
+            match item {
+                Ok(record) => records.push(record),
+                Err(span) => damage.push(span),
+            }
+        }
         Ok(Self {
             header,
             records,
-            completeness,
+            damage,
+            bytes: bytes.to_vec(),
         })
     }
 
@@ -83,6 +101,19 @@ impl Log {
             source,
         })?;
         Self::parse(&bytes).map_err(|error| LogError::Header { path: name, error })
+    }
+
+    /// Whether every byte after the header belongs to a valid record.
+    pub fn is_complete(&self) -> bool {
+        self.damage.is_empty()
+    }
+
+    /// [`LogError::Damaged`] for this log read from `path`, if it has damage.
+    pub fn damaged(&self, path: &std::path::Path) -> Option<LogError> {
+        (!self.is_complete()).then(|| LogError::Damaged {
+            path: path.display().to_string(),
+            damage: self.damage.clone(),
+        })
     }
 
     /// Tick period, s.

@@ -49,37 +49,70 @@ pub struct Switch {
     pub error_rad: f64,
 }
 
-/// The transitions of the bang-bang laws (a move record followed by the law's hold).
+/// The transitions of the bang-bang laws: from a law record that starts the winch moving
+/// after a hold to the next law record that holds again, in one mode (the other records
+/// between them, orbit updates among them, are not transition ends). Left out: the
+/// engage transition (the one that starts at the tick its mode was entered, which moves
+/// the tether from wherever it was to the law's first length, not at a switching point),
+/// and trims (moves shorter than a tenth of the longest transition's length change:
+/// encoder corrections at the end of a ramp).
 pub fn switches(records: &[Record]) -> Vec<Switch> {
-    let mut out = Vec::new();
-    for pair in records.windows(2) {
-        let (start, end) = (&pair[0], &pair[1]);
-        let moving = !matches!(start.command, WinchCommand::Hold);
-        let same_law = start.reason == Reason::Law
-            && end.reason == Reason::Law
-            && start.mode_code == end.mode_code;
-        let Some((phase, ideal)) = ideal_phases(start.mode_code) else {
-            continue;
-        };
-        if !(moving && same_law && matches!(end.command, WinchCommand::Hold)) {
+    let mut moves: Vec<(&Record, &Record)> = Vec::new();
+    let mut entered_tick = None;
+    let mut previous_mode = None;
+    let mut held = true;
+    let mut start: Option<&Record> = None;
+    for r in records {
+        if previous_mode != Some(r.mode_code) {
+            entered_tick = Some(r.tick.count());
+            previous_mode = Some(r.mode_code);
+            start = None;
+            held = matches!(r.command, WinchCommand::Hold);
+        }
+        if r.reason != Reason::Law {
             continue;
         }
-        let (a, b) = if phase == "f" {
-            (
-                f64::from(start.true_anomaly_rad),
-                f64::from(end.true_anomaly_rad),
-            )
-        } else {
-            (f64::from(start.alpha_rad), f64::from(end.alpha_rad))
-        };
-        let mid = (a + 0.5 * ((b - a + PI).rem_euclid(TAU) - PI)).rem_euclid(TAU);
-        out.push(Switch {
-            start_tick: start.tick.count(),
-            mode_code: start.mode_code,
-            phase,
-            mid_rad: mid,
-            error_rad: phase_error(mid, ideal),
-        });
+        let holds = matches!(r.command, WinchCommand::Hold);
+        match (start, holds) {
+            (None, false) if held => start = Some(r),
+            (Some(s), true) => {
+                if Some(s.tick.count()) != entered_tick {
+                    moves.push((s, r));
+                }
+                start = None;
+            }
+            _ => {}
+        }
+        held = holds;
     }
-    out
+    let longest = moves
+        .iter()
+        .map(|(s, e)| (e.length_m - s.length_m).abs())
+        .fold(0.0f32, f32::max);
+    moves
+        .into_iter()
+        .filter(|(s, e)| (e.length_m - s.length_m).abs() >= 0.1 * longest)
+        .filter_map(|(s, e)| switch_of(s, e))
+        .collect()
+}
+
+/// The switch of a move from `start` to `end`, if its mode has ideal phases.
+fn switch_of(start: &Record, end: &Record) -> Option<Switch> {
+    let (phase, ideal) = ideal_phases(start.mode_code)?;
+    let (a, b) = if phase == "f" {
+        (
+            f64::from(start.true_anomaly_rad),
+            f64::from(end.true_anomaly_rad),
+        )
+    } else {
+        (f64::from(start.alpha_rad), f64::from(end.alpha_rad))
+    };
+    let mid = (a + 0.5 * ((b - a + PI).rem_euclid(TAU) - PI)).rem_euclid(TAU);
+    Some(Switch {
+        start_tick: start.tick.count(),
+        mode_code: start.mode_code,
+        phase,
+        mid_rad: mid,
+        error_rad: phase_error(mid, ideal),
+    })
 }

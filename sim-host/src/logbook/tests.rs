@@ -7,6 +7,7 @@ use tether_controller::WinchCommand;
 use tether_controller::log::{
     CommandKind, HEADER_LEN, Header, RECORD_LEN, Reason, Record, Verdict,
 };
+use tether_controller::{Controller, Inputs};
 use tether_controller::{Rejection, StopReason};
 
 fn record(tick: u64, sequence: u32, command: WinchCommand, f: f32) -> Record {
@@ -15,6 +16,7 @@ fn record(tick: u64, sequence: u32, command: WinchCommand, f: f32) -> Record {
         sequence,
         mode_code: 4,
         command,
+        step_m_s: 0.0,
         reason: Reason::Law,
         faults: Faults::default(),
         alpha_rad: 1.0,
@@ -31,13 +33,22 @@ fn bytes(records: &[Record]) -> Vec<u8> {
     b
 }
 
+/// The engage of raise-apsides at tick 5, then two transitions (retrieve 10–20, deploy
+/// 30–40) with a lost record (sequence 2) between them.
 fn sample() -> Vec<Record> {
     let retrieve = WinchCommand::Retrieve { rate_m_s: 3.0 };
+    let mut engage = record(5, 0, WinchCommand::Hold, 5.9);
+    engage.reason = Reason::Telecommand(CommandKind::Engage(4), Verdict::Accepted);
+    let mut moving = record(10, 1, retrieve, 6.0);
+    moving.length_m = 30_000.0;
+    let mut deploying = record(30, 4, WinchCommand::Deploy { rate_m_s: 3.0 }, 2.9);
+    deploying.length_m = 30_000.0;
     vec![
-        record(10, 0, retrieve, 6.0),
-        record(20, 1, WinchCommand::Hold, 0.4),
-        record(30, 3, WinchCommand::Deploy { rate_m_s: 3.0 }, 2.9),
-        record(40, 4, WinchCommand::Hold, 3.5),
+        engage,
+        moving,
+        record(20, 2, WinchCommand::Hold, 0.4),
+        deploying,
+        record(40, 5, WinchCommand::Hold, 3.5),
     ]
 }
 
@@ -54,48 +65,143 @@ fn switching_errors_wrap_around() {
 
 #[test]
 fn sequence_gaps_are_found() {
-    assert_eq!(gaps(&sample()), vec![(2, 3)]);
+    assert_eq!(gaps(&sample()), vec![(3, 4)]);
 }
 
-/// The inspection report names completeness, gaps and the switching summary.
+/// The engage transition (starting at the tick the mode was entered: it moves the tether
+/// to the law's first length, not at a switching point) is not a switch; an orbit
+/// update inside a transition does not end it (before, the pair formed by the records
+/// around it was the transition, so the end-of-ramp trims were measured); a trim (a
+/// move of under a tenth of the longest) is not a switch.
 #[test]
-fn inspect_reports_gaps_and_truncation() {
+fn switching_leaves_out_engage_orbit_updates_and_trims() {
+    let s = sample();
+    let mut at_engage = record(5, 1, WinchCommand::Retrieve { rate_m_s: 3.0 }, 5.9);
+    at_engage.length_m = 40_000.0;
+    let mut engaged = record(6, 2, WinchCommand::Hold, 6.1);
+    engaged.length_m = 30_000.0;
+    let mut update = record(35, 5, WinchCommand::Deploy { rate_m_s: 3.0 }, 3.2);
+    update.reason = Reason::OrbitUpdate(Verdict::Accepted);
+    let trim = record(50, 9, WinchCommand::Retrieve { rate_m_s: 0.01 }, 4.0);
+    let mut trim_end = record(51, 10, WinchCommand::Hold, 4.01);
+    trim_end.length_m = 20_000.5;
+    let all = vec![
+        s[0], at_engage, engaged, s[1], s[2], s[3], update, s[4], trim, trim_end,
+    ];
+    let sw = switches(&all);
+    let starts: Vec<u64> = sw.iter().map(|s| s.start_tick).collect();
+    assert_eq!(starts, [10, 30], "{sw:?}");
+    assert!((sw[1].error_rad - (3.2 - PI)).abs() < 1e-6, "{sw:?}");
+}
+
+/// The inspection report names the damage by byte range, the gaps and the switching
+/// summary; a flipped bit in the second record loses that record only.
+#[test]
+fn inspect_reports_gaps_and_damage() {
     let mut b = bytes(&sample());
     b.truncate(b.len() - 5);
-    let log = Log::parse(&b).unwrap();
-    let text = inspect(&log);
+    let text = inspect(&Log::parse(&b).unwrap());
+    let last = HEADER_LEN + 4 * RECORD_LEN;
     assert!(
         text.contains(&format!(
-            "3 records, truncated at byte {}",
-            HEADER_LEN + 3 * RECORD_LEN
+            "4 records, DAMAGED: 47 bytes skipped in 1 spans: bytes {last}..{} (truncated",
+            last + 47
         )),
         "{text}"
     );
     assert!(text.contains("1 gaps, 1 records lost"), "{text}");
-    assert!(text.contains("1 transitions"), "{text}");
+    let mut flipped = bytes(&sample());
+    flipped[HEADER_LEN + RECORD_LEN + 40] ^= 0x01;
+    let log = Log::parse(&flipped).unwrap();
+    assert_eq!(log.records.len(), 4);
+    let text = inspect(&log);
+    let at = HEADER_LEN + RECORD_LEN;
+    assert!(
+        text.contains(&format!(
+            "bytes {at}..{} (the CRC does not match)",
+            at + RECORD_LEN
+        )),
+        "{text}"
+    );
 }
 
-/// diff names the first differing record; identical logs (NaN anomalies included) are
-/// identical.
+/// `f32` values print as `f32` (`-245.3974`, not the `f64` of it, `-245.39739990234375`),
+/// times are exact (`2613.9`, not `2613.8999999999996`), fault bits by name, in the
+/// text and in the JSON.
 #[test]
-fn diff_finds_the_first_divergence() {
+fn inspect_prints_values_at_their_precision() {
+    let mut r = sample();
+    r[1].command = WinchCommand::Retrieve { rate_m_s: 245.3974 };
+    r[1].faults = Faults(Faults::STALE_ALPHA | Faults::WINCH_TRACKING);
+    r[4].tick = Tick::new(26_139 + 5);
+    let log = Log::parse(&bytes(&r)).unwrap();
+    let text = inspect(&log);
+    assert!(text.contains("rate        -245.3974 … 3 m/s"), "{text}");
+    assert!(text.contains("(2613.9 s)"), "{text}");
+    assert!(
+        text.contains("faults      stale-alpha+winch-tracking"),
+        "{text}"
+    );
+    let json: serde_json::Value = serde_json::from_str(&inspect_json(&log)).unwrap();
+    assert_eq!(json["rate_m_s"][0].to_string(), "-245.3974");
+    assert_eq!(json["span"]["duration_s"].to_string(), "2613.9");
+    assert_eq!(json["header"]["lambda1"].to_string(), "0.5");
+    assert_eq!(json["faults_seen"], "stale-alpha+winch-tracking");
+    assert_eq!(json["records"], 5);
+    let csv = export_csv(&log);
+    assert!(csv.contains(",2614.4,5,"), "{csv}");
+    assert_eq!(seconds(26_139, 100_000).to_string(), "2613.9");
+}
+
+/// diff names every differing field with its values (no byte-array dumps); identical
+/// logs (NaN anomalies included) are identical.
+#[test]
+fn diff_names_fields_and_values() {
     let mut a = sample();
     a[0].true_anomaly_rad = f32::NAN;
     let la = Log::parse(&bytes(&a)).unwrap();
     assert_eq!(diff(&la, &la.clone()), None);
     let mut b = a.clone();
-    b[2].length_m = 20_001.0;
+    b[2].length_m = 20_001.5;
     let text = diff(&la, &Log::parse(&bytes(&b)).unwrap()).unwrap();
+    let at = HEADER_LEN + 2 * RECORD_LEN;
     assert!(
-        text.starts_with("first divergence at record 2 (tick 30"),
+        text.contains(&format!(
+            "record 2 length_m (byte {}): a 20000, b 20001.5",
+            at + 44
+        )),
         "{text}"
     );
+    assert!(text.contains("record 2 crc"), "{text}");
+    assert!(!text.contains('['), "{text}");
+}
+
+/// A record whose reserved bytes are not zero (CRC fixed: a writer of another version,
+/// or damage the CRC was recomputed over) makes two files differ: every byte counts,
+/// and the reserved bytes are named (before: "identical").
+#[test]
+fn diff_compares_reserved_bytes() {
+    let a = bytes(&sample());
+    let mut b = a.clone();
+    let at = HEADER_LEN + RECORD_LEN;
+    b[at + 26] = 0x01;
+    let crc = tether_controller::log::checksum(&b[at..at + 48]);
+    b[at + 48..at + 52].copy_from_slice(&crc.to_le_bytes());
+    let (la, lb) = (Log::parse(&a).unwrap(), Log::parse(&b).unwrap());
+    let c = compare(&la, &lb);
+    assert!(!c.identical);
+    let fields: Vec<&str> = c.differences.iter().map(|d| d.field.as_str()).collect();
+    assert_eq!(fields, ["reserved", "crc"]);
+    assert_eq!(c.differences[0].b, "0x01 0x00");
+    let json: serde_json::Value = serde_json::from_str(&diff_json(&la, &lb)).unwrap();
+    assert_eq!(json["identical"], false);
+    assert_eq!(json["differences"][0]["field"], "reserved");
 }
 
 /// A header holding a NaN (a damaged or foreign writer's file: the header's CRC covers
 /// the bytes, not their sense) does not make a log differ from itself (found by the
 /// `log_reader` fuzz target: `diff` compared headers as values, and NaN ≠ NaN); a
-/// header that differs by one field still differs.
+/// header that differs by one field still differs, by name.
 #[test]
 fn diff_of_a_nan_header_with_itself_is_none() {
     let mut header = Header::new(&Config::default(), 0);
@@ -104,9 +210,14 @@ fn diff_of_a_nan_header_with_itself_is_none() {
     b.extend_from_slice(&sample()[0].encode());
     let log = Log::parse(&b).unwrap();
     assert_eq!(diff(&log, &log.clone()), None);
-    let mut other = log.clone();
-    other.header.tick_period_us += 1;
-    assert!(diff(&log, &other).unwrap().starts_with("headers differ"));
+    header.tick_period_us += 1;
+    let mut c = header.encode().to_vec();
+    c.extend_from_slice(&sample()[0].encode());
+    let text = diff(&log, &Log::parse(&c).unwrap()).unwrap();
+    assert!(
+        text.contains("header tick_period_us (byte 36): a 100000, b 100001"),
+        "{text}"
+    );
 }
 
 /// CSV export has a header with units and one line per record.
@@ -114,7 +225,7 @@ fn diff_of_a_nan_header_with_itself_is_none() {
 fn export_has_one_line_per_record() {
     let csv = export_csv(&Log::parse(&bytes(&sample())).unwrap());
     assert!(csv.starts_with("tick,t_s,sequence,mode,command,rate_m_s"));
-    assert_eq!(csv.lines().count(), 5);
+    assert_eq!(csv.lines().count(), 6);
 }
 
 /// Records whose ticks decrease (a log joined across a reboot) are inspected without
@@ -123,8 +234,8 @@ fn export_has_one_line_per_record() {
 #[test]
 fn inspect_ticks_going_back() {
     let mut r = sample();
-    r[2].tick = Tick::new(5);
-    r[3].tick = Tick::new(1);
+    r[3].tick = Tick::new(5);
+    r[4].tick = Tick::new(1);
     let text = inspect(&Log::parse(&bytes(&r)).unwrap());
     assert!(
         text.contains("ticks 1–20 (1.9 s); the tick goes back 2 times"),
@@ -137,7 +248,7 @@ fn inspect_ticks_going_back() {
 #[test]
 fn inspect_duplicates_are_not_losses() {
     let s = sample();
-    let dup = vec![s[0], s[1], s[0], s[1]];
+    let dup = vec![s[1], s[2], s[1], s[2]];
     let text = inspect(&Log::parse(&bytes(&dup)).unwrap());
     assert!(
         text.contains("1 gaps, 0 records lost, 1 steps back"),
@@ -164,5 +275,59 @@ fn names_come_from_the_controller() {
     assert_eq!(
         reason_name(&Reason::Stop(StopReason::StaleAlpha)),
         "stop: StaleAlpha"
+    );
+}
+
+/// Every tick's command is rebuilt from the law records alone, bit for bit, for a
+/// controller that ramps, cruises and brakes with the encoder following it: the
+/// replayed rates equal the `Output` commands of 3 000 ticks of reel-to moves between
+/// the limits (ticks with and without a reading).
+#[test]
+fn commands_replay_from_law_records() {
+    let cfg = Config::default().validate().unwrap();
+    let mut ctl = Controller::new(cfg, 7_000.0);
+    let mut length = 7_000.0f32;
+    let (mut records, mut commanded) = (Vec::new(), Vec::new());
+    for k in 0..3_000u64 {
+        let mut inputs = Inputs::default();
+        if k % 3 != 0 {
+            inputs.tether = Some(tether_controller::Reading {
+                value: tether_controller::TetherReading {
+                    length_m: length,
+                    rate_m_s: 0.0,
+                },
+                age_ticks: 0,
+            });
+        }
+        inputs.alpha_rad = Some(tether_controller::Reading {
+            value: 0.1 * k as f32 % 6.0,
+            age_ticks: 0,
+        });
+        if k % 700 == 10 {
+            let target = if (k / 700) % 2 == 0 { 9_500.0 } else { 4_200.0 };
+            inputs.telecommand = Some(tether_controller::Telecommand::Engage(
+                tether_controller::Maneuver::ReelTo { length_m: target },
+            ));
+        }
+        let out = ctl.step(Tick::new(k), &inputs);
+        let v = out.command.signed_rate_m_s();
+        commanded.push(v);
+        length += v * 0.1;
+        records.extend(core::iter::from_fn(|| ctl.log_mut().pop()));
+    }
+    let replayed = commanded_rates(&records, commanded.len() as u64);
+    let moving = commanded.iter().filter(|v| **v != 0.0).count();
+    assert!(moving > 500, "the winch moved in {moving} ticks");
+    for (k, (a, b)) in replayed.iter().zip(&commanded).enumerate() {
+        assert_eq!(
+            a.to_bits(),
+            b.to_bits(),
+            "tick {k}: replayed {a}, commanded {b}"
+        );
+    }
+    let laws = records.iter().filter(|r| r.reason == Reason::Law).count();
+    assert!(
+        laws < moving / 2,
+        "{laws} law records for {moving} moving ticks"
     );
 }

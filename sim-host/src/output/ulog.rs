@@ -9,9 +9,9 @@
 //! What is in it:
 //! - `timeseries`: the SIL time series at its sample rate (the columns of
 //!   `timeseries.csv`, `f64`, and the mode code);
-//! - `winch_command`: every command-log record (tick, sequence, mode, command, rate,
-//!   faults, α, f and l acted on);
-//! - logged strings: every record that is not a law's direction change (mode changes,
+//! - `winch_command`: every command-log record (tick, sequence, mode, command, rate, the
+//!   profile's step per tick, faults, α, f and l acted on);
+//! - logged strings: every record that is not a law record (mode changes,
 //!   telecommands and their verdicts, stops, over-limit conditions, orbit updates), at
 //!   WARNING for refusals and stops and ERROR for safe mode, and the run's outcome;
 //! - parameters: the configuration the log header carries;
@@ -141,7 +141,8 @@ fn mode_code(name: &str) -> u8 {
         .map_or(u8::MAX, |k| k.code())
 }
 
-/// The syslog level of a record's logged string, `None` for a law's direction change.
+/// The syslog level of a record's logged string, `None` for a law record (a change of
+/// the command's profile).
 fn level(reason: &Reason) -> Option<u8> {
     match reason {
         Reason::Law => None,
@@ -178,7 +179,7 @@ pub fn encode(
     ));
     w.format(
         "winch_command:uint64_t timestamp;uint64_t tick;uint32_t sequence;float rate_m_s;\
-         float alpha_rad;float f_rad;float length_m;uint16_t faults;uint8_t mode_code;\
+         float step_m_s;float alpha_rad;float f_rad;float length_m;uint16_t faults;uint8_t mode_code;\
          uint8_t command;",
     );
     w.info("sys_name", "tidal-tether");
@@ -241,6 +242,7 @@ fn emit_record(w: &mut Writer, record: Option<&Record>, t_us: u64) {
     fields.extend_from_slice(&r.sequence.to_le_bytes());
     for x in [
         r.command.signed_rate_m_s(),
+        r.step_m_s,
         r.alpha_rad,
         r.true_anomaly_rad,
         r.length_m,

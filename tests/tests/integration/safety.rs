@@ -2,9 +2,9 @@
 //! appears in the command log with its reason; the same run twice is bit-identical; a
 //! damaged log is read up to its last valid record.
 
-use tether_controller::log::{HEADER_LEN, RECORD_LEN, Reason};
+use tether_controller::log::{Damage, DecodeError, HEADER_LEN, RECORD_LEN, Reason, field};
 use tether_controller::{Limit, StopReason};
-use tether_sim::logbook::{Completeness, Log};
+use tether_sim::logbook::Log;
 use tether_sim::scenario::{self, FaultKind, Scenario, TimedFault};
 use tether_sim::sil::{Flight, RunOptions, fly};
 
@@ -274,38 +274,65 @@ fn same_scenario_and_seed_give_identical_outputs() {
     );
 }
 
-/// A log cut inside its fourth record reads three records and reports truncation at the
-/// byte where the fourth starts; a flipped bit in the second record reads one record and
-/// reports the damage at the second record's first byte.
+/// A damaged log loses only what is damaged. A log cut inside its fourth record keeps
+/// three records and reports the rest as `Truncated` from the byte where the fourth
+/// starts. A flipped mantissa bit of the second record's length (a value every field
+/// check accepts: only the CRC sees it) loses that record alone, reported as
+/// `BadChecksum` over its 52 bytes, and every later record is read. Header damage that
+/// only the CRC sees (a bit of l_max, of μ, of the tension limit) refuses the header
+/// with `BadChecksum`; a bit of the version is `UnsupportedVersion`.
 #[test]
-fn damaged_logs_are_read_to_the_last_valid_record() {
+fn damaged_logs_lose_only_the_damaged_record() {
     let f = flown(&raise(900.0));
     assert!(f.records.len() >= 4, "{} records", f.records.len());
     let whole = Log::parse(&f.log).expect("header");
-    assert_eq!(whole.completeness, Completeness::Complete);
+    assert!(whole.is_complete());
     assert_eq!(whole.records.len(), f.records.len());
 
     let cut = &f.log[..HEADER_LEN + 3 * RECORD_LEN + 17];
     let log = Log::parse(cut).expect("header");
     assert_eq!(log.records.len(), 3);
+    let at = HEADER_LEN + 3 * RECORD_LEN;
     assert_eq!(
-        log.completeness,
-        Completeness::Truncated {
-            at_byte: HEADER_LEN + 3 * RECORD_LEN
-        }
+        log.damage,
+        [Damage {
+            start: at,
+            end: at + 17,
+            error: DecodeError::Truncated
+        }]
     );
 
     let mut flipped = f.log.clone();
-    flipped[HEADER_LEN + RECORD_LEN + 25] ^= 0x10;
+    let second = HEADER_LEN + RECORD_LEN;
+    flipped[second + field::LENGTH.start] ^= 0x01;
     let log = Log::parse(&flipped).expect("header");
-    assert_eq!(log.records.len(), 1);
-    assert!(
-        matches!(log.completeness, Completeness::Malformed { at_byte, .. } if at_byte == HEADER_LEN + RECORD_LEN)
+    assert_eq!(log.records.len(), f.records.len() - 1);
+    assert_eq!(log.records[0], f.records[0]);
+    assert_eq!(log.records[1..], f.records[2..]);
+    assert_eq!(
+        log.damage,
+        [Damage {
+            start: second,
+            end: second + RECORD_LEN,
+            error: DecodeError::BadChecksum
+        }]
     );
 
-    let mut bad_header = f.log.clone();
-    bad_header[5] ^= 1;
-    assert!(Log::parse(&bad_header).is_err());
+    for byte in [25, 43, 62] {
+        let mut bad_header = f.log.clone();
+        bad_header[byte] ^= 1;
+        assert_eq!(
+            Log::parse(&bad_header).map(|_| ()).unwrap_err(),
+            DecodeError::BadChecksum,
+            "header byte {byte}"
+        );
+    }
+    let mut bad_version = f.log.clone();
+    bad_version[4] ^= 1;
+    assert_eq!(
+        Log::parse(&bad_version).map(|_| ()).unwrap_err(),
+        DecodeError::UnsupportedVersion
+    );
 }
 
 /// Every built-in scenario's command log reads back complete with the flight code's own
@@ -317,7 +344,7 @@ fn every_builtin_log_reads_back_complete() {
         s.duration_s = s.duration_s.min(600.0);
         let f = flown(&s);
         let log = Log::parse(&f.log).expect("header");
-        assert_eq!(log.completeness, Completeness::Complete, "{name}");
+        assert!(log.is_complete(), "{name}: {:?}", log.damage);
         assert_eq!(log.records.len(), f.records.len(), "{name}");
     }
 }

@@ -1,0 +1,126 @@
+//! The command log as a record of every winch command, and the log tool on damaged logs.
+//!
+//! - Every built-in flown for up to 6 000 s, sampled every tick: each tick's commanded
+//!   rate, rebuilt from `commands.log` alone (`logbook::commanded_rates`: the law
+//!   records' rates and profile steps), equals the time series' `command_rate_m_s` bit
+//!   for bit. Catches a controller that logs only direction changes (the ±400 m/s of
+//!   raise-apsides never appeared), a step that is not the limiter's a·Δt, and a
+//!   reconstruction that is close but not exact.
+//! - `log export` of a damaged log writes the valid records, warns on stderr with the
+//!   damaged byte range and exits 3 (invalid input); `log inspect --json` and
+//!   `log diff --json` print JSON.
+
+use std::process::Command;
+use tether_sim::logbook::{self, Log};
+use tether_sim::scenario::{BUILTIN, builtin};
+use tether_sim::sil::{RunOptions, fly};
+
+const BIN: &str = env!("CARGO_BIN_EXE_tether-sim");
+
+#[test]
+fn every_tick_command_is_rebuilt_from_the_log() {
+    for (name, _) in BUILTIN {
+        let mut s = builtin(name).unwrap();
+        s.duration_s = s.duration_s.min(6_000.0);
+        let options = RunOptions {
+            sample_period_s: s.tick_s(),
+            progress: None,
+            interrupt: None,
+        };
+        let flight = fly(&s, &options).unwrap();
+        let log = Log::parse(&flight.log).unwrap();
+        assert!(log.is_complete(), "{name}: {:?}", log.damage);
+        assert_eq!(
+            flight.rows.len() as u64,
+            flight.ticks,
+            "{name}: a row every tick"
+        );
+        let rates = logbook::commanded_rates(&log.records, flight.ticks);
+        let mut moving = 0;
+        for (k, (row, rebuilt)) in flight.rows.iter().zip(&rates).enumerate() {
+            let commanded = row.command_rate_m_s as f32;
+            assert_eq!(
+                rebuilt.to_bits(),
+                commanded.to_bits(),
+                "{name}, tick {k}: rebuilt {rebuilt}, commanded {commanded}"
+            );
+            moving += usize::from(commanded != 0.0);
+        }
+        assert!(moving > 100, "{name}: the winch moved in {moving} ticks");
+    }
+}
+
+fn raise_apsides_log(dir: &std::path::Path) -> Vec<u8> {
+    let mut s = builtin("raise-apsides").unwrap();
+    s.duration_s = 700.0;
+    let options = RunOptions {
+        sample_period_s: 10.0,
+        progress: None,
+        interrupt: None,
+    };
+    let bytes = fly(&s, &options).unwrap().log;
+    std::fs::create_dir_all(dir).unwrap();
+    bytes
+}
+
+#[test]
+fn damaged_log_export_warns_and_exits_3() {
+    let dir = std::env::temp_dir().join(format!("tether-log-tool-{}", std::process::id()));
+    let good = raise_apsides_log(&dir);
+    let records = Log::parse(&good).unwrap().records.len();
+    let mut bad = good.clone();
+    let at = tether_controller::log::HEADER_LEN + 2 * tether_controller::log::RECORD_LEN;
+    bad[at + 40] ^= 0x01;
+    let (good_path, bad_path) = (dir.join("good.log"), dir.join("bad.log"));
+    std::fs::write(&good_path, &good).unwrap();
+    std::fs::write(&bad_path, &bad).unwrap();
+
+    let out = Command::new(BIN)
+        .args(["log", "export", "--csv"])
+        .arg(&bad_path)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(3));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let span = format!("bytes {at}..{}", at + tether_controller::log::RECORD_LEN);
+    assert!(
+        stderr.contains(&span) && stderr.contains("damaged"),
+        "{stderr}"
+    );
+    let csv = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        csv.lines().count(),
+        records,
+        "every record but the damaged one"
+    );
+
+    let ok = Command::new(BIN)
+        .args(["log", "export", "--csv"])
+        .arg(&good_path)
+        .output()
+        .unwrap();
+    assert_eq!(ok.status.code(), Some(0));
+    assert!(ok.stderr.is_empty());
+
+    let inspect = Command::new(BIN)
+        .args(["log", "inspect", "--json"])
+        .arg(&bad_path)
+        .output()
+        .unwrap();
+    assert_eq!(inspect.status.code(), Some(0));
+    let json: serde_json::Value = serde_json::from_slice(&inspect.stdout).unwrap();
+    assert_eq!(json["damage"][0]["start"], at);
+    assert_eq!(json["records"], records - 1);
+
+    let diff = Command::new(BIN)
+        .args(["log", "diff", "--json"])
+        .arg(&good_path)
+        .arg(&bad_path)
+        .output()
+        .unwrap();
+    assert_eq!(diff.status.code(), Some(1));
+    let json: serde_json::Value = serde_json::from_slice(&diff.stdout).unwrap();
+    assert_eq!(json["identical"], false);
+    assert_eq!(json["differences"][0]["field"], "f_rad");
+    let _ = std::fs::remove_dir_all(&dir);
+}
