@@ -2,40 +2,44 @@
 //!
 //! The first byte picks the mode: the rest as it is, or (bit 0 set, to get past the
 //! CRCs) with the harness writing the right CRC into the header and into every whole
-//! record slot after it. Checked, beyond "no panic" of `Header::decode`, `RecordReader`, `Log::parse`,
-//! `inspect`, `export_csv` and `diff`:
+//! record slot after it, and (bit 1 set) the sync word at the start of each slot first.
+//! Checked, beyond "no panic" of `Header::decode`, `RecordReader`, `Log::parse`,
+//! `inspect`, `inspect_json`, `export_csv` and `diff`:
 //! - a decoded header encodes back to the first `HEADER_LEN` bytes;
-//! - record i is read from offset `HEADER_LEN + i·RECORD_LEN` and encodes back to those
-//!   bytes; the reader stops at the end of the bytes or at the damage offset it reports,
-//!   which is where the next record starts, `Truncated` exactly when fewer than
-//!   `RECORD_LEN` bytes remain;
-//! - `Log::parse` keeps the same records and reports the same completeness;
+//! - the reader's items cover the bytes after the header exactly once, in order: a
+//!   record encodes back to the `RECORD_LEN` bytes where it was read; a damaged span
+//!   starts where the previous item ended, is not empty, and ends at the end of the
+//!   bytes or where the next record is read; `Truncated` only for a span that reaches
+//!   the end with fewer than `RECORD_LEN` bytes at its start;
+//! - `Log::parse` keeps the same records and damage;
 //! - the CSV has one row per record below its header row; a log does not differ from
-//!   itself (`diff`).
+//!   itself (`diff`, `compare`).
 #![no_main]
 
-use crc::{CRC_32_ISO_HDLC, Crc};
 use libfuzzer_sys::fuzz_target;
-use tether_controller::log::{DecodeError, HEADER_LEN, Header, RECORD_LEN, RecordReader};
-use tether_sim::logbook::{Completeness, Log, diff, export_csv, inspect};
+use tether_controller::log::{
+    DecodeError, HEADER_LEN, Header, RECORD_LEN, RecordReader, SYNC, checksum,
+};
+use tether_sim::logbook::{Log, compare, diff, export_csv, inspect, inspect_json};
 
-/// CRC of the log (the controller's `CRC32`): CRC-32/ISO-HDLC.
-const CRC32: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
-
-/// Writes the CRC of the header and of every whole record slot after it.
-fn fill_crcs(bytes: &mut [u8]) {
-    let fill = |chunk: &mut [u8]| {
+/// Writes the sync word (if `sync`) and the CRC of the header and of every whole record
+/// slot after it.
+fn fill(bytes: &mut [u8], sync: bool) {
+    let crc = |chunk: &mut [u8]| {
         let at = chunk.len() - 4;
-        let crc = CRC32.checksum(&chunk[..at]);
-        chunk[at..].copy_from_slice(&crc.to_le_bytes());
+        let c = checksum(&chunk[..at]);
+        chunk[at..].copy_from_slice(&c.to_le_bytes());
     };
     if bytes.len() < HEADER_LEN {
         return;
     }
     let (header, records) = bytes.split_at_mut(HEADER_LEN);
-    fill(header);
+    crc(header);
     for record in records.chunks_exact_mut(RECORD_LEN) {
-        fill(record);
+        if sync {
+            record[..SYNC.len()].copy_from_slice(&SYNC);
+        }
+        crc(record);
     }
 }
 
@@ -45,7 +49,7 @@ fuzz_target!(|input: &[u8]| {
     };
     let mut owned = rest.to_vec();
     if mode & 1 != 0 {
-        fill_crcs(&mut owned);
+        fill(&mut owned, mode & 2 != 0);
     }
     let data = &owned[..];
     let header = match Header::decode(data) {
@@ -62,44 +66,52 @@ fuzz_target!(|input: &[u8]| {
         "header does not re-encode"
     );
 
-    let (_, mut reader) = RecordReader::new(data).expect("the header decoded");
-    let mut count = 0;
-    for record in reader.by_ref() {
-        let at = HEADER_LEN + count * RECORD_LEN;
-        assert_eq!(
-            record.encode()[..],
-            data[at..at + RECORD_LEN],
-            "record {count} does not re-encode"
-        );
-        count += 1;
-    }
-    let next = HEADER_LEN + count * RECORD_LEN;
-    let completeness = match reader.damage_offset() {
-        None => {
-            assert_eq!(next, data.len(), "the reader stopped early without damage");
-            Completeness::Complete
-        }
-        Some((at_byte, error)) => {
-            assert_eq!(at_byte, next, "damage reported away from the next record");
-            assert_eq!(
-                error == DecodeError::Truncated,
-                data.len() - next < RECORD_LEN,
-                "{error:?} with {} bytes left",
-                data.len() - next
-            );
-            match error {
-                DecodeError::Truncated => Completeness::Truncated { at_byte },
-                error => Completeness::Malformed { at_byte, error },
+    let (_, reader) = RecordReader::new(data).expect("the header decoded");
+    let items: Vec<_> = reader.collect();
+    let mut at = HEADER_LEN;
+    let (mut records, mut damage) = (Vec::new(), Vec::new());
+    for (i, item) in items.iter().enumerate() {
+        match item {
+            Ok(record) => {
+                assert_eq!(
+                    record.encode()[..],
+                    data[at..at + RECORD_LEN],
+                    "record at byte {at} does not re-encode"
+                );
+                at += RECORD_LEN;
+                records.push(*record);
+            }
+            Err(d) => {
+                assert_eq!(d.start, at, "damage away from where the last item ended");
+                assert!(d.end > d.start, "an empty damaged span");
+                let next_is_record = matches!(items.get(i + 1), Some(Ok(_)));
+                assert!(
+                    d.end == data.len() || next_is_record,
+                    "damage ends at {} inside the bytes, not at a record",
+                    d.end
+                );
+                if d.error == DecodeError::Truncated {
+                    assert!(data.len() - d.start < RECORD_LEN && d.end == data.len());
+                }
+                at = d.end;
+                damage.push(*d);
             }
         }
-    };
+    }
+    assert_eq!(at, data.len(), "the items do not cover the bytes");
 
     let log = Log::parse(data).expect("the header decoded");
-    assert_eq!(log.records.len(), count);
-    assert_eq!(log.completeness, completeness);
+    assert_eq!(log.records.len(), records.len());
+    assert_eq!(log.damage, damage);
     assert_eq!(log.header.encode(), header.encode());
     let _ = inspect(&log);
+    let _ = inspect_json(&log);
     let csv = export_csv(&log);
-    assert_eq!(csv.lines().count(), count + 1, "one CSV row per record");
+    assert_eq!(
+        csv.lines().count(),
+        records.len() + 1,
+        "one CSV row per record"
+    );
     assert_eq!(diff(&log, &log), None, "a log differs from itself");
+    assert!(compare(&log, &log).identical);
 });

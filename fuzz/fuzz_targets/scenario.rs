@@ -10,7 +10,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use tether_sim::logbook::{Completeness, Log};
+use tether_sim::logbook::Log;
 use tether_sim::scenario::Scenario;
 use tether_sim::sil::{RunOptions, fly};
 
@@ -49,7 +49,7 @@ fuzz_target!(|data: &[u8]| {
         flight.ticks
     );
     let log = Log::parse(&flight.log).expect("the flight's log has a header");
-    assert_eq!(log.completeness, Completeness::Complete);
+    assert!(log.is_complete(), "{:?}", log.damage);
     assert_eq!(log.records.len(), flight.records.len());
     for (read, flown) in log.records.iter().zip(&flight.records) {
         assert_eq!(read.encode(), flown.encode());

@@ -25,7 +25,7 @@ mod read;
 /// The transitions of the bang-bang laws and their switching-phase errors.
 mod switching;
 
-pub use commands::{commanded_rates, ticks_covered};
+pub use commands::{commanded_rates, rate_extremes, ticks_covered};
 pub use diff::{Comparison, Difference, compare, diff, diff_json};
 pub use export::export_csv;
 pub use gaps::{Gap, gaps, tick_steps_back};

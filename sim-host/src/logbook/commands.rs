@@ -37,3 +37,41 @@ pub fn ticks_covered(records: &[Record]) -> u64 {
         .max()
         .unwrap_or(0)
 }
+
+/// Ticks of ramps [`rate_extremes`] replays at most, in all: a writer's ramps are at most
+/// 2·v_max/(a·Δt) ticks long (4 000 for raise-apsides), a damaged or foreign log's could
+/// run for 2⁶⁴ ticks.
+const REPLAY_BUDGET_TICKS: u64 = 1 << 24;
+
+/// The lowest and highest commanded rate over every tick the law records rebuild, m/s:
+/// each law record's rate, and the last rate of each ramp before the next law record
+/// (a ramp is monotonic, so its ends are its extremes), replayed as the controller
+/// added it. Ramps beyond [`REPLAY_BUDGET_TICKS`] in all count by their first rate only.
+pub fn rate_extremes(records: &[Record]) -> Option<(f32, f32)> {
+    let laws: Vec<&Record> = records.iter().filter(|r| r.reason == Reason::Law).collect();
+    let mut budget = REPLAY_BUDGET_TICKS;
+    let mut range: Option<(f32, f32)> = None;
+    let mut include = |v: f32| {
+        range = Some(range.map_or((v, v), |(lo, hi)| (lo.min(v), hi.max(v))));
+    };
+    for (i, r) in laws.iter().enumerate() {
+        let rate = r.command.signed_rate_m_s();
+        include(rate);
+        let next = laws.get(i + 1).map(|n| n.tick.count());
+        let Some(span) = next.and_then(|n| n.checked_sub(r.tick.count())) else {
+            continue;
+        };
+        if r.step_m_s == 0.0 || span < 2 {
+            continue;
+        }
+        let n = (span - 1).min(budget);
+        budget -= n;
+        let mut profile = Profile::starting(rate, r.step_m_s);
+        let mut last = rate;
+        for _ in 0..n {
+            last = profile.next_rate();
+        }
+        include(last);
+    }
+    range
+}

@@ -1,6 +1,6 @@
 use super::{
-    Gap, Log, commanded_rates, fault_names, gaps, mode_name, reason_name, seconds, switches,
-    tick_steps_back, ticks_covered,
+    Gap, Log, fault_names, gaps, mode_name, rate_extremes, reason_name, seconds, switches,
+    tick_steps_back,
 };
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -145,7 +145,6 @@ pub struct Switching {
 pub fn inspection(log: &Log) -> Inspection {
     let h = log.header;
     let (by_command, by_mode, by_reason) = counts(&log.records);
-    let rates = commanded_rates(&log.records, ticks_covered(&log.records));
     Inspection {
         format_version: FORMAT_VERSION,
         record_len: RECORD_LEN,
@@ -170,7 +169,7 @@ pub fn inspection(log: &Log) -> Inspection {
         by_command,
         by_mode,
         by_reason,
-        rate_m_s: extremes(rates.iter().copied()),
+        rate_m_s: rate_extremes(&log.records),
         length_m: extremes(log.records.iter().map(|r| r.length_m)),
         faults_seen: fault_names(Faults(log.records.iter().fold(0, |f, r| f | r.faults.0))),
         stale_alpha_stops: log

@@ -304,7 +304,7 @@ fn damaged_logs_lose_only_the_damaged_record() {
 
     let mut flipped = f.log.clone();
     let second = HEADER_LEN + RECORD_LEN;
-    flipped[second + field::LENGTH.start] ^= 0x01;
+    flipped[second + field::record::LENGTH.start] ^= 0x01;
     let log = Log::parse(&flipped).expect("header");
     assert_eq!(log.records.len(), f.records.len() - 1);
     assert_eq!(log.records[0], f.records[0]);
