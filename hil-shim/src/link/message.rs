@@ -49,9 +49,9 @@ pub const LOG_RECORDS_MAX: usize = 5;
 /// Most log-record bytes one command message carries: whole records only.
 pub const LOG_BYTES_MAX: usize = LOG_RECORDS_MAX * tether_controller::log::RECORD_LEN;
 
-/// Most payload bytes of any message: the largest [`CommandMessage`] (304 bytes with a
-/// full log, see the test `largest_command_is_304_bytes_and_fits`) rounded up.
-pub const PAYLOAD_LEN_MAX: usize = 320;
+/// Most payload bytes of any message: the largest [`CommandMessage`] (344 bytes with a
+/// full log, see the test `largest_command_is_344_bytes_and_fits`) rounded up.
+pub const PAYLOAD_LEN_MAX: usize = 352;
 
 /// Longest configuration field name a refusal carries, bytes (the longest `Config` field
 /// name has 28).
@@ -349,13 +349,13 @@ mod tests {
         assert_eq!(tension.age_ticks, 2);
     }
 
-    /// The largest command body is 304 bytes: tick 10 (a `u64::MAX` varint), winch
+    /// The largest command body is 344 bytes: tick 10 (a `u64::MAX` varint), winch
     /// command 5, mode 6 (a maneuver with its `f32`), health 61 (11 counters and the
-    /// episode count at 5 varint bytes each, the state 1), log 222 (a 2-byte length and
-    /// five 44-byte records). It fits [`PAYLOAD_LEN_MAX`], on which every buffer size of
+    /// episode count at 5 varint bytes each, the state 1), log 262 (a 2-byte length and
+    /// five 52-byte records of log format 2). It fits [`PAYLOAD_LEN_MAX`], on which every buffer size of
     /// the link rests; the exact figure catches an encoding change.
     #[test]
-    fn largest_command_is_304_bytes_and_fits() {
+    fn largest_command_is_344_bytes_and_fits() {
         let mut command = fixture::command_body(u64::MAX);
         command.mode = Mode::Maneuver(Maneuver::Freeze {
             amplitude_m_s2: -1.0,
@@ -366,7 +366,7 @@ mod tests {
         command.log.resize(LOG_BYTES_MAX, 0xFF).unwrap();
         let mut buffer = [0_u8; PAYLOAD_LEN_MAX];
         let len = Message::Command(command).emit(&mut buffer).unwrap();
-        assert_eq!(len, 304);
+        assert_eq!(len, 344);
     }
 
     /// The largest sensor body is 95 bytes: tick 10, α 10 and tension 10 (tag, `f32`, age
