@@ -1,4 +1,4 @@
-use tether_controller::log::{Profile, Reason, Record};
+use tether_controller::log::{Header, Profile, Reason, Record};
 
 /// The commanded signed rate of every tick `0..ticks`, m/s, rebuilt from the law records
 /// alone: a law record gives its tick's rate and the profile's step; every other tick is
@@ -38,16 +38,25 @@ pub fn ticks_covered(records: &[Record]) -> u64 {
         .unwrap_or(0)
 }
 
-/// Ticks of ramps [`rate_extremes`] replays at most, in all: a writer's ramps are at most
-/// 2·v_max/(a·Δt) ticks long (4 000 for raise-apsides), a damaged or foreign log's could
-/// run for 2⁶⁴ ticks.
-const REPLAY_BUDGET_TICKS: u64 = 1 << 24;
+/// Ticks of ramps [`rate_extremes`] replays at most, in all (a 30-day raise-apsides log
+/// has about 4 × 10⁶).
+const REPLAY_BUDGET_TICKS: u64 = 1 << 23;
 
 /// The lowest and highest commanded rate over every tick the law records rebuild, m/s:
 /// each law record's rate, and the last rate of each ramp before the next law record
 /// (a ramp is monotonic, so its ends are its extremes), replayed as the controller
-/// added it. Ramps beyond [`REPLAY_BUDGET_TICKS`] in all count by their first rate only.
-pub fn rate_extremes(records: &[Record]) -> Option<(f32, f32)> {
+/// added it. A writer's ramp lasts at most 2·v_max/(a·Δt) + 2 ticks of the header's
+/// winch (then it has reached ±v_max and a law record follows), so a longer one (a
+/// damaged or foreign log, whose ticks may be 2⁶⁴ apart) is replayed that far only, and
+/// ramps beyond [`REPLAY_BUDGET_TICKS`] in all count by their first rate.
+pub fn rate_extremes(records: &[Record], header: &Header) -> Option<(f32, f32)> {
+    let longest_ramp =
+        2.0 * f64::from(header.winch_rate_max_m_s) / f64::from(header.accel_step_m_s()).abs() + 2.0;
+    let longest_ramp = if longest_ramp.is_finite() {
+        longest_ramp.min(REPLAY_BUDGET_TICKS as f64) as u64
+    } else {
+        0
+    };
     let laws: Vec<&Record> = records.iter().filter(|r| r.reason == Reason::Law).collect();
     let mut budget = REPLAY_BUDGET_TICKS;
     let mut range: Option<(f32, f32)> = None;
@@ -64,7 +73,7 @@ pub fn rate_extremes(records: &[Record]) -> Option<(f32, f32)> {
         if r.step_m_s == 0.0 || span < 2 {
             continue;
         }
-        let n = (span - 1).min(budget);
+        let n = (span - 1).min(longest_ramp).min(budget);
         budget -= n;
         let mut profile = Profile::starting(rate, r.step_m_s);
         let mut last = rate;

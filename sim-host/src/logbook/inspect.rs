@@ -169,7 +169,7 @@ pub fn inspection(log: &Log) -> Inspection {
         by_command,
         by_mode,
         by_reason,
-        rate_m_s: rate_extremes(&log.records),
+        rate_m_s: rate_extremes(&log.records, &log.header),
         length_m: extremes(log.records.iter().map(|r| r.length_m)),
         faults_seen: fault_names(Faults(log.records.iter().fold(0, |f, r| f | r.faults.0))),
         stale_alpha_stops: log
