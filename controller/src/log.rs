@@ -69,10 +69,10 @@
 //! its sync word, CRC or a field check to the next sync word that starts a valid record
 //! (or the end of the bytes), so one damaged record loses only itself.
 //!
-//! Parameters: [`LOG_CAPACITY`](crate::log::LOG_CAPACITY). The `crc` crate provides the
-//! table-driven CRC (1 KiB of table in flash).
+//! Parameters: [`LOG_CAPACITY`](crate::log::LOG_CAPACITY). The `crc` crate computes the CRC bit by bit (`NoTable`:
+//! no 1 KiB table in flash; the CRC runs when the log is drained, not in the step).
 
-use crc::{CRC_32_ISO_HDLC, Crc};
+use crc::{CRC_32_ISO_HDLC, Crc, NoTable};
 use heapless::Deque;
 
 use crate::config::Config;
@@ -115,7 +115,7 @@ pub const SYNC: [u8; 4] = *b"TTRC";
 /// Build id written into the header: the crate version, zero padded to 8 bytes.
 pub const BUILD_ID: [u8; 8] = build_id(env!("CARGO_PKG_VERSION"));
 
-const CRC32: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
+const CRC32: Crc<u32, NoTable> = Crc::<u32, NoTable>::new(&CRC_32_ISO_HDLC);
 
 /// CRC-32/ISO-HDLC of `bytes`, the checksum of the header and of every record (a tool
 /// that builds or repairs a log computes it with this).
