@@ -536,6 +536,7 @@ impl Controller {
             sequence: 0,
             mode_code: self.mode.code(),
             command: self.last_command,
+            step_m_s: self.profile.step_m_s(),
             reason: Reason::Stop(reason),
             faults: self.faults,
             alpha_rad: self.spin.estimate(now, &self.cfg).alpha_rad,

@@ -51,9 +51,9 @@ pub const LOG_RECORDS_MAX: usize = 5;
 /// Most log-record bytes one command message carries: whole records only.
 pub const LOG_BYTES_MAX: usize = LOG_RECORDS_MAX * tether_controller::log::RECORD_LEN;
 
-/// Most payload bytes of any message: the largest [`CommandMessage`] (309 bytes with a
-/// full log, see the test `largest_command_is_309_bytes_and_fits`) rounded up.
-pub const PAYLOAD_LEN_MAX: usize = 320;
+/// Most payload bytes of any message: the largest [`CommandMessage`] (349 bytes with a
+/// full log, see the test `largest_command_is_349_bytes_and_fits`) rounded up.
+pub const PAYLOAD_LEN_MAX: usize = 352;
 
 /// Longest configuration field name a refusal carries, bytes (the longest `Config` field
 /// name has 28).
@@ -367,14 +367,14 @@ mod tests {
         assert_eq!(tension.age_ticks, 2);
     }
 
-    /// The largest command body is 309 bytes: tick 10 (a `u64::MAX` varint), winch
+    /// The largest command body is 349 bytes: tick 10 (a `u64::MAX` varint), winch
     /// command 5, mode 6 (a maneuver with its `f32`), expected efficiency 5 (tag and
     /// `f32`), health 61 (11 counters and the
-    /// episode count at 5 varint bytes each, the state 1), log 222 (a 2-byte length and
-    /// five 44-byte records). It fits [`PAYLOAD_LEN_MAX`], on which every buffer size of
-    /// the link rests; the exact figure catches an encoding change.
+    /// episode count at 5 varint bytes each, the state 1), log 262 (a 2-byte length and
+    /// five 52-byte records of log format 2). It fits [`PAYLOAD_LEN_MAX`], on which every
+    /// buffer size of the link rests; the exact figure catches an encoding change.
     #[test]
-    fn largest_command_is_309_bytes_and_fits() {
+    fn largest_command_is_349_bytes_and_fits() {
         let mut command = fixture::command_body(u64::MAX);
         command.mode = Mode::Maneuver(Maneuver::Freeze {
             amplitude_m_s2: -1.0,
@@ -386,7 +386,7 @@ mod tests {
         command.log.resize(LOG_BYTES_MAX, 0xFF).unwrap();
         let mut buffer = [0_u8; PAYLOAD_LEN_MAX];
         let len = Message::Command(command).emit(&mut buffer).unwrap();
-        assert_eq!(len, 309);
+        assert_eq!(len, 349);
     }
 
     /// The largest sensor body is 95 bytes: tick 10, α 10 and tension 10 (tag, `f32`, age

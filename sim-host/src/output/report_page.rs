@@ -5,7 +5,7 @@
 //! The page is built from the files of the output folder, so `tether-sim report DIR`
 //! rebuilds it for any folder a run wrote.
 
-use crate::logbook::{Completeness, Log};
+use crate::logbook::Log;
 use crate::output::events::{self, Event};
 use crate::output::figures::RUN_FIGURES;
 use crate::output::report::{self, Summary};
@@ -268,7 +268,7 @@ fn events_section(log: Option<&[u8]>) -> String {
                 );
         }
     };
-    if !matches!(log.completeness, Completeness::Complete) {
+    if !log.damage.is_empty() {
         out += "<p class=\"note\">commands.log is damaged: only its valid records are listed \
                 (<code>tether-sim log inspect</code> says where)</p>\n";
     }
