@@ -144,12 +144,14 @@ impl SpinTracker {
             return;
         };
         // After a gap longer than the timeout the coasted state is not trusted: restart.
+        // The gap runs to when this measurement was taken, not to its arrival: readings
+        // that all arrive late by the same age below the timeout are 1 tick apart.
         let timeout = u64::from(c.alpha_timeout_ticks);
+        let taken = Tick::new(now.count().saturating_sub(u64::from(m.age_ticks)));
         // A clock that went backwards makes the gap unknown: restart too.
-        if self
-            .last_seen
-            .is_some_and(|t| now.since(t).is_none_or(|gap| gap >= timeout))
-        {
+        if self.last_seen.is_some_and(|t| {
+            now.since(t).is_none() || taken.since(t).is_some_and(|gap| gap >= timeout)
+        }) {
             self.measurements = 0;
             self.rate_rad_s = 0.0;
         }
@@ -177,9 +179,7 @@ impl SpinTracker {
         if !self.rate_rad_s.is_finite() {
             self.rate_rad_s = 0.0;
         }
-        self.last_seen = Some(Tick::new(
-            now.count().saturating_sub(u64::from(m.age_ticks)),
-        ));
+        self.last_seen = Some(taken);
     }
 
     /// The current estimate.

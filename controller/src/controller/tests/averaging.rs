@@ -69,3 +69,36 @@ fn idle_engage_keeping_law_too_long_refused() {
     );
     assert!(w.records().iter().any(|r| r.reason == refused));
 }
+
+/// |α̇| = 0.02 rad/s at 7 km is 0.0098 rad/s referred to 10 km, below 20·ḟ_max = 0.022:
+/// orbit laws refused; once engaged, slowing the spin stops them.
+#[test]
+fn idle_engage_orbit_law_spin_too_slow_refused() {
+    let mut w = default_world();
+    w.spin_rate = 0.02;
+    w.run(200);
+    let out = w.command(Telecommand::Engage(Maneuver::LowerApsides));
+    assert_eq!(out.mode, Mode::Idle);
+    let refused = Reason::Telecommand(
+        CommandKind::Engage(5),
+        Verdict::Rejected(Rejection::LawRefused(StopReason::SpinTooSlow)),
+    );
+    assert!(w.records().iter().any(|r| r.reason == refused));
+}
+
+#[test]
+fn maneuver_spin_slows_stops_orbit_law() {
+    let mut w = default_world();
+    assert_eq!(
+        w.command(Telecommand::Engage(Maneuver::LowerApsides)).mode,
+        Mode::Maneuver(Maneuver::LowerApsides)
+    );
+    w.spin_rate = 0.02;
+    let out = w.run(300);
+    assert_eq!(out.mode, Mode::Hold);
+    assert!(
+        w.records()
+            .iter()
+            .any(|r| r.reason == Reason::Stop(StopReason::SpinTooSlow))
+    );
+}

@@ -78,39 +78,6 @@ fn tick_backwards_old_reading_is_stale() {
     assert!(!w.run(1).faults.contains(Faults::STALE_LENGTH));
 }
 
-/// Every law, already flying (the worlds below engage each one and check it flies).
-fn engaged(law: usize) -> World {
-    let tidal = TidalModel::new(0.5, MU as f32);
-    let force = tidal.radial_force_m_s2(7.0e6, 7_000.0);
-    let maneuvers = [
-        Maneuver::RaiseApsides,
-        Maneuver::LowerApsides,
-        Maneuver::AdvancePerigee,
-        Maneuver::RegressPerigee,
-        Maneuver::KeepForce { force_m_s2: force },
-        Maneuver::Freeze {
-            amplitude_m_s2: force,
-        },
-        Maneuver::ReelTo { length_m: 9_000.0 },
-        Maneuver::SpinUp {
-            target_rate_rad_s: 1.0,
-        },
-        Maneuver::SpinDown {
-            target_rate_rad_s: 0.001,
-        },
-    ];
-    let m = maneuvers[law % maneuvers.len()];
-    let mut w = if matches!(m, Maneuver::SpinUp { .. } | Maneuver::SpinDown { .. }) {
-        spin_world()
-    } else {
-        default_world()
-    };
-    assert_eq!(w.command(Telecommand::Engage(m)).mode, Mode::Maneuver(m));
-    w.run(5);
-    w.records();
-    w
-}
-
 /// One tick's encoder as a plant-consistent rig may deliver it: the true length now, the
 /// true length of `age` ticks ago with that age, nothing, or a non-finite value.
 #[derive(Clone, Copy, Debug)]
@@ -196,6 +163,57 @@ proptest! {
                 (c.tether_min_m - m..=c.tether_max_m + m).contains(&w.length_m),
                 "l = {}", w.length_m
             );
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// Arbitrary input streams (NaN, ∞, stale, out-of-range, random telecommands and
+    /// orbit updates; `f32::ANY` draws NaN and ∞), fed through a winch that follows the
+    /// commands: every command is finite and within ±v_max, and the consistent winch
+    /// stays inside [l_min − m, l_max + m] (m = `LENGTH_MARGIN_M`, plus 1 mm of f32
+    /// rounding). Every mode change and every
+    /// telecommand is logged in its step.
+    #[test]
+    fn any_inputs_command_stays_inside_limits(
+        steps in prop::collection::vec(
+            (any_reading(), any::<bool>(), any_reading(), any_orbit(), any_telecommand(), prop::num::f32::ANY),
+            1..300,
+        )
+    ) {
+        let cfg = Config::default().validate().unwrap();
+        let mut ctl = Controller::new(cfg, 7_000.0);
+        let mut l = 7_000.0f32;
+        let mut mode = Mode::Idle;
+        let mut v = 0.0f32;
+        for (k, (alpha, encoder_ok, tension, orbit, tc, noise)) in steps.into_iter().enumerate() {
+            let measured = if noise.is_finite() { l } else { noise };
+            let inputs = Inputs {
+                alpha_rad: alpha,
+                tether: encoder_ok.then_some(Reading { value: TetherReading { length_m: measured, rate_m_s: v }, age_ticks: 0 }),
+                tension_n: tension,
+                orbit,
+                telecommand: tc,
+            };
+            let out = ctl.step(Tick::new(k as u64), &inputs);
+            v = out.command.signed_rate_m_s();
+            prop_assert!(v.is_finite() && v.abs() <= 50.0);
+            l += v * 0.1;
+            let m = LENGTH_MARGIN_M + 1e-3;
+            prop_assert!((4_000.0 - m..=10_000.0 + m).contains(&l), "l = {}", l);
+            // Every mode change is logged in the same step with its new mode, and every
+            // telecommand leaves a record (accepted or rejected).
+            let records: Vec<Record> = core::iter::from_fn(|| ctl.log_mut().pop()).collect();
+            if out.mode != mode {
+                prop_assert!(records.iter().any(|r| r.mode_code == out.mode.code() && r.reason != Reason::Law));
+            }
+            if tc.is_some() {
+                prop_assert!(records.iter().any(|r| matches!(r.reason, Reason::Telecommand(..))));
+            }
+            prop_assert_eq!(out.log_dropped, 0);
+            mode = out.mode;
         }
     }
 }

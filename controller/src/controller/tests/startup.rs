@@ -99,3 +99,17 @@ fn boot_without_alpha_is_stale() {
         Some(Reason::Stop(StopReason::StaleAlpha))
     );
 }
+
+/// No input at all at tick 0: hold, idle, and every staleness bit set.
+#[test]
+fn idle_no_inputs_holds() {
+    let cfg = Config::default().validate().unwrap();
+    let mut ctl = Controller::new(cfg, 7_000.0);
+    let out = ctl.step(Tick::new(0), &Inputs::default());
+    assert_eq!(out.command, WinchCommand::Hold);
+    assert_eq!(out.mode, Mode::Idle);
+    assert!(
+        out.faults
+            .contains(Faults::STALE_ALPHA | Faults::STALE_LENGTH | Faults::STALE_ORBIT)
+    );
+}
