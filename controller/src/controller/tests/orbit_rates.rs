@@ -141,29 +141,33 @@ fn slow_winch() -> Config {
     }
 }
 
-/// Whether `share` (measured / ideal) is the expected efficiency η: the law's η uses
-/// the perigee ḟ, the widest ramp, so the measured share may exceed it slightly (the
-/// mean ramp is narrower); it must lie in [η − 0.01, η + 0.03]. Measured against
-/// η = 0.923: raise 0.936, lower 0.934, advance 0.939, regress 0.932; instantaneous
-/// switching would give 1.
+/// Whether `share` (measured / ideal) is what the law promises, its expected efficiency
+/// η, or up to 3 % more: the law's η uses the perigee ḟ, the widest ramp, so the measured
+/// share exceeds it slightly (the mean ramp is narrower), and it must never fall short of
+/// it. Measured against η = 0.923: raise 0.9355 (1.0139 η), lower 0.9341 (1.0123 η),
+/// advance 0.9392 (1.0179 η), regress 0.9316 (1.0096 η); instantaneous switching would
+/// give 1.
 fn share_is_efficiency(share: f64, eta: f32) -> bool {
-    let eta = f64::from(eta);
-    share > eta - 0.01 && share < eta + 0.03
+    let promised = share / f64::from(eta);
+    (1.0..1.03).contains(&promised)
 }
 
 /// Table 3 through the whole controller (tracker, Kepler, centred transitions, limiter)
 /// on the averaged model, over the second orbit after engagement: a rises (lowering:
 /// falls) by the instantaneous-switching prediction of Eq 27 times the expected
 /// efficiency (`share_is_efficiency`; the acceleration phases and the
-/// (1 + e cos f)⁻² weight are outside the ramp model).
+/// (1 + e cos f)⁻² weight are outside the ramp model); ȧ/ė = 2ea/(1 − e²) to 1e-4
+/// (measured 1.7e-5). Table 3 also turns ω (Eq 29 over its schedule: the two halves do
+/// not cancel), by a share of the ideal that depends on where the transitions sit:
+/// within 3 % of the measured 0.871 (raise) and 0.836 (lower).
 #[test]
 fn maneuver_apsides_rate_matches_eq27() {
-    for (maneuver, sign) in [
-        (Maneuver::RaiseApsides, 1.0),
-        (Maneuver::LowerApsides, -1.0),
+    for (maneuver, sign, omega_share) in [
+        (Maneuver::RaiseApsides, 1.0, 0.871),
+        (Maneuver::LowerApsides, -1.0, 0.836),
     ] {
         let run = second_orbit_on_averaged_model(maneuver, slow_winch());
-        let (ideal, _) = eq27_29_per_orbit(bang_bang(maneuver));
+        let (ideal, ideal_omega) = eq27_29_per_orbit(bang_bang(maneuver));
         let eta = run.efficiency.unwrap();
         assert!(run.da_m * sign > 0.0, "{maneuver:?}: Δa = {}", run.da_m);
         assert!(run.de * sign > 0.0, "{maneuver:?}: Δe = {}", run.de);
@@ -173,11 +177,16 @@ fn maneuver_apsides_rate_matches_eq27() {
             "{maneuver:?}: Δa {} vs {ideal}, η {eta}",
             run.da_m
         );
-        // ȧ/ė = 2ea/(1 − e²) (Eqs 27, 28), to 1 % (e, a drift over the orbit).
         let ratio = run.da_m / run.de / (2.0 * RUN_E * RUN_A_M / (1.0 - RUN_E * RUN_E));
         assert!(
-            (ratio - 1.0).abs() < 0.01,
+            (ratio - 1.0).abs() < 1e-4,
             "{maneuver:?}: ȧ/ė ratio {ratio}"
+        );
+        let omega = run.dw_rad / ideal_omega / omega_share;
+        assert!(
+            (omega - 1.0).abs() < 0.03,
+            "{maneuver:?}: Δω {} vs ideal {ideal_omega}",
+            run.dw_rad
         );
     }
 }
@@ -203,9 +212,9 @@ fn maneuver_perigee_rate_matches_eq29() {
 }
 
 /// Section V.B, constant F_r = C (the force of 7 km at the mean radius): over an orbit a
-/// and e stay put to 1e-3 of what Table 3 moves them (measured 3e-6), and ω drifts as
-/// Eq 29 with F_r = C predicts, to 0.5 % (measured 0.03 %; the length is solved every
-/// tick and the limiter tracks it within a few mm).
+/// and e stay put to 1e-5 of what Table 3 moves them (measured 2.6e-6 and 2.7e-6), and ω
+/// drifts as Eq 29 with F_r = C predicts, to 0.1 % (measured 0.028 %; the length is solved
+/// every tick and the limiter tracks it within a few mm).
 #[test]
 fn maneuver_keep_force_holds_a_e_and_drifts_omega_per_eq29() {
     let c = series_force(RUN_A_M, 7_000.0);
@@ -217,28 +226,28 @@ fn maneuver_keep_force_holds_a_e_and_drifts_omega_per_eq29() {
     );
     let raise = second_orbit_on_averaged_model(Maneuver::RaiseApsides, Config::default());
     assert!(
-        run.da_m.abs() < 0.01 * raise.da_m.abs(),
+        run.da_m.abs() < 1e-5 * raise.da_m.abs(),
         "Δa {} vs Table 3 {}",
         run.da_m,
         raise.da_m
     );
     assert!(
-        run.de.abs() < 0.01 * raise.de.abs(),
+        run.de.abs() < 1e-5 * raise.de.abs(),
         "Δe {} vs Table 3 {}",
         run.de,
         raise.de
     );
     let (_, dw) = eq27_29_per_orbit(|_, _| c);
     assert!(
-        ((run.dw_rad - dw) / dw).abs() < 0.02,
+        ((run.dw_rad - dw) / dw).abs() < 1e-3,
         "Δω {} vs {dw}",
         run.dw_rad
     );
 }
 
 /// Section V.B, frozen orbit F_r = A(1 + e cos f)²: over an orbit a, e and ω all stay
-/// put, each to 1e-3 of the change Table 3 (a, e) or the constant-force law (ω) makes
-/// (measured: ω 2.5e-4 of the constant-force drift, a and e ~2e-6 of Table 3).
+/// put: a and e to 1e-5 of the change Table 3 makes (measured 2.0e-6 and 1.8e-6), ω to
+/// 1e-3 of the constant-force law's drift (measured 2.5e-4).
 #[test]
 fn maneuver_freeze_holds_a_e_omega() {
     let g = (1.0 + RUN_E).powi(2);
@@ -257,10 +266,10 @@ fn maneuver_freeze_holds_a_e_omega() {
     );
     let raise = second_orbit_on_averaged_model(Maneuver::RaiseApsides, Config::default());
     assert!(run.efficiency.is_some(), "frozen law refused");
-    assert!(run.da_m.abs() < 0.01 * raise.da_m.abs(), "Δa {}", run.da_m);
-    assert!(run.de.abs() < 0.01 * raise.de.abs(), "Δe {}", run.de);
+    assert!(run.da_m.abs() < 1e-5 * raise.da_m.abs(), "Δa {}", run.da_m);
+    assert!(run.de.abs() < 1e-5 * raise.de.abs(), "Δe {}", run.de);
     assert!(
-        run.dw_rad.abs() < 0.01 * keep.dw_rad.abs(),
+        run.dw_rad.abs() < 1e-3 * keep.dw_rad.abs(),
         "Δω {} vs constant force {}",
         run.dw_rad,
         keep.dw_rad
