@@ -160,16 +160,22 @@ fn frame_cut_in_half_is_rejected_and_next_accepted() {
     assert_eq!(*rx.counters(), counters(1, expected));
 }
 
-/// Reception starting in the middle of a frame (receiver switched on late).
+/// Reception starting in the middle of a frame (receiver switched on late): the tail's
+/// first byte, 0x5A, is read as a COBS code pointing 90 bytes on, past the delimiter 40
+/// bytes later, so the run is rejected as `Framing` and counted there alone; the next
+/// frame is accepted.
 #[test]
 fn tail_of_frame_is_rejected_and_next_accepted() {
     let mut rx = target();
     let mut stream = SENSOR_SEQ_0[SENSOR_SEQ_0.len() / 2..].to_vec();
     stream.extend_from_slice(&SENSOR_SEQ_1);
     let verdicts = feed(&mut rx, &stream);
-    assert_eq!(verdicts.len(), 2);
-    assert!(verdicts[0].is_err());
-    assert_eq!(verdicts[1], accepted(1, 8));
+    assert_eq!(verdicts, vec![Err(ReceiveError::Framing), accepted(1, 8)]);
+    let expected = RxCounters {
+        framing: 1,
+        ..RxCounters::default()
+    };
+    assert_eq!(*rx.counters(), counters(1, expected));
 }
 
 /// Every single-bit flip of every non-delimiter byte of a frame is rejected (CRC-32C
