@@ -47,25 +47,61 @@ fn gravity(mu: f64, x: f64, y: f64) -> (f64, f64) {
     (k * x, k * y)
 }
 
-impl<L: LengthProfile> ODE<f64, Masses> for TwoMasses<'_, L> {
-    fn diff(&self, t: f64, y: &Masses, dydt: &mut Masses) {
+impl<L: LengthProfile> TwoMasses<'_, L> {
+    /// The gravity of the two masses, (g1, g2), at the state `y`.
+    fn gravities(&self, y: &Masses) -> ((f64, f64), (f64, f64)) {
         let (l1, l2) = (self.lambda1, 1.0 - self.lambda1);
-        let [cx, cy, dx, dy, cvx, cvy, dvx, dvy] = *y;
-        let (g1x, g1y) = gravity(self.mu, cx - l2 * dx, cy - l2 * dy);
-        let (g2x, g2y) = gravity(self.mu, cx + l1 * dx, cy + l1 * dy);
-        let dist = dx.hypot(dy);
+        let [cx, cy, dx, dy, ..] = *y;
+        (
+            gravity(self.mu, cx - l2 * dx, cy - l2 * dy),
+            gravity(self.mu, cx + l1 * dx, cy + l1 * dy),
+        )
+    }
+
+    /// The bracket of the multiplier, τ/(λ1λ2)·|d| (module doc), stabilized.
+    fn bracket(&self, t: f64, y: &Masses) -> f64 {
+        let [_, _, dx, dy, _, _, dvx, dvy] = *y;
+        let ((g1x, g1y), (g2x, g2y)) = self.gravities(y);
         let tether = self.length.at(t);
         let (l, l_dot) = (tether.length_m, tether.rate_m_s);
         let c = 0.5 * (dx * dx + dy * dy - l * l);
         let c_dot = dx * dvx + dy * dvy - l * l_dot;
         let beta = BAUMGARTE_RATE_RAD_S;
-        let bracket = dx * (g2x - g1x) + dy * (g2y - g1y) + dvx * dvx + dvy * dvy
+        dx * (g2x - g1x) + dy * (g2y - g1y) + dvx * dvx + dvy * dvy
             - l * tether.accel_m_s2
             - l_dot * l_dot
             + 2.0 * beta * c_dot
-            + beta * beta * c;
+            + beta * beta * c
+    }
+
+    /// The tether tension per unit total mass at time `t` and state `y`: the Lagrange
+    /// multiplier τ = λ1λ2·bracket/|d| of the length constraint (module doc), N/kg.
+    pub fn tension_n_kg(&self, t: f64, y: &Masses) -> f64 {
+        let (l1, l2) = (self.lambda1, 1.0 - self.lambda1);
+        l1 * l2 * self.bracket(t, y) / y[2].hypot(y[3])
+    }
+
+    /// The mechanical energy per unit total mass of the two masses at `y`: ½|Ṙc|² +
+    /// ½λ1λ2|ḋ|² − μλ1/|R1| − μλ2/|R2|, J/kg (no tether model enters it).
+    pub fn energy_j_kg(&self, y: &Masses) -> f64 {
+        let (l1, l2) = (self.lambda1, 1.0 - self.lambda1);
+        let [cx, cy, dx, dy, cvx, cvy, dvx, dvy] = *y;
+        let r1 = (cx - l2 * dx).hypot(cy - l2 * dy);
+        let r2 = (cx + l1 * dx).hypot(cy + l1 * dy);
+        0.5 * (cvx * cvx + cvy * cvy) + 0.5 * l1 * l2 * (dvx * dvx + dvy * dvy)
+            - self.mu * l1 / r1
+            - self.mu * l2 / r2
+    }
+}
+
+impl<L: LengthProfile> ODE<f64, Masses> for TwoMasses<'_, L> {
+    fn diff(&self, t: f64, y: &Masses, dydt: &mut Masses) {
+        let (l1, l2) = (self.lambda1, 1.0 - self.lambda1);
+        let [_, _, dx, dy, cvx, cvy, dvx, dvy] = *y;
+        let ((g1x, g1y), (g2x, g2y)) = self.gravities(y);
+        let dist = dx.hypot(dy);
         // τ/(λ1λ2) u = bracket/|d| · d/|d|
-        let k = bracket / (dist * dist);
+        let k = self.bracket(t, y) / (dist * dist);
         *dydt = [
             cvx,
             cvy,

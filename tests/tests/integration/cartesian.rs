@@ -111,6 +111,56 @@ fn moving_tether_matches_cartesian_masses() {
     assert!(worst.iter().all(|&d| d <= 1e-9), "{worst:?}");
 }
 
+/// Eq 17's tension and Eq 8's energy (with its ½λ1λ2 l̇² term) of the polar plant against
+/// the Cartesian model's own: the Lagrange multiplier of its length constraint and the
+/// kinetic plus potential energy of its two masses, which share no formula with the
+/// plant's diagnostics. The tether breathes 20 ± 5 km with period 1000 s, so l̈ reaches
+/// ±0.2 m/s² and l̇ ±31 m/s; sampled every 20 s over 3000 s. Measured: tension to
+/// 5.0e-14 relative (bound 2e-13), energy to 4.2e-7 J/kg (bound 2e-6), while the λ1λ2 l̈
+/// term is up to 7.4e-3 of the tension and the ½λ1λ2 l̇² term up to 123 J/kg: dropping
+/// either fails by ten orders of magnitude.
+#[test]
+fn moving_tether_tension_and_energy_match_cartesian() {
+    let length = Breathing {
+        mean_m: 20e3,
+        amplitude_m: 5e3,
+        period_s: 1000.0,
+    };
+    let params = earth();
+    let s0 = start(0.02, 0.4, SPIN_RAD_S);
+    let tether0 = length.at(0.0);
+    let y0 = masses(&s0, tether0.length_m, tether0.rate_m_s);
+    let times: Vec<f64> = (1..=150).map(|k| 20.0 * f64::from(k)).collect();
+    let model = TwoMasses {
+        mu: params.mu_m3_s2(),
+        lambda1: params.lambda1(),
+        length: &length,
+    };
+    let reference = integrate(&model, y0, &times, RTOL_CARTESIAN);
+    let mut p = plant(length.clone(), s0, RTOL_POLAR);
+    let reduced = params.lambda1() * (1.0 - params.lambda1());
+    let (mut tension, mut energy, mut accel_term, mut rate_term) =
+        (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
+    for (t, cart) in times.iter().zip(&reference) {
+        p.advance_to(*t).expect("no event");
+        let (d, tether) = (p.diagnostics(), p.tether());
+        let tau = model.tension_n_kg(*t, cart);
+        tension = tension.max(((d.tension_n_kg - tau) / tau).abs());
+        energy = energy.max((d.energy_j_kg - model.energy_j_kg(cart)).abs());
+        accel_term = accel_term.max((reduced * tether.accel_m_s2 / tau).abs());
+        rate_term = rate_term.max(0.5 * reduced * tether.rate_m_s * tether.rate_m_s);
+    }
+    eprintln!(
+        "MEASURE tension {tension:e} energy {energy:e} accel {accel_term:e} rate {rate_term}"
+    );
+    assert!(tension <= 2e-13, "tension differs by {tension:e} relative");
+    assert!(energy <= 2e-6, "energy differs by {energy:e} J/kg");
+    assert!(
+        accel_term > 1e-3 && rate_term > 100.0,
+        "{accel_term} {rate_term}"
+    );
+}
+
 impl Clone for Breathing {
     fn clone(&self) -> Self {
         Self { ..*self }

@@ -56,36 +56,66 @@ fn ratio(full: Option<f64>, averaged: Option<f64>) -> f64 {
     full.expect("measured") / averaged.expect("predicted")
 }
 
+/// Whether `value` lies within `band` (relative) of `measured`.
+fn near(value: f64, measured: f64, band: f64) -> bool {
+    ((value - measured) / measured).abs() < band
+}
+
+/// The median |error| of the midpoints of the flight's length transitions against the
+/// law's ideal switching phases, read from its command log (`logbook::switches`, what
+/// `log inspect` reports), rad; the median leaves out the first, partial transition at
+/// engagement.
+fn median_switching_error_rad(flight: &Flight) -> f64 {
+    let mut errors: Vec<f64> = tether_sim::logbook::switches(&flight.records)
+        .iter()
+        .map(|s| s.error_rad.abs())
+        .collect();
+    assert!(errors.len() >= 5, "{} transitions", errors.len());
+    errors.sort_by(f64::total_cmp);
+    errors[errors.len() / 2]
+}
+
 /// Four orbits of the raise-apsides scenario (a = 7 000 km, e = 0.024).
 const FOUR_ORBITS_S: f64 = 4.0 * 5_828.5;
 
-/// Table 3, [ȧ]max: mean a and e grow together; ȧ within 10 % of Eq 27 under the same
-/// ramped schedule (measured +0.9 %: the spin-phase exchange of the fast length changes,
-/// which the averaged model leaves out, moves it by a per cent or two);
-/// ȧ/ė = 2ea/(1 − e²) within 10 %, so p stays put (Section V.A).
+/// Table 3, [ȧ]max: mean a and e grow together; ȧ within 2 % of its measured ratio to
+/// Eq 27 under the same ramped schedule (measured 1.0086: the spin-phase exchange of the
+/// fast length changes, which the averaged model leaves out, moves it by about a per
+/// cent); ȧ/ė = 2ea/(1 − e²) within 2 % of the measured 1.0158, so p stays put
+/// (Section V.A). Table 3 also turns ω (Eq 29 over its schedule): within 3 % of the
+/// measured 1.068 of the averaged rate. The transitions are centred on f = 0, π: the
+/// median logged switching-phase error is at most 1e-3 rad (measured 5.0e-4). With the
+/// transitions not centred (no look-ahead) ȧ falls to 0.959, ω̇ rises to 11.1× the
+/// averaged rate and the median error to 0.33 rad.
 #[test]
 fn raise_apsides_raises_a_and_e_at_the_averaged_rate() {
-    let (_, summary) = run("raise-apsides", FOUR_ORBITS_S, None);
+    let (flight, summary) = run("raise-apsides", FOUR_ORBITS_S, None);
     let (full, avg) = rates(&summary);
     assert!(
         full.a_m_per_h.unwrap() > 0.0 && full.e_per_day.unwrap() > 0.0,
         "{full:?}"
     );
     let r = ratio(full.a_m_per_h, avg.a_m_per_h);
-    assert!((r - 1.0).abs() < 0.10, "ȧ full/averaged = {r}");
+    assert!(near(r, 1.0086, 0.02), "ȧ full/averaged = {r}");
     let i = summary.initial.unwrap();
     let coupling = 2.0 * i.e * i.a_m / (1.0 - i.e * i.e);
     let measured = full.a_m_per_h.unwrap() / 3_600.0 / (full.e_per_day.unwrap() / 86_400.0);
     assert!(
-        (measured / coupling - 1.0).abs() < 0.10,
+        near(measured / coupling, 1.0158, 0.02),
         "ȧ/ė = {measured}, 2ea/(1−e²) = {coupling}"
     );
+    let w = ratio(full.omega_deg_per_s, avg.omega_deg_per_s);
+    assert!(near(w, 1.068, 0.03), "ω̇ full/averaged = {w}");
+    let error = median_switching_error_rad(&flight);
+    assert!(error <= 1e-3, "median switching error {error} rad");
 }
 
-/// Table 3, [ȧ]min: the reverse schedule lowers a and e at the averaged rate (10 %).
+/// Table 3, [ȧ]min: the reverse schedule lowers a and e at the averaged rate (within 2 %
+/// of the measured 1.0070), turns ω at 1.111 of the averaged rate (3 %), and centres its
+/// transitions (median error at most 1e-3 rad, measured 5.0e-4).
 #[test]
 fn lower_apsides_lowers_a_and_e() {
-    let (_, summary) = run(
+    let (flight, summary) = run(
         "raise-apsides",
         FOUR_ORBITS_S,
         Some(SelectableMode::LowerApsides),
@@ -96,28 +126,37 @@ fn lower_apsides_lowers_a_and_e() {
         "{full:?}"
     );
     let r = ratio(full.a_m_per_h, avg.a_m_per_h);
-    assert!((r - 1.0).abs() < 0.10, "ȧ full/averaged = {r}");
+    assert!(near(r, 1.0070, 0.02), "ȧ full/averaged = {r}");
+    let w = ratio(full.omega_deg_per_s, avg.omega_deg_per_s);
+    assert!(near(w, 1.111, 0.03), "ω̇ full/averaged = {w}");
+    let error = median_switching_error_rad(&flight);
+    assert!(error <= 1e-3, "median switching error {error} rad");
 }
 
-/// Table 4, [ω̇]max: ω advances within 5 % of Eq 29 (measured +0.7 %) while mean a moves
-/// by less than 5 % of what Table 3 achieves with the same tether (measured 1.7 %).
+/// Table 4, [ω̇]max: ω advances within 2 % of the measured 1.0069 of Eq 29, while mean a
+/// moves by at most 0.6 m/h (measured 0.576; Table 3 moves it by 50.9 m/h with this
+/// tether), and the transitions are centred on f = π/2, 3π/2 (median error at most
+/// 6e-3 rad, measured 4.9e-3).
 #[test]
 fn advance_perigee_advances_omega_and_keeps_a() {
-    let (_, summary) = run("advance-perigee", FOUR_ORBITS_S, None);
+    let (flight, summary) = run("advance-perigee", FOUR_ORBITS_S, None);
     let (full, avg) = rates(&summary);
     let r = ratio(full.omega_deg_per_s, avg.omega_deg_per_s);
     assert!(
-        full.omega_deg_per_s.unwrap() > 0.0 && (r - 1.0).abs() < 0.05,
+        full.omega_deg_per_s.unwrap() > 0.0 && near(r, 1.0069, 0.02),
         "ω̇ full/averaged = {r}"
     );
     assert!(
-        full.a_m_per_h.unwrap().abs() < 0.05 * 50.9,
+        full.a_m_per_h.unwrap().abs() < 0.6,
         "ȧ = {:?} m/h",
         full.a_m_per_h
     );
+    let error = median_switching_error_rad(&flight);
+    assert!(error <= 6e-3, "median switching error {error} rad");
 }
 
-/// Table 4, [ω̇]min: the reverse schedule regresses ω at the averaged rate (5 %).
+/// Table 4, [ω̇]min: the reverse schedule regresses ω within 2 % of the measured 1.0067
+/// of the averaged rate.
 #[test]
 fn regress_perigee_regresses_omega() {
     let (_, summary) = run(
@@ -128,32 +167,36 @@ fn regress_perigee_regresses_omega() {
     let (full, avg) = rates(&summary);
     let r = ratio(full.omega_deg_per_s, avg.omega_deg_per_s);
     assert!(
-        full.omega_deg_per_s.unwrap() < 0.0 && (r - 1.0).abs() < 0.05,
+        full.omega_deg_per_s.unwrap() < 0.0 && near(r, 1.0067, 0.02),
         "ω̇ full/averaged = {r}"
     );
 }
 
 /// Table 2, ΔL > 0 (this settles the sign of the table's '1+'/'1−' reading on the full
-/// model): h_s grows. The rate lies between what the law promises (the averaged rate times
-/// its expected efficiency, less 5 %) and the instantaneous-switching ideal (plus 5 %):
-/// measured 1.001 of the ideal against a promised 0.938, so the controller's ramp model
-/// is conservative by 6 % since its look-ahead uses the mean spin rate of the transition.
+/// model): h_s grows, at 1.0017 of the instantaneous-switching rate (the averaged rate)
+/// against the 0.939 the law promises: the ramp model is conservative by 6.7 % since the
+/// look-ahead uses the mean spin rate of the transition, α̇·l/l_mid. Band: 2.5 % around
+/// the measured ratio, and a median logged switching-phase error (in α) of at most
+/// 0.055 rad (measured 0.0524). With the look-ahead at α̇ itself the ratio falls to
+/// 0.9455.
 #[test]
 fn spin_up_increases_spin_momentum_at_the_averaged_rate() {
-    assert_spin_law_between_promise_and_ideal("spin-up", 1.0);
+    assert_spin_law_at_measured_rate("spin-up", 1.0, 1.0017, 0.055);
 }
 
-/// Table 2, ΔL < 0: the reverse schedule lowers h_s, between the promised and the ideal
-/// rate as above (measured 1.004 of the ideal, promised 0.950).
+/// Table 2, ΔL < 0: the reverse schedule lowers h_s at 1.0039 of the averaged rate
+/// (promised 0.950; with the look-ahead at α̇: 0.9422), band as above, median switching
+/// error at most 0.057 rad (measured 0.0544).
 #[test]
 fn spin_down_decreases_spin_momentum_at_the_averaged_rate() {
-    assert_spin_law_between_promise_and_ideal("spin-down", -1.0);
+    assert_spin_law_at_measured_rate("spin-down", -1.0, 1.0039, 0.057);
 }
 
-/// The Table 2 rate has the sign `sign` and lies between the law's promise (averaged rate
-/// × expected efficiency − 5 %) and the instantaneous-switching ideal (+ 5 %).
-fn assert_spin_law_between_promise_and_ideal(name: &str, sign: f64) {
-    let (_, summary) = run(name, 3_000.0, None);
+/// The Table 2 rate has the sign `sign`, is never below what the law promises (averaged
+/// rate × expected efficiency), lies within 2.5 % of `measured` times the averaged rate,
+/// and the median switching-phase error is at most `error_max_rad`.
+fn assert_spin_law_at_measured_rate(name: &str, sign: f64, measured: f64, error_max_rad: f64) {
+    let (flight, summary) = run(name, 3_000.0, None);
     let (full, avg) = rates(&summary);
     let r = ratio(
         full.spin_momentum_per_orbit_m2_s,
@@ -169,14 +212,21 @@ fn assert_spin_law_between_promise_and_ideal(name: &str, sign: f64) {
         "{full:?}"
     );
     assert!(
-        (0.95 * promised..1.05).contains(&r),
+        r >= promised,
         "Δh_s full/averaged = {r}, promised {promised}"
     );
+    assert!(
+        near(r, measured, 0.025),
+        "Δh_s full/averaged = {r}, measured {measured}, promised {promised}"
+    );
+    let error = median_switching_error_rad(&flight);
+    assert!(error <= error_max_rad, "median switching error {error} rad");
 }
 
 /// Section V.B with constant F_r: mean a holds within 0.1 m/h (Table 3 moves it by 50 m/h
-/// with this tether; measured 0.01) and e within 1e-5 per day, while ω regresses at the
-/// Eq 29 rate within 2 % (measured 0.1 %): constant F_r is not constant l.
+/// with this tether; measured 0.0065) and e within 1e-5 per day (measured 4e-7), while ω
+/// regresses at the Eq 29 rate within 0.5 % (measured 0.15 %): constant F_r is not
+/// constant l.
 #[test]
 fn hold_apsides_holds_a_and_e_and_regresses_omega() {
     let (_, summary) = run("hold-apsides", FOUR_ORBITS_S, None);
@@ -193,7 +243,7 @@ fn hold_apsides_holds_a_and_e_and_regresses_omega() {
     );
     let r = ratio(full.omega_deg_per_s, avg.omega_deg_per_s);
     assert!(
-        full.omega_deg_per_s.unwrap() < 0.0 && (r - 1.0).abs() < 0.02,
+        full.omega_deg_per_s.unwrap() < 0.0 && (r - 1.0).abs() < 0.005,
         "ω̇ full/averaged = {r}"
     );
 }

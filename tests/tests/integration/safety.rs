@@ -122,6 +122,57 @@ fn raise_tension_spike_ends_in_safe_mode() {
     assert_eq!(f.rows.last().map(|r| r.mode.as_str()), Some("safe"));
 }
 
+/// The plant's own tension trips the limit, no spike injected: the first retrieval of
+/// raise-apsides (180 → 20 km from 10 s) spins the tether up to a peak tension of 85 MN
+/// (measured 8.5e7 N, the bound 3 % around it) at the short length. With the limit at
+/// 90 % of that peak the controller goes to safe mode on the very tick whose tension
+/// reading (the Eq 17 truth the sensor passes on) first exceeds the limit, logs
+/// `OverLimit(Tension)` once, deploys toward l_max and ends the run in safe mode. The
+/// built-in limit of 1e9 N is 12 times the peak and never trips.
+#[test]
+fn raise_own_tension_over_limit_ends_in_safe_mode() {
+    let fly_every_tick = |s: &Scenario| {
+        fly(
+            s,
+            &RunOptions {
+                sample_period_s: 0.1,
+                progress: None,
+                interrupt: None,
+            },
+        )
+        .expect("run starts")
+    };
+    let free = fly_every_tick(&raise(1_000.0));
+    let peak = free.rows.iter().map(|r| r.tension_n).fold(0.0, f64::max);
+    assert!((peak / 8.5e7 - 1.0).abs() < 0.03, "peak tension {peak} N");
+    assert!(first(&free, Reason::OverLimit(Limit::Tension)).is_none());
+    let mut s = raise(1_000.0);
+    s.controller.tension_max_n = 0.9 * peak;
+    let limit = s.controller.tension_max_n as f32;
+    let over = free
+        .rows
+        .iter()
+        .find(|r| r.tension_n as f32 > limit)
+        .map(|r| r.t_s)
+        .expect("the free run passes the limit");
+    let f = fly_every_tick(&s);
+    assert!(f.faults_injected == 0 && s.faults.is_empty());
+    let at = first(&f, Reason::OverLimit(Limit::Tension)).expect("over-limit logged");
+    assert!(
+        (at - over).abs() < 1e-6,
+        "logged at {at} s, over the limit at {over} s"
+    );
+    let logged = f
+        .records
+        .iter()
+        .filter(|r| r.reason == Reason::OverLimit(Limit::Tension))
+        .count();
+    assert_eq!(logged, 1);
+    let after: Vec<_> = f.rows.iter().filter(|r| r.t_s > at + 1.0).collect();
+    assert!(after.iter().all(|r| r.mode == "safe"));
+    assert!(after.iter().any(|r| r.command == "deploy"));
+}
+
 /// The winch stalls at 2 900 s, in the cruise of the deployment at apogee (planned
 /// 400 m/s). The runner's stall commands 0 m/s to the winch model, which brakes at its
 /// 2 m/s² limit, so the encoder rate falls 0.2 m/s per tick below the plan. With the
