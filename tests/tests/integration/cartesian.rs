@@ -150,9 +150,6 @@ fn moving_tether_tension_and_energy_match_cartesian() {
         accel_term = accel_term.max((reduced * tether.accel_m_s2 / tau).abs());
         rate_term = rate_term.max(0.5 * reduced * tether.rate_m_s * tether.rate_m_s);
     }
-    eprintln!(
-        "MEASURE tension {tension:e} energy {energy:e} accel {accel_term:e} rate {rate_term}"
-    );
     assert!(tension <= 2e-13, "tension differs by {tension:e} relative");
     assert!(energy <= 2e-6, "energy differs by {energy:e} J/kg");
     assert!(
