@@ -281,6 +281,57 @@ fn sequence_wraps_around() {
     assert_eq!(rx.counters().lost, 0);
 }
 
+/// The edge of serial-number order: a sequence 2³¹ − 1 ahead of the last accepted one is
+/// newer (accepted, 2³¹ − 2 frames counted lost); one 2³¹ ahead is as far behind as
+/// ahead, and is rejected as replayed.
+#[test]
+fn sequence_half_range_ahead_is_the_limit() {
+    let mut out = [0_u8; ENCODED_LEN_MAX];
+    let mut frame = |sequence: u32| {
+        let len = encode_frame(&fixture::sensor(1), sequence, &mut out).unwrap();
+        out[..len].to_vec()
+    };
+    let half = i32::MAX as u32;
+    let mut rx = target();
+    feed(&mut rx, &frame(5));
+    assert_eq!(feed(&mut rx, &frame(5 + half)), vec![accepted(5 + half, 1)]);
+    assert_eq!(rx.counters().lost, half - 1);
+    let mut rx = target();
+    feed(&mut rx, &frame(5));
+    assert_eq!(
+        feed(&mut rx, &frame(5 + half + 1)),
+        vec![Err(ReceiveError::Replayed {
+            sequence: 5 + half + 1,
+            last: 5
+        })]
+    );
+}
+
+/// Every rejection reads as its cause, with its context.
+#[test]
+fn errors_display_their_cause() {
+    assert_eq!(ReceiveError::Crc.to_string(), "CRC mismatch");
+    assert_eq!(
+        ReceiveError::Version(2).to_string(),
+        "protocol version 2, expected 1"
+    );
+    assert_eq!(
+        ReceiveError::Replayed {
+            sequence: 1,
+            last: 2
+        }
+        .to_string(),
+        "sequence 1 not newer than 2"
+    );
+    assert_eq!(
+        crate::link::frame::FrameError::Truncated.to_string(),
+        format!(
+            "frame shorter than {} bytes",
+            crate::link::frame::HEADER_LEN + crate::link::frame::CRC_LEN
+        )
+    );
+}
+
 #[test]
 fn unknown_kind_is_rejected_and_counted() {
     let mut rx = target();
