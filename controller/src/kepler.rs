@@ -442,3 +442,24 @@ mod tests {
         assert_eq!(Orbit::from_fix(&bad, MU, 0.1), Err(OrbitError::NotFinite));
     }
 }
+
+/// Orbit states for the tests of the modules that read one (the laws, the safety checks).
+#[cfg(test)]
+pub(crate) mod fixture {
+    use super::OrbitState;
+
+    /// A circular 7 000 km orbit at perigee (f = 0), n = ḟ = 1.08e-3 rad/s.
+    pub(crate) fn orbit_7000_km() -> OrbitState {
+        OrbitState {
+            mean_anomaly_rad: 0.0,
+            true_anomaly_rad: 0.0,
+            radius_m: 7.0e6,
+            true_anomaly_rate_rad_s: 1.08e-3,
+            semi_major_axis_m: 7.0e6,
+            eccentricity: 0.0,
+            argument_of_perigee_rad: 0.0,
+            mean_motion_rad_s: 1.08e-3,
+            max_true_anomaly_rate_rad_s: 1.08e-3,
+        }
+    }
+}

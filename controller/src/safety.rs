@@ -250,21 +250,8 @@ mod tests {
     use super::*;
     use crate::config::Config;
     use crate::input::{Elements, Reading};
+    use crate::kepler::fixture::orbit_7000_km;
     use crate::time::Tick;
-
-    fn orbit() -> OrbitState {
-        OrbitState {
-            mean_anomaly_rad: 0.0,
-            true_anomaly_rad: 0.0,
-            radius_m: 7.0e6,
-            true_anomaly_rate_rad_s: 1.08e-3,
-            semi_major_axis_m: 7.0e6,
-            eccentricity: 0.0,
-            argument_of_perigee_rad: 0.0,
-            mean_motion_rad_s: 1.08e-3,
-            max_true_anomaly_rate_rad_s: 1.08e-3,
-        }
-    }
 
     fn fresh(rate: f32, length: f32) -> (SpinEstimate, TetherEstimate) {
         (
@@ -291,7 +278,7 @@ mod tests {
             inputs: &inputs,
             spin,
             tether,
-            orbit: Some(orbit()),
+            orbit: Some(orbit_7000_km()),
             winch_off_plan: false,
             longest_length_m: 10_000.0,
         };
@@ -409,7 +396,7 @@ mod tests {
                 ..spin
             },
             tether,
-            orbit: Some(orbit()),
+            orbit: Some(orbit_7000_km()),
             winch_off_plan: false,
             longest_length_m: 10_000.0,
         };
@@ -423,7 +410,7 @@ mod tests {
     fn averaging_refers_to_the_longest_length() {
         let cfg = Config::default().validate().unwrap();
         let (spin, _) = fresh(0.02, 10_000.0);
-        let o = Some(orbit());
+        let o = Some(orbit_7000_km());
         assert!(!spin_fast_enough(spin, 10_000.0, 10_000.0, o, &cfg));
         assert!(spin_fast_enough(spin, 10_000.0, 9_000.0, o, &cfg));
         assert!(!spin_fast_enough(spin, 10_000.0, 9_000.0, None, &cfg));
