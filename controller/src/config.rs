@@ -666,23 +666,37 @@ mod tests {
         // 0.1 × (6 371 km + 300 km) in f32, and 4 − 2 × 0.2.
         assert_eq!(shown(Field::TetherMaxM), "(4000, 667100]");
         assert_eq!(shown(Field::RateGain), "(0, 3.6)");
+        // Each refusal names the field and says what is wrong with it.
         let with = |f: fn(&mut Config)| {
             let mut c = Config::default();
             f(&mut c);
-            c.validate().map(|_| ())
+            c.validate().map(|_| ()).map_err(|e| (e.field, e.problem))
         };
+        let range = |field| Err((field, Problem::OutOfRange));
         assert!(with(|c| c.winch_rate_max_m_s = WINCH_LIMIT_MAX).is_ok());
-        assert!(with(|c| c.winch_rate_max_m_s = 10_001.0).is_err());
+        assert_eq!(
+            with(|c| c.winch_rate_max_m_s = 10_001.0),
+            range("winch_rate_max_m_s")
+        );
         assert!(with(|c| c.winch_accel_max_m_s2 = WINCH_LIMIT_MAX).is_ok());
         assert!(with(|c| c.eccentricity_min = 0.0).is_ok());
-        assert!(with(|c| c.eccentricity_min = 0.5).is_err());
-        assert!(with(|c| c.tether_max_m = c.tether_min_m).is_err());
+        assert_eq!(
+            with(|c| c.eccentricity_min = 0.5),
+            range("eccentricity_min")
+        );
+        assert_eq!(
+            with(|c| c.tether_max_m = c.tether_min_m),
+            range("tether_max_m")
+        );
         assert!(with(|c| c.tether_max_m = 667_100.0).is_ok());
-        assert!(with(|c| c.tether_max_m = 667_100.1).is_err());
-        assert!(with(|c| c.mu_m3_s2 = 1e300).is_err());
+        assert_eq!(with(|c| c.tether_max_m = 667_100.1), range("tether_max_m"));
+        assert_eq!(with(|c| c.mu_m3_s2 = 1e300), range("mu_m3_s2"));
         // 1e-300 in f32 is 0.
-        assert!(with(|c| c.lambda1 = 0.0).is_err());
-        assert!(with(|c| c.averaging_ratio_min = f32::INFINITY).is_err());
+        assert_eq!(with(|c| c.lambda1 = 0.0), range("lambda1"));
+        assert_eq!(
+            with(|c| c.averaging_ratio_min = f32::INFINITY),
+            Err(("averaging_ratio_min", Problem::NotFinite))
+        );
     }
 
     /// `validate` is `check` over every field: for each field set out of its range (NaN

@@ -35,6 +35,11 @@ fn idle_engage_raise_below_perigee_floor_refused() {
     );
     let out = w.command(Telecommand::Engage(Maneuver::RaiseApsides));
     assert_eq!(out.mode, Mode::Idle);
+    let refused = Reason::Telecommand(
+        CommandKind::Engage(Maneuver::RaiseApsides.code()),
+        Verdict::Rejected(Rejection::LawRefused(StopReason::PerigeeFloor)),
+    );
+    assert!(w.records().iter().any(|r| r.reason == refused));
     let out = w.command(Telecommand::Engage(Maneuver::LowerApsides));
     assert_eq!(out.mode, Mode::Maneuver(Maneuver::LowerApsides));
 }

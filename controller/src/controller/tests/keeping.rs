@@ -27,12 +27,19 @@ fn idle_engage_keep_force_tracks_solved_length() {
         w.length_m,
         target
     );
-    let out = w.command(Telecommand::Engage(Maneuver::Freeze {
+    w.records();
+    let freeze = Maneuver::Freeze {
         amplitude_m_s2: force * 100.0,
-    }));
+    };
+    let out = w.command(Telecommand::Engage(freeze));
     assert_eq!(
         out.mode,
         Mode::Maneuver(Maneuver::KeepForce { force_m_s2: force }),
         "refused: stays"
     );
+    let refused = Reason::Telecommand(
+        CommandKind::Engage(freeze.code()),
+        Verdict::Rejected(Rejection::LawRefused(StopReason::ForceOutOfRange)),
+    );
+    assert!(w.records().iter().any(|r| r.reason == refused));
 }

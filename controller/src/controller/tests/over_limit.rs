@@ -106,6 +106,13 @@ fn idle_spin_rate_over_limit_goes_safe_holding_when_configured() {
     w.spin_rate = 1.2;
     let out = w.run(100);
     assert_eq!(out.mode, Mode::Safe);
+    assert!(out.faults.contains(Faults::SPIN_RATE));
     assert_eq!(out.target_length_m, None);
     assert_eq!(out.command, WinchCommand::Hold);
+    let over = w
+        .records()
+        .iter()
+        .filter(|r| r.reason == Reason::OverLimit(Limit::SpinRate))
+        .count();
+    assert_eq!(over, 1, "logged once");
 }
