@@ -174,8 +174,9 @@ proptest! {
     /// orbit updates; `f32::ANY` draws NaN and ∞), fed through a winch that follows the
     /// commands: every command is finite and within ±v_max, and the consistent winch
     /// stays inside [l_min − m, l_max + m] (m = `LENGTH_MARGIN_M`, plus 1 mm of f32
-    /// rounding). Every mode change and every
-    /// telecommand is logged in its step.
+    /// rounding). Every mode change and every telecommand is logged in its step. The
+    /// controller starts in idle and these streams seldom let a law engage: the laws in
+    /// flight are `flying_laws_keep_limits_under_any_inputs` above and `non_finite.rs`.
     #[test]
     fn any_inputs_command_stays_inside_limits(
         steps in prop::collection::vec(
