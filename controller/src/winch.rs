@@ -520,4 +520,29 @@ mod tests {
             }
         }
     }
+
+    /// A non-finite target (NaN, +∞, −∞) is no target: a winch deploying at 20 m/s
+    /// slows by exactly a·Δt = 2 m/s a tick to a stop and stays stopped, the way it
+    /// does with no target at all. (A clamp of +∞ to l_max would keep it deploying, one
+    /// of −∞ to l_min reverse it.)
+    #[test]
+    fn non_finite_target_stops_like_no_target() {
+        let c = cfg();
+        for target in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+            let mut w = WinchLimiter::new(7_000.0, &c);
+            let mut l = 7_000.0f32;
+            for _ in 0..10 {
+                let (cmd, _) = w.step(now(l), Some(10_000.0), &c);
+                l += cmd.signed_rate_m_s() * 0.1;
+            }
+            assert_eq!(w.rate_m_s(), 20.0);
+            for k in 1..=15u8 {
+                let (cmd, _) = w.step(now(l), Some(target), &c);
+                let v = cmd.signed_rate_m_s();
+                let expected = (20.0 - 2.0 * f32::from(k)).max(0.0);
+                assert!((v - expected).abs() < 1e-3, "{target}: tick {k}: {v}");
+                l += v * 0.1;
+            }
+        }
+    }
 }
