@@ -16,6 +16,10 @@
 
 use core::fmt;
 
+/// Valid configurations drawn from random words (property tests, fuzz targets).
+#[cfg(any(test, feature = "generate"))]
+mod generate;
+
 /// What the controller does in safe mode (tension or spin rate over its limit).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -563,11 +567,6 @@ impl ValidConfig {
     /// Tick period, s.
     pub fn tick_s(&self) -> f32 {
         self.tick_s
-    }
-
-    /// Tick period, s, in `f64` (for phase increments computed once per orbit update).
-    pub fn tick_s_f64(&self) -> f64 {
-        f64::from(self.config.tick_period_us) * 1e-6
     }
 
     /// λ2 = 1 − λ1.

@@ -32,6 +32,12 @@ use crate::winch_monitor::WinchMonitor;
 
 /// The reference length of the averaging condition for each law.
 mod averaging;
+/// The snapshot a reset restores from: save, checks, restore.
+mod snapshot;
+
+#[cfg(feature = "flash")]
+pub use snapshot::flash::{RamFlash, RamFlashError, SnapshotStore, StoreError, block_on};
+pub use snapshot::{Restored, SNAPSHOT_MAX_LEN, SNAPSHOT_VERSION, SaveError, Staleness};
 
 /// The flight controller state.
 #[derive(Clone, Debug)]
@@ -284,7 +290,7 @@ impl Controller {
 
     /// Takes an orbit update (the orbit is kept from `now` when it converts).
     fn take_orbit(&mut self, update: &OrbitUpdate, now: Tick) -> Verdict {
-        let (mu, dt) = (self.cfg.config().mu_m3_s2, self.cfg.tick_s_f64());
+        let (mu, dt) = (self.cfg.config().mu_m3_s2, self.cfg.config().tick_period_us);
         let orbit = match update {
             OrbitUpdate::Elements(e) => Orbit::from_elements(e, mu, dt),
             OrbitUpdate::Fix(f) => Orbit::from_fix(f, mu, dt),

@@ -7,7 +7,7 @@ use crate::link::frame::{self, Frame};
 use crate::link::health::LinkState;
 use crate::link::records::records;
 use crate::link::{
-    ConfigureMessage, ConfiguredMessage, ENCODED_LEN_MAX, Received, SensorMessage, Verdict,
+    ConfigureMessage, ConfiguredMessage, ENCODED_LEN_MAX, Message, Received, SensorMessage, Verdict,
 };
 use tether_controller::Problem;
 use tether_controller::log::Record;
@@ -86,11 +86,9 @@ impl Host {
     /// Feeds `bytes` to the target at target tick `now`; returns every decoded answer.
     fn serve(&mut self, target: &mut TargetLink, bytes: &[u8], now: u64) -> Vec<Message> {
         let mut answers = Vec::new();
-        let mut out = [0_u8; ENCODED_LEN_MAX];
         for &byte in bytes {
-            if let Some(encoded) = target.serve(byte, now, &mut out) {
-                let len = encoded.unwrap();
-                for &answer_byte in &out[..len] {
+            if let Some(encoded) = target.serve(byte, now) {
+                for &answer_byte in encoded.unwrap() {
                     if let Some(Ok(Received { message, .. })) = self.rx.push(answer_byte) {
                         answers.push(message);
                     }
@@ -297,18 +295,18 @@ fn silent_link_holds_then_recovers() {
 }
 
 /// The configure message of `Config::default()` and 5 000 m with sequence 0, as encoded by
-/// version 1 (golden: a change of these bytes is a change of the wire format). Kind 0x02
+/// version 2 (golden: a change of these bytes is a change of the wire format). Kind 0x02
 /// at byte 3, then the 25 fields of `Config` in declaration order (postcard: `f32` as 4 LE
 /// bytes, `u32` as varints, `mu_m3_s2` as 8 LE bytes) and the initial length (0x459C4000
 /// = 5 000.0) before the CRC.
 static CONFIGURE_DEFAULT_SEQ_0: [u8; 105] = [
-    0x00, 0x03, 0x01, 0x02, 0x01, 0x01, 0x01, 0x01, 0x01, 0x01, 0x02, 0x3F, 0x01, 0x03, 0x7A, 0x45,
+    0x00, 0x03, 0x02, 0x02, 0x01, 0x01, 0x01, 0x01, 0x01, 0x01, 0x02, 0x3F, 0x01, 0x03, 0x7A, 0x45,
     0x04, 0x40, 0x1C, 0x46, 0x01, 0x03, 0x48, 0x42, 0x01, 0x06, 0xA0, 0x41, 0xA0, 0x8D, 0x06, 0x0C,
     0x54, 0xDA, 0x5B, 0x66, 0xA8, 0xF6, 0x42, 0x70, 0x6D, 0xC2, 0x4A, 0x04, 0x7C, 0x92, 0x48, 0x01,
     0x03, 0x80, 0x3F, 0x01, 0x13, 0xFA, 0x44, 0x01, 0x14, 0x0A, 0x0A, 0x80, 0x9A, 0x9E, 0x01, 0xCD,
     0xCC, 0x4C, 0x3E, 0x0A, 0xD7, 0x23, 0x3C, 0x01, 0x03, 0xA0, 0x41, 0x01, 0x03, 0x80, 0x3E, 0x01,
     0x01, 0x06, 0x3F, 0x6F, 0x12, 0x83, 0x3A, 0x01, 0x01, 0x03, 0x3F, 0x05, 0x01, 0x03, 0x80, 0x3F,
-    0x08, 0x40, 0x9C, 0x45, 0xA9, 0xDE, 0x99, 0x5A, 0x00,
+    0x08, 0x40, 0x9C, 0x45, 0x94, 0xB3, 0xDE, 0x71, 0x00,
 ];
 
 /// The encoder produces the golden bytes, and the target accepts them: the controller it
