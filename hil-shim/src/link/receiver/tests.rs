@@ -313,8 +313,8 @@ fn sequence_half_range_ahead_is_the_limit() {
 fn errors_display_their_cause() {
     assert_eq!(ReceiveError::Crc.to_string(), "CRC mismatch");
     assert_eq!(
-        ReceiveError::Version(2).to_string(),
-        "protocol version 2, expected 1"
+        ReceiveError::Version(VERSION + 1).to_string(),
+        format!("protocol version {}, expected {VERSION}", VERSION + 1)
     );
     assert_eq!(
         ReceiveError::Replayed {
