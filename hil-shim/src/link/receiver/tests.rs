@@ -326,10 +326,7 @@ fn errors_display_their_cause() {
     );
     assert_eq!(
         crate::link::frame::FrameError::Truncated.to_string(),
-        format!(
-            "frame shorter than {} bytes",
-            crate::link::frame::HEADER_LEN + crate::link::frame::CRC_LEN
-        )
+        format!("frame shorter than {} bytes", HEADER_LEN + CRC_LEN)
     );
 }
 
