@@ -161,16 +161,22 @@ fn frame_cut_in_half_is_rejected_and_next_accepted() {
     assert_eq!(*rx.counters(), counters(1, expected));
 }
 
-/// Reception starting in the middle of a frame (receiver switched on late).
+/// Reception starting in the middle of a frame (receiver switched on late): the tail's
+/// first byte, 0x5A, is read as a COBS code pointing 90 bytes on, past the delimiter 40
+/// bytes later, so the run is rejected as `Framing` and counted there alone; the next
+/// frame is accepted.
 #[test]
 fn tail_of_frame_is_rejected_and_next_accepted() {
     let mut rx = target();
     let mut stream = SENSOR_SEQ_0[SENSOR_SEQ_0.len() / 2..].to_vec();
     stream.extend_from_slice(&SENSOR_SEQ_1);
     let verdicts = feed(&mut rx, &stream);
-    assert_eq!(verdicts.len(), 2);
-    assert!(verdicts[0].is_err());
-    assert_eq!(verdicts[1], accepted(1, 8));
+    assert_eq!(verdicts, vec![Err(ReceiveError::Framing), accepted(1, 8)]);
+    let expected = RxCounters {
+        framing: 1,
+        ..RxCounters::default()
+    };
+    assert_eq!(*rx.counters(), counters(1, expected));
 }
 
 /// Every single-bit flip of every non-delimiter byte of a frame is rejected (CRC-32C
@@ -274,6 +280,54 @@ fn sequence_wraps_around() {
         assert_eq!(verdicts, vec![accepted(sequence, 1)]);
     }
     assert_eq!(rx.counters().lost, 0);
+}
+
+/// The edge of serial-number order: a sequence 2³¹ − 1 ahead of the last accepted one is
+/// newer (accepted, 2³¹ − 2 frames counted lost); one 2³¹ ahead is as far behind as
+/// ahead, and is rejected as replayed.
+#[test]
+fn sequence_half_range_ahead_is_the_limit() {
+    let mut out = [0_u8; ENCODED_LEN_MAX];
+    let mut frame = |sequence: u32| {
+        let len = encode_frame(&fixture::sensor(1), sequence, &mut out).unwrap();
+        out[..len].to_vec()
+    };
+    let half = i32::MAX as u32;
+    let mut rx = target();
+    feed(&mut rx, &frame(5));
+    assert_eq!(feed(&mut rx, &frame(5 + half)), vec![accepted(5 + half, 1)]);
+    assert_eq!(rx.counters().lost, half - 1);
+    let mut rx = target();
+    feed(&mut rx, &frame(5));
+    assert_eq!(
+        feed(&mut rx, &frame(5 + half + 1)),
+        vec![Err(ReceiveError::Replayed {
+            sequence: 5 + half + 1,
+            last: 5
+        })]
+    );
+}
+
+/// Every rejection reads as its cause, with its context.
+#[test]
+fn errors_display_their_cause() {
+    assert_eq!(ReceiveError::Crc.to_string(), "CRC mismatch");
+    assert_eq!(
+        ReceiveError::Version(VERSION + 1).to_string(),
+        format!("protocol version {}, expected {VERSION}", VERSION + 1)
+    );
+    assert_eq!(
+        ReceiveError::Replayed {
+            sequence: 1,
+            last: 2
+        }
+        .to_string(),
+        "sequence 1 not newer than 2"
+    );
+    assert_eq!(
+        crate::link::frame::FrameError::Truncated.to_string(),
+        format!("frame shorter than {} bytes", HEADER_LEN + CRC_LEN)
+    );
 }
 
 #[test]
