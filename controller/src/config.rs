@@ -436,6 +436,7 @@ impl fmt::Display for Range {
 pub struct ValidConfig {
     config: Config,
     tick_s: f32,
+    swing_transition_s: f32,
 }
 
 /// Any finite `f32` above `min` (an `f32` field has no other upper bound).
@@ -551,9 +552,17 @@ impl Config {
             self.check(field)?;
         }
         let tick_s = self.tick_period_us as f32 * 1e-6;
+        // Constant for a configuration, and a square root on the short-swing branch: the
+        // laws read it every tick, so it is computed once here.
+        let swing_transition_s = crate::law::switching::transition_time_s(
+            self.tether_max_m - self.tether_min_m,
+            self.winch_rate_max_m_s,
+            self.winch_accel_max_m_s2,
+        );
         Ok(ValidConfig {
             config: self,
             tick_s,
+            swing_transition_s,
         })
     }
 }
@@ -582,6 +591,13 @@ impl ValidConfig {
     /// Full length swing l_max − l_min, m.
     pub fn swing_m(&self) -> f32 {
         self.config.tether_max_m - self.config.tether_min_m
+    }
+
+    /// Time of a full-swing transition l_min ↔ l_max at the winch's rate and
+    /// acceleration limits, s ([`transition_time_s`](crate::law::switching::transition_time_s)
+    /// of [`ValidConfig::swing_m`]).
+    pub fn swing_transition_s(&self) -> f32 {
+        self.swing_transition_s
     }
 }
 

@@ -52,7 +52,7 @@
 //! lowering needs e ≥ `eccentricity_min` (at e → 0 the switching points lose meaning
 //! and e cannot fall further).
 
-use super::switching::{lookahead_phase_rad, ramp_efficiency, transition_time_s};
+use super::switching::{lookahead_phase_rad, ramp_efficiency};
 use super::{LawInputs, LawOutput, LawResult, Sense, extreme};
 use crate::mode::StopReason;
 
@@ -60,11 +60,7 @@ use crate::mode::StopReason;
 /// ḟ_max·t_tr). Shared by Tables 3 and 4.
 pub fn orbit_law_plan(inputs: &LawInputs<'_>) -> (f32, f32) {
     let c = inputs.cfg.config();
-    let t = transition_time_s(
-        inputs.cfg.swing_m(),
-        c.winch_rate_max_m_s,
-        c.winch_accel_max_m_s2,
-    );
+    let t = inputs.cfg.swing_transition_s();
     let width = inputs.orbit.max_true_anomaly_rate_rad_s() * t;
     (t, ramp_efficiency(width, 2, c.tether_min_m, c.tether_max_m))
 }

@@ -65,7 +65,7 @@
 
 use core::f32::consts::{FRAC_PI_2, PI, TAU};
 
-use super::switching::{lookahead_phase_rad, ramp_efficiency, transition_time_s};
+use super::switching::{lookahead_phase_rad, ramp_efficiency};
 use super::{LawInputs, LawOutput, LawResult, Sense, extreme};
 use crate::mode::StopReason;
 
@@ -111,11 +111,7 @@ pub fn plan(inputs: &LawInputs<'_>) -> SpinPlan {
     let shortest = c.tether_min_m;
     let ratio = inputs.length_m / shortest;
     let fastest = inputs.spin.rate_rad_s.abs() * ratio * ratio;
-    let transition_s = transition_time_s(
-        inputs.cfg.swing_m(),
-        c.winch_rate_max_m_s,
-        c.winch_accel_max_m_s2,
-    );
+    let transition_s = inputs.cfg.swing_transition_s();
     let quarter_spin_s = if fastest > 0.0 {
         FRAC_PI_2 / fastest
     } else {
