@@ -397,7 +397,7 @@ impl Controller {
         let len = FIXED_LEN + count * RECORD_LEN + 4;
         w.bytes(&MAGIC);
         w.u16(SNAPSHOT_VERSION);
-        // At most SNAPSHOT_MAX_LEN (2 964) bytes: fits.
+        // At most SNAPSHOT_MAX_LEN (3 476) bytes: fits.
         w.u16(len as u16);
         w.u32(config_crc(self.cfg.config()));
         w.u64(now.count());

@@ -70,7 +70,7 @@ fn stored_snapshot_comes_back() {
     assert_eq!(empty, Restored::Damaged(crate::log::DecodeError::Truncated));
 }
 
-/// Power cut at every byte of a save, erases included (17 144 cuts): after 1, 3 and 6
+/// Power cut at every byte of a save, erases included (18 680 cuts): after 1, 3 and 6
 /// earlier saves of full snapshots (the new item goes to a fresh page; the oldest page
 /// is erased first; the ring of four pages has wrapped), the flash is
 /// powered again and a new store restores either the previous snapshot or the new one,
@@ -125,7 +125,10 @@ fn a_cut_save_leaves_the_previous_snapshot() {
             cuts += 1;
         }
     }
-    assert_eq!(cuts, 2_984 + 2 * 7_080);
+    // Every byte a save changes is a cut point: a full snapshot and the store's 20-byte
+    // item overhead, plus the erase of a 4 KiB page after 3 and 6 saves.
+    let item = SNAPSHOT_MAX_LEN + 20;
+    assert_eq!(cuts, item + 2 * (item + 4_096));
 }
 
 /// The store's flash holds what a restored controller needs across a reset: mode and
