@@ -554,7 +554,7 @@ impl Config {
         let tick_s = self.tick_period_us as f32 * 1e-6;
         // Constant for a configuration, and a square root on the short-swing branch: the
         // laws read it every tick, so it is computed once here.
-        let swing_transition_s = crate::law::switching::transition_time_s(
+        let swing_transition_s = crate::kinematics::transition_time_s(
             self.tether_max_m - self.tether_min_m,
             self.winch_rate_max_m_s,
             self.winch_accel_max_m_s2,
@@ -594,7 +594,7 @@ impl ValidConfig {
     }
 
     /// Time of a full-swing transition l_min ↔ l_max at the winch's rate and
-    /// acceleration limits, s ([`transition_time_s`](crate::law::switching::transition_time_s)
+    /// acceleration limits, s ([`transition_time_s`](crate::kinematics::transition_time_s)
     /// of [`ValidConfig::swing_m`]).
     pub fn swing_transition_s(&self) -> f32 {
         self.swing_transition_s

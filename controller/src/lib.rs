@@ -72,6 +72,8 @@ mod fmt;
 mod input;
 /// Keplerian propagation of the mass-center orbit.
 mod kepler;
+/// How long a rate- and acceleration-limited winch move takes.
+mod kinematics;
 /// The control laws of Tables 2–4 and Section V.B.
 mod law;
 /// Command log ring and its binary encoding. The one public module: the log's bytes are an
@@ -108,7 +110,7 @@ pub use controller::{RamFlash, RamFlashError, SnapshotStore, StoreError, block_o
 pub use estimator::{Freshness, SETTLE_MEASUREMENTS, SpinEstimate};
 pub use input::{Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading};
 pub use kepler::{ANGLE_MAX_RAD, OrbitState};
-pub use law::switching::transition_time_s;
+pub use kinematics::transition_time_s;
 pub use maneuver::Maneuver;
 pub use mode::{Limit, Mode, ModeKind, Rejection, StopReason};
 pub use output::{Limited, Output, WinchCommand};

@@ -286,7 +286,7 @@ mod tests {
             }
         }
         let ticks = arrived.expect("never arrived");
-        let predicted = crate::law::switching::transition_time_s(6_000.0, 50.0, 20.0) / 0.1;
+        let predicted = crate::kinematics::transition_time_s(6_000.0, 50.0, 20.0) / 0.1;
         assert!(
             (ticks as f32 - predicted).abs() <= 2.0,
             "{ticks} vs {predicted}"

@@ -3,7 +3,7 @@
 //!
 //! Summary: every bang-bang law switches between l_min and l_max at ideal phases (α
 //! quadrant boundaries for Table 2, f = 0, π for Table 3, f = π/2, 3π/2 for Table 4). A
-//! real winch needs [`transition_time_s`](crate::law::switching::transition_time_s) for the full swing, so the law starts the
+//! real winch needs [`transition_time_s`](crate::kinematics::transition_time_s) for the full swing, so the law starts the
 //! change half a transition early: it evaluates its schedule at the look-ahead phase
 //! [`lookahead_phase_rad`](crate::law::switching::lookahead_phase_rad) = phase + rate·t_tr/2, which centres the ramp on the ideal
 //! point. The ramp still loses some effect: [`ramp_efficiency`](crate::law::switching::ramp_efficiency).
@@ -68,23 +68,6 @@ const SERIES: [[f32; 3]; SERIES_TERMS] = [
     [1.0 / 15.0, 1.0 / 17.0, 1.0 / 840.0],
 ];
 
-/// Time for a rate- and acceleration-limited move of `delta_m`, s (0 for non-positive or
-/// non-finite input; ∞ when the limits are not positive).
-pub fn transition_time_s(delta_m: f32, rate_max_m_s: f32, accel_max_m_s2: f32) -> f32 {
-    if !(delta_m > 0.0 && delta_m.is_finite()) {
-        return 0.0;
-    }
-    if !(rate_max_m_s > 0.0 && accel_max_m_s2 > 0.0) {
-        return f32::INFINITY;
-    }
-    let v = rate_max_m_s;
-    if delta_m >= v * v / accel_max_m_s2 {
-        delta_m / v + v / accel_max_m_s2
-    } else {
-        2.0 * libm::sqrtf(delta_m / accel_max_m_s2)
-    }
-}
-
 /// The phase at which to evaluate an ideal switching schedule so that transitions of
 /// `transition_s` are centred on its switching points: phase + rate·transition/2, wrapped.
 pub fn lookahead_phase_rad(phase_rad: f32, rate_rad_s: f32, transition_s: f32) -> f32 {
@@ -133,17 +116,6 @@ pub fn ramp_efficiency(width_rad: f32, power: i32, l_min_m: f32, l_max_m: f32) -
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Trapezoid and triangle profiles, exact to f32 rounding (1e-5 relative).
-    #[test]
-    fn transition_time_profiles() {
-        assert!((transition_time_s(6000.0, 10.0, 1.0) - 610.0).abs() < 1e-3);
-        assert!((transition_time_s(50.0, 10.0, 1.0) - 2.0 * 50.0f32.sqrt()).abs() < 1e-4);
-        assert_eq!(transition_time_s(0.0, 10.0, 1.0), 0.0);
-        assert_eq!(transition_time_s(f32::NAN, 10.0, 1.0), 0.0);
-        assert_eq!(transition_time_s(1.0, 0.0, 1.0), f32::INFINITY);
-    }
-
     /// η from Eq L(W) by a 20 000-point f64 midpoint rule (error ~W³/(24·n²) < 1e-9).
     fn efficiency_f64(w: f64, p: i32, l_min: f64, l_max: f64) -> f64 {
         let n = 20_000;
