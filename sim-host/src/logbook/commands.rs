@@ -48,7 +48,7 @@ const REPLAY_BUDGET_TICKS: u64 = 1 << 23;
 /// added it. A writer's ramp lasts at most 2·v_max/(a·Δt) + 2 ticks of the header's
 /// winch (then it has reached ±v_max and a law record follows), so a longer one (a
 /// damaged or foreign log, whose ticks may be 2⁶⁴ apart) is replayed that far only, and
-/// ramps beyond [`REPLAY_BUDGET_TICKS`] in all count by their first rate.
+/// ramps beyond `REPLAY_BUDGET_TICKS` (2²³ ticks) in all count by their first rate.
 pub fn rate_extremes(records: &[Record], header: &Header) -> Option<(f32, f32)> {
     let longest_ramp =
         2.0 * f64::from(header.winch_rate_max_m_s) / f64::from(header.accel_step_m_s()).abs() + 2.0;

@@ -30,7 +30,7 @@ pub struct Comparison {
     pub a_bytes: usize,
     /// Length of the second.
     pub b_bytes: usize,
-    /// Fields that differ, in file order (the first [`SHOWN`]).
+    /// Fields that differ, in file order (the first 20, `SHOWN`).
     pub differences: Vec<Difference>,
     /// Fields that differ in all.
     pub fields_differing: usize,
