@@ -177,21 +177,8 @@ mod tests {
     use crate::config::{Config, ValidConfig};
     use crate::estimator::{Freshness, SpinEstimate};
     use crate::kepler::OrbitState;
+    use crate::kepler::fixture::orbit_7000_km;
     use crate::tidal::TidalModel;
-
-    fn orbit() -> OrbitState {
-        OrbitState {
-            mean_anomaly_rad: 0.0,
-            true_anomaly_rad: 0.0,
-            radius_m: 7.0e6,
-            true_anomaly_rate_rad_s: 1.08e-3,
-            semi_major_axis_m: 7.0e6,
-            eccentricity: 0.0,
-            argument_of_perigee_rad: 0.0,
-            mean_motion_rad_s: 1.08e-3,
-            max_true_anomaly_rate_rad_s: 1.08e-3,
-        }
-    }
 
     /// A winch fast enough for a 0.05 rad/s spin: 6 km in 7 s, against a 31 s quarter
     /// spin at 4 km (fraction 0.22 ≤ 0.25).
@@ -216,7 +203,7 @@ mod tests {
                 freshness: Freshness::Fresh,
             },
             length_m: 4_000.0,
-            orbit: orbit(),
+            orbit: orbit_7000_km(),
             orbit_age_s: 0.0,
         };
         fly(Sense::Increase, &inputs).map(|o| o.target_length_m)
@@ -286,7 +273,7 @@ mod tests {
             tidal: &tidal,
             spin,
             length_m: 4_000.0,
-            orbit: orbit(),
+            orbit: orbit_7000_km(),
             orbit_age_s: 0.0,
         };
         // Deploying from 4 km: the spin slows during the change, mean rate 0.05·4/7.
@@ -369,7 +356,7 @@ mod tests {
                 orbit: OrbitState {
                     radius_m: s[0] as f32,
                     true_anomaly_rate_rad_s: s[4] as f32,
-                    ..orbit()
+                    ..orbit_7000_km()
                 },
                 orbit_age_s: 0.0,
             };
