@@ -116,4 +116,4 @@ pub use mode::{Limit, Mode, ModeKind, Rejection, StopReason};
 pub use output::{Limited, Output, WinchCommand};
 pub use safety::{Effect, FAULT_PRIORITY, Faults};
 pub use time::Tick;
-pub use winch::LENGTH_MARGIN_M;
+pub use winch::{LENGTH_MARGIN_M, rate_rounding_m_s};

@@ -21,7 +21,10 @@
 //!    v ≥ −v_down likewise. When obeying v_up would need more than a·Δt of deceleration
 //!    (a reading moved l toward the limit: encoder quantisation, `f32` rounding), the
 //!    winch decelerates by a·Δt instead as long as that still stops it within
-//!    l_max + m (v ≤ v_stop(l_max + m − l)); only a larger correction, a sensor fault,
+//!    l_max + m (v ≤ v_stop(l_max + m − l)), and follows v_stop(l_max + m − l) where
+//!    that asks for more than a·Δt by no more than the rounding of the length
+//!    ([`rate_rounding_m_s`](crate::winch::rate_rounding_m_s)); only a larger
+//!    correction, a sensor fault,
 //!    makes the length limit win over the acceleration limit
 //!    ([`Limited::length_override`](crate::output::Limited::length_override)).
 //!
@@ -34,11 +37,12 @@
 //! clock that goes backwards changes nothing.
 //!
 //! Guarantees, under any sequence of inputs (`controller/tests`, `winch.rs` tests):
-//! every command is finite with |v| ≤ v_max; |v − v_prev| ≤ a·Δt (to `f32` rounding)
-//! except in a tick with `length_override`; the acted-on length l' = l + v·Δt of the
+//! every command is finite with |v| ≤ v_max; |v − v_prev| ≤ a·Δt (plus, toward a limit,
+//! at most `rate_rounding_m_s` of it) except in a tick with `length_override`; the acted-on length l' = l + v·Δt of the
 //! next tick stays within [l_min − m, l_max + m], so a winch that follows the commands
 //! (encoder readings equal to the commanded motion, to `f32` rounding, however
-//! delayed, lost or NaN) stays within them too; a NaN or ∞ never starts motion (it
+//! delayed, lost or NaN) stays within them too, and the limiter acts on its true length
+//! bit for bit; a NaN or ∞ never starts motion (it
 //! gives a stop command or is not used).
 //!
 //! Parameters: `tether_min_m`, `tether_max_m`, `winch_rate_max_m_s`,
@@ -105,20 +109,49 @@ fn far_m(v_max: f32, a: f32, dt: f32) -> f32 {
 }
 
 /// The bound on v toward a limit `distance_m` away (`distance_m + LENGTH_MARGIN_M` to
-/// the margin), given the previous rate toward it `prev`: the hard bound v_stop(d) when
-/// that needs at most a·Δt of deceleration; else prev − a·Δt when that still stops
-/// within the margin; else the hard bound (`true`: an override).
-fn toward_limit(distance_m: f32, prev: f32, v_max: f32, a: f32, dt: f32) -> (f32, bool) {
+/// the margin), given the previous rate toward it `prev`:
+/// - the hard bound v_stop(d) when that needs at most a·Δt of deceleration;
+/// - else prev − a·Δt when that still stops within the margin (a reading moved the
+///   length toward the limit: encoder quantisation, `f32` rounding);
+/// - else the margin's own bound v_stop(d + m) when that needs more than a·Δt by no
+///   more than [`rate_rounding_m_s`] of `longest_m` (the longest length, l_max): decelerating by a·Δt from above
+///   the stopping curve leaves an excess that grows by a factor (k + 2)/(k + 1) each
+///   tick, so such a winch reaches the margin's curve, and there the lengths' rounding
+///   (1/16 m at 768 km) finds that curve a rounding below prev − a·Δt; following it is
+///   what stops the winch at the margin;
+/// - else the hard bound (`true`: an override).
+fn toward_limit(
+    distance_m: f32,
+    longest_m: f32,
+    prev: f32,
+    v_max: f32,
+    a: f32,
+    dt: f32,
+) -> (f32, bool) {
     let far = far_m(v_max, a, dt);
     let hard = speed_bound(distance_m, v_max, a, dt, far);
     let gentle = prev - a * dt;
     if hard >= gentle {
-        (hard, false)
-    } else if speed_bound(distance_m + LENGTH_MARGIN_M, v_max, a, dt, far) >= gentle {
+        return (hard, false);
+    }
+    let margin = speed_bound(distance_m + LENGTH_MARGIN_M, v_max, a, dt, far);
+    if margin >= gentle {
         (gentle, false)
+    } else if margin >= gentle - rate_rounding_m_s(longest_m, dt) {
+        (margin, false)
     } else {
         (hard, true)
     }
+}
+
+/// The rate of two `f32` ulps of the length `limit_m` in one tick of `dt`, m/s
+/// (2·ε·|limit|/Δt): how far rounding a length up to `limit_m` can move v_stop. With
+/// `tether_max_m`, the longest length there is, it is how far the limiter lets the
+/// margin's stopping curve ask for more than a·Δt of deceleration toward either limit
+/// before calling it an override, so a rate step toward a limit may exceed a·Δt by up
+/// to this much (2.4 mm/s at 10 km and 0.1 s; the steps measured are far smaller).
+pub fn rate_rounding_m_s(limit_m: f32, dt: f32) -> f32 {
+    2.0 * f32::EPSILON * limit_m.abs() / dt
 }
 
 impl WinchLimiter {
@@ -148,19 +181,25 @@ impl WinchLimiter {
         self.length_m
     }
 
-    /// The length motion commanded in the last `ticks` ticks, m (`None` beyond the
-    /// history).
-    fn commanded_since(&self, ticks: u32, dt: f32) -> Option<f32> {
+    /// `reading_m`, taken `ticks` ticks ago, brought forward by the rates commanded since,
+    /// m (`None` beyond the history). The commands are added one by one, oldest first,
+    /// each as v·Δt, which is how [`WinchLimiter::step`] dead-reckons: a reading that
+    /// agrees with the dead-reckoned past gives the dead-reckoned length now, bit for
+    /// bit, however old it is (summing the rates first and adding once rounds
+    /// differently, by up to k/2 ulps of the length: 0.47 m after 15 ticks at 667 km,
+    /// more than [`LENGTH_MARGIN_M`] absorbs).
+    fn brought_forward(&self, reading_m: f32, ticks: u32, dt: f32) -> Option<f32> {
         let n = usize::try_from(ticks)
             .ok()
             .filter(|&n| n <= HISTORY_TICKS)?;
-        let mut sum = 0.0f32;
-        let mut at = self.newest;
+        // The oldest of the last n commands sits n − 1 slots before the newest.
+        let mut at = (self.newest + HISTORY_TICKS + 1 - n) % HISTORY_TICKS;
+        let mut length_m = reading_m;
         for _ in 0..n {
-            sum += self.history.get(at).copied().unwrap_or(0.0);
-            at = at.checked_sub(1).unwrap_or(HISTORY_TICKS - 1);
+            length_m += self.history.get(at).copied().unwrap_or(0.0) * dt;
+            at = (at + 1) % HISTORY_TICKS;
         }
-        Some(sum * dt)
+        Some(length_m)
     }
 
     /// One tick with a reading taken this tick (age 0), if any: the command of
@@ -193,7 +232,7 @@ impl WinchLimiter {
         let dead_reckoned = self.length_m + self.rate_m_s * dt;
         let brought_forward = reading
             .filter(|r| r.value.is_finite())
-            .and_then(|r| Some(r.value + self.commanded_since(r.age_ticks, dt)?))
+            .and_then(|r| self.brought_forward(r.value, r.age_ticks, dt))
             .filter(|l| l.is_finite());
         let l = brought_forward.unwrap_or(dead_reckoned);
         let l = if l.is_finite() { l } else { self.length_m };
@@ -212,8 +251,10 @@ impl WinchLimiter {
             0.0
         };
         let slewed = clamp(goal, prev - a * dt, prev + a * dt);
-        let (up, up_override) = toward_limit(c.tether_max_m - l, prev, v_max, a, dt);
-        let (down, down_override) = toward_limit(l - c.tether_min_m, -prev, v_max, a, dt);
+        let (up, up_override) =
+            toward_limit(c.tether_max_m - l, c.tether_max_m, prev, v_max, a, dt);
+        let (down, down_override) =
+            toward_limit(l - c.tether_min_m, c.tether_max_m, -prev, v_max, a, dt);
         let v = clamp(slewed, -down, up);
         let v = if v.is_finite() { v } else { 0.0 };
         self.rate_m_s = v;
@@ -404,6 +445,48 @@ mod tests {
         }
     }
 
+    /// A 297.5 km tether on a 2.3 s tick, swung from l_min to l_max and back with the
+    /// encoder following exactly: lengths there round to 1/32 m, so braking onto a limit
+    /// at a·Δt from a rounding above the stopping curve drifts onto the margin's curve.
+    /// No tick may raise `length_override`, every step stays within a·Δt plus
+    /// `rate_rounding_m_s`, the tether within `LENGTH_MARGIN_M` of the limits. Catches a
+    /// limiter that calls riding the margin's curve an override (overrides at ticks 713,
+    /// 809, 904 and 4 710 of this run). Measured: the steepest step 0.560791 m/s against
+    /// a·Δt = 0.560758 m/s (the bound with the rounding term 0.591593 m/s).
+    #[test]
+    fn long_tether_rides_the_stopping_curve() {
+        let c = Config {
+            tether_min_m: 40.0,
+            tether_max_m: 297_520.78,
+            winch_rate_max_m_s: 394.8052,
+            winch_accel_max_m_s2: 0.243_736_67,
+            tick_period_us: 2_300_683,
+            body_radius_m: 380_529.66,
+            perigee_floor_altitude_m: 2_594_678.0,
+            ..Config::default()
+        }
+        .validate()
+        .unwrap();
+        let (lo, hi) = (c.config().tether_min_m, c.config().tether_max_m);
+        let dt = c.tick_s();
+        let step_max = c.config().winch_accel_max_m_s2 * dt + rate_rounding_m_s(hi, dt);
+        let mut w = WinchLimiter::new(lo, &c);
+        let (mut l, mut prev, mut steepest) = (lo, 0.0f32, 0.0f32);
+        for k in 0..8_000 {
+            let target = if k < 4_000 { hi } else { lo };
+            let (cmd, limited) = w.step(now(l), Some(target), &c);
+            let v = cmd.signed_rate_m_s();
+            assert!(!limited.length_override, "override at tick {k}");
+            assert!((v - prev).abs() <= step_max, "tick {k}: {prev} -> {v}");
+            steepest = steepest.max((v - prev).abs());
+            prev = v;
+            l += v * dt;
+            assert!((lo - LENGTH_MARGIN_M..=hi + LENGTH_MARGIN_M).contains(&l));
+        }
+        assert!(l == lo, "back at l_min: {l}");
+        std::eprintln!("steepest step {steepest} against a bound of {step_max}");
+    }
+
     /// A reading as the encoder may deliver it: any f32 (NaN and ∞ included), any age.
     fn any_reading() -> impl Strategy<Value = Option<Reading<f32>>> {
         prop::option::of(
@@ -452,7 +535,10 @@ mod tests {
         /// some ticks ago, or nothing, or NaN/∞ (each tick drawn), any target sequence
         /// (NaN and ∞ included) keeps l in [l_min − m, l_max + m] (plus 1 mm of f32
         /// rounding) and the acceleration within a (1 %: f32 length rounding, see above),
-        /// with no length override: a consistent encoder never forces one.
+        /// with no length override: a consistent encoder never forces one. The length
+        /// acted on is the true length bit for bit, however old the reading: catches a
+        /// bring-forward that sums the rates before adding them to the reading (it rounds
+        /// differently from the winch's own tick-by-tick motion).
         #[test]
         fn consistent_winch_stays_in_bounds(
             steps in prop::collection::vec(
@@ -477,6 +563,7 @@ mod tests {
                 let (cmd, limited) = w.step(reading, target, &c);
                 let v = cmd.signed_rate_m_s();
                 prop_assert!(!limited.length_override);
+                prop_assert_eq!(limited.length_m, l);
                 prop_assert!((v - prev).abs() <= 2.0 * 1.01, "{} -> {}", prev, v);
                 prev = v;
                 let next = l + v * 0.1;

@@ -13,20 +13,21 @@
 //!
 //! Checked in both modes, from the `Output` alone (`output.rs`, `winch.rs`): the command
 //! is finite with |v| ≤ v_max and a positive magnitude when it moves; the rate steps by
-//! at most a·Δt (1 %: `f32` rounding) unless `limited.length_override`; the length acted
+//! at most a·Δt (1 %, plus `rate_rounding_m_s` of l_max) unless
+//! `limited.length_override`; the length acted
 //! on is finite; the command never deploys at or beyond l_max + m nor retrieves at or
 //! below l_min − m (m = `LENGTH_MARGIN_M`) from that length, and from inside the limits
 //! the next acted-on length l + v·Δt stays inside [l_min − m, l_max + m].
 //!
 //! Checked in plant-consistent mode as well: no length override ever (a consistent
-//! encoder never forces one); the length acted on is the true length to 1 cm; the true
+//! encoder never forces one); the length acted on is the true length bit for bit; the true
 //! length stays inside [l_min − m, l_max + m] (plus 1 mm and a few ulps of `f32`).
 #![no_main]
 
 use arbitrary::{Arbitrary, Unstructured};
 use libfuzzer_sys::fuzz_target;
 use tether_controller::{Elements, OrbitUpdate, Reading, StateFix, TetherReading};
-use tether_controller::LENGTH_MARGIN_M;
+use tether_controller::{LENGTH_MARGIN_M, rate_rounding_m_s};
 use tether_controller::{Config, Controller, Inputs, Maneuver, Telecommand, Tick, WinchCommand};
 
 /// Most steps of one case (a few seconds of flight at the default 10 Hz tick).
@@ -218,6 +219,7 @@ fn check(u: &mut Unstructured<'_>) -> arbitrary::Result<()> {
     let (lo, hi) = (c.tether_min_m, c.tether_max_m);
     let (v_max, a_dt) = (c.winch_rate_max_m_s, c.winch_accel_max_m_s2 * dt);
     let m = LENGTH_MARGIN_M;
+    let rounding = rate_rounding_m_s(hi, dt);
     // The tether starts inside its range (the length a configuration message carries).
     let start = (lo + (hi - lo) * (setup.start_bits as f32 / u32::MAX as f32)).clamp(lo, hi);
     let mut ctl = Controller::new(valid, start);
@@ -283,7 +285,7 @@ fn check(u: &mut Unstructured<'_>) -> arbitrary::Result<()> {
             assert!(rate_m_s > 0.0, "{:?}", out.command);
         }
         assert!(
-            out.limited.length_override || (v - prev).abs() <= a_dt * 1.01,
+            out.limited.length_override || (v - prev).abs() <= a_dt * 1.01 + rounding,
             "rate step {prev} -> {v} beyond a·Δt = {a_dt} without an override"
         );
         let l = out.limited.length_m;
@@ -308,7 +310,7 @@ fn check(u: &mut Unstructured<'_>) -> arbitrary::Result<()> {
                 "override on a consistent plant"
             );
             assert!(
-                (l - length).abs() < 1e-2 + slack(length),
+                l == length,
                 "acted on {l} at {length}"
             );
             rate = v;

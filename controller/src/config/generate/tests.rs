@@ -7,7 +7,7 @@ use crate::input::{Elements, Inputs, OrbitUpdate, Reading, TetherReading};
 use crate::maneuver::Maneuver;
 use crate::output::WinchCommand;
 use crate::time::Tick;
-use crate::winch::LENGTH_MARGIN_M;
+use crate::winch::{LENGTH_MARGIN_M, rate_rounding_m_s};
 use proptest::prelude::*;
 use std::string::String;
 use std::vec::Vec;
@@ -182,6 +182,7 @@ fn fly(valid: ValidConfig, start: f32, spin: f32, steps: &[Tick4]) -> Result<boo
     let c = *valid.config();
     let dt = valid.tick_s();
     let (lo, hi, m) = (c.tether_min_m, c.tether_max_m, LENGTH_MARGIN_M);
+    let rounding = rate_rounding_m_s(hi, dt);
     let (v_max, a_dt) = (c.winch_rate_max_m_s, c.winch_accel_max_m_s2 * dt);
     let mut length = (lo + start * (hi - lo)).clamp(lo, hi);
     let mut ctl = Controller::new(valid, length);
@@ -231,8 +232,11 @@ fn fly(valid: ValidConfig, start: f32, spin: f32, steps: &[Tick4]) -> Result<boo
         {
             return fail(format!("{:?}", out.command));
         }
-        if !((v - prev).abs() <= a_dt * 1.01) {
-            return fail(format!("{prev} -> {v} beyond a·Δt = {a_dt}"));
+        if !((v - prev).abs() <= a_dt * 1.01 + rounding) {
+            return fail(format!(
+                "{prev} -> {v} beyond a·Δt = {a_dt} ({:?})",
+                out.limited
+            ));
         }
         rate = v;
         length += v * dt;
@@ -268,8 +272,12 @@ proptest! {
     /// tension now and then over its limit, and telecommands that engage reel-to, spin
     /// and orbit laws, hold, idle or clear safe: every command is finite with
     /// |v| ≤ v_max and a positive magnitude when it moves, the rate steps by at most
-    /// a·Δt (1 %: `f32` rounding), and the true length stays
-    /// in [l_min − m, l_max + m] (m = `LENGTH_MARGIN_M`, plus 1 mm and four ulps).
+    /// a·Δt (1 %, plus `rate_rounding_m_s` of l_max: a 70 km tether with a 0.12 s tick
+    /// moves only 16 ulps in a·Δt², and rounding the length moved a step 1.5 % past
+    /// a·Δt), and the true length stays in [l_min − m, l_max + m] (m = `LENGTH_MARGIN_M`,
+    /// plus 1 mm and four ulps). With the limiter decelerating by a·Δt where the stopping
+    /// curve asks for a rounding more, or bringing aged readings forward by the summed
+    /// rates, 475–768 km tethers raised overrides on 1.002–1.13·a·Δt steps.
     /// Catches a guarantee that holds for the default configuration only (a limiter
     /// that assumes l_max − l_min ≫ a·Δt², a tick of 0.1 s or v_max ≥ a·Δt).
     #[test]
