@@ -135,6 +135,16 @@ pub fn wrap_pi(x: f32) -> f32 {
     if r >= PI { r - TAU } else { r }
 }
 
+/// ⌊x⌋ for x ≥ 0 (NaN and +∞ give themselves), the bits of libm's `floorf` there: below
+/// 2²³ the truncating conversion to `u32` and back, above it x is an integer already.
+pub fn floor_non_negative(x: f32) -> f32 {
+    if x < 8_388_608.0 {
+        (x as u32) as f32
+    } else {
+        x
+    }
+}
+
 /// 3π/2 rounded up: the smallest f32 above 3π/2 = 4.712 388 98….
 const THREE_PI_2_UP: f32 = 4.712_389;
 
@@ -240,6 +250,33 @@ mod tests {
         for k in 0..1_000_000u32 {
             check(k as f32 * (TAU / 1e6));
         }
+    }
+
+    /// ⌊x⌋ is libm's `floorf` bit for bit on every 257th non-negative bit pattern and
+    /// around 2²³ and each integer up to 1 000.
+    #[test]
+    fn floor_non_negative_matches_libm() {
+        let check = |x: f32| {
+            let (got, want) = (floor_non_negative(x), libm::floorf(x));
+            assert!(
+                got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                "floor({x:e}) = {got:e}, libm {want:e}"
+            );
+        };
+        for bits in (0..=0x7FFF_FFFFu32).step_by(257) {
+            check(f32::from_bits(bits));
+        }
+        for centre in (0..=1_000)
+            .map(|k| k as f32)
+            .chain([8_388_608.0, 16_777_216.0])
+        {
+            let b = centre.to_bits();
+            for d in 0..64 {
+                check(f32::from_bits(b + d));
+                check(f32::from_bits(b.saturating_sub(d)));
+            }
+        }
+        check(f32::INFINITY);
     }
 
     /// The largest |sin − sin_ref| and |cos − cos_ref| over `n` evenly spaced points of

@@ -81,6 +81,9 @@ impl Faults {
 
     /// The first entry of [`FAULT_PRIORITY`] whose bit is set.
     pub fn first_effect(self) -> Option<Effect> {
+        if self.0 & (OVER_LIMIT_BITS | STOP_BITS) == 0 {
+            return None;
+        }
         FAULT_PRIORITY
             .iter()
             .find(|(bit, _)| self.contains(*bit))
@@ -89,6 +92,9 @@ impl Faults {
 
     /// The highest-priority over-limit condition among these faults.
     pub fn over_limit(self) -> Option<Limit> {
+        if self.0 & OVER_LIMIT_BITS == 0 {
+            return None;
+        }
         FAULT_PRIORITY
             .iter()
             .find_map(|&(bit, effect)| match effect {
@@ -97,6 +103,29 @@ impl Faults {
             })
     }
 }
+
+/// The bits of [`FAULT_PRIORITY`] whose effect is an over-limit (`true`) or a stop
+/// (`false`): with none of them set a search of the table finds nothing, so the searches
+/// below return at once in the common tick without a fault (the same answers, fewer
+/// instructions).
+const fn priority_bits(table: &[(u16, Effect)], over_limit: bool) -> u16 {
+    match table {
+        [] => 0,
+        [(bit, effect), rest @ ..] => {
+            let own = if matches!(effect, Effect::OverLimit(_)) == over_limit {
+                *bit
+            } else {
+                0
+            };
+            own | priority_bits(rest, over_limit)
+        }
+    }
+}
+
+/// The over-limit bits of [`FAULT_PRIORITY`].
+const OVER_LIMIT_BITS: u16 = priority_bits(&FAULT_PRIORITY, true);
+/// The stop bits of [`FAULT_PRIORITY`].
+const STOP_BITS: u16 = priority_bits(&FAULT_PRIORITY, false);
 
 /// What a fault condition does to the mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -135,12 +164,16 @@ pub fn stopping_fault(
     spin: Freshness,
     averaging: bool,
 ) -> Option<StopReason> {
-    let generic = FAULT_PRIORITY
-        .iter()
-        .find_map(|&(bit, effect)| match effect {
-            Effect::Stop(r) if faults.contains(bit) => Some(r),
-            Effect::Stop(_) | Effect::OverLimit(_) => None,
-        });
+    let generic = if faults.0 & STOP_BITS == 0 {
+        None
+    } else {
+        FAULT_PRIORITY
+            .iter()
+            .find_map(|&(bit, effect)| match effect {
+                Effect::Stop(r) if faults.contains(bit) => Some(r),
+                Effect::Stop(_) | Effect::OverLimit(_) => None,
+            })
+    };
     let settling = (maneuver.uses_spin_estimate() && spin == Freshness::Settling)
         .then_some(StopReason::NotConverged);
     let slow = (maneuver.is_orbit_law() && !averaging).then_some(StopReason::SpinTooSlow);
@@ -252,6 +285,43 @@ mod tests {
     use crate::input::{Elements, Reading};
     use crate::kepler::fixture::orbit_7000_km;
     use crate::time::Tick;
+
+    /// The searches of the priority table with their early return agree with the plain
+    /// search on every 16-bit fault word: the masks hold exactly the table's bits of
+    /// each kind. Catches a bit left out of a mask (that fault would then be ignored).
+    #[test]
+    fn priority_searches_match_the_table_on_every_fault_word() {
+        assert_eq!(
+            OVER_LIMIT_BITS,
+            Faults::TENSION | Faults::SPIN_RATE | Faults::WINCH_TRACKING
+        );
+        for word in 0..=u16::MAX {
+            let f = Faults(word);
+            let first = FAULT_PRIORITY
+                .iter()
+                .find(|(bit, _)| f.contains(*bit))
+                .map(|&(_, e)| e);
+            assert_eq!(f.first_effect(), first, "{word:#06x}");
+            let limit = first.and_then(|_| {
+                FAULT_PRIORITY.iter().find_map(|&(bit, e)| match e {
+                    Effect::OverLimit(l) if f.contains(bit) => Some(l),
+                    Effect::OverLimit(_) | Effect::Stop(_) => None,
+                })
+            });
+            assert_eq!(f.over_limit(), limit, "{word:#06x}");
+            let stop = FAULT_PRIORITY.iter().find_map(|&(bit, e)| match e {
+                Effect::Stop(r) if f.contains(bit) => Some(r),
+                Effect::Stop(_) | Effect::OverLimit(_) => None,
+            });
+            let got = stopping_fault(
+                &Maneuver::ReelTo { length_m: 1.0 },
+                f,
+                Freshness::Fresh,
+                true,
+            );
+            assert_eq!(got, stop, "{word:#06x}");
+        }
+    }
 
     fn fresh(rate: f32, length: f32) -> (SpinEstimate, TetherEstimate) {
         (

@@ -51,7 +51,7 @@
 
 use crate::config::ValidConfig;
 use crate::input::Reading;
-use crate::math::clamp;
+use crate::math::{clamp, floor_non_negative};
 use crate::output::{Limited, WinchCommand};
 
 /// How far past a length limit the tether may run while the winch decelerates within
@@ -80,7 +80,7 @@ fn stopping_speed(distance_m: f32, accel: f32, dt: f32) -> f32 {
         return 0.0;
     }
     let big_d = distance_m / (accel * dt * dt);
-    let k = libm::floorf((libm::sqrtf(1.0 + 8.0 * big_d) - 1.0) * 0.5);
+    let k = floor_non_negative((libm::sqrtf(1.0 + 8.0 * big_d) - 1.0) * 0.5);
     let r = clamp(big_d / (k + 1.0) - k * 0.5, 0.0, 1.0);
     let v = accel * dt * (k + r);
     if v.is_finite() {
