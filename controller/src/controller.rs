@@ -7,6 +7,24 @@
 //! records. A law engaged this step is flown once, at its admission, and that output is
 //! the step's target.
 //!
+//! Orbit updates are converted a stage a tick (`kepler/staged.rs`: at most about 300
+//! instructions a stage on the Cortex-M4F, so that every step stays within its budget):
+//! the tick an update arrives only keeps it; each following tick runs one stage, the
+//! last of which ([`ELEMENTS_STAGES`](crate::kepler::ELEMENTS_STAGES) ticks after the
+//! arrival for elements, [`FIX_STAGES`](crate::kepler::FIX_STAGES) for a fix) decides it.
+//! The verdict (accepted, or rejected as a bad orbit at the stage that finds it) is
+//! logged at that tick, and an accepted orbit is used from that tick's fault check on;
+//! until then the orbit in use before stays in use, and a refused update never touches
+//! it. The new orbit takes effect with the arrival tick as its receipt tick, so its age
+//! is the age of the data: it goes stale `orbit_timeout_ticks` after it arrived, as it
+//! would had it been converted at once, and propagating it from its own epoch is exact
+//! whatever the delay (the phase is integer arithmetic from the epoch). Laws decide on
+//! the old orbit for those few ticks (0.6 s and 1.7 s at 10 Hz), as they did before the
+//! update arrived. A newer update arriving while one is converted replaces it; the
+//! replaced one is logged as rejected, `Superseded`, at that tick. While the first orbit
+//! is converted there is no orbit to fly on (laws are refused with `StaleOrbit`), but the
+//! orbit data is not stale (no `STALE_ORBIT` fault: `safety.rs`).
+//!
 //! Mode changes go through one function, `set_mode`, which logs each transition with
 //! its reason; rejected telecommands and orbit updates are logged too. See `mode.rs` for
 //! the transition table and `safety.rs` for the one fault-priority table.
@@ -18,7 +36,7 @@ use crate::config::{SafeReaction, ValidConfig};
 use crate::estimator::{Freshness, SpinEstimate, SpinTracker, TetherEstimate, TetherTracker};
 use crate::fmt::info;
 use crate::input::{Inputs, OrbitUpdate, Reading, Telecommand};
-use crate::kepler::{Orbit, OrbitState};
+use crate::kepler::{Conversion, Orbit, OrbitState, Progress};
 use crate::law::{self, LawInputs, LawOutput, LawResult, Sense};
 use crate::log::{CommandKind, CommandLog, Profile, Reason, Record, Verdict};
 use crate::maneuver::Maneuver;
@@ -47,7 +65,11 @@ pub struct Controller {
     mode: Mode,
     spin: SpinTracker,
     tether: TetherTracker,
+    /// The orbit in use and the tick its update arrived (its age counts from there).
     orbit: Option<(Orbit, Tick)>,
+    /// An orbit update being converted, a stage a tick (`kepler/staged.rs`), and the tick
+    /// it arrived: the orbit in use stays until it is accepted.
+    pending: Option<(Conversion, Tick)>,
     winch: WinchLimiter,
     monitor: WinchMonitor,
     log: CommandLog,
@@ -126,6 +148,7 @@ impl Controller {
             spin: SpinTracker::new(),
             tether: TetherTracker::new(initial_length_m),
             orbit: None,
+            pending: None,
             winch: WinchLimiter::new(initial_length_m, &cfg),
             monitor: WinchMonitor::new(),
             log: CommandLog::new(),
@@ -164,9 +187,13 @@ impl Controller {
         let relative_rate = length_rate / self.winch.length_m().max(self.cfg.config().tether_min_m);
         self.spin
             .update(now, inputs.alpha_rad, relative_rate, &self.cfg);
-        // The orbit update is taken before the one fault check of the step, so the check
-        // sees the new orbit; its record follows, with the faults of that check.
-        let orbit_verdict = inputs.orbit.map(|update| self.take_orbit(&update, now));
+        // The orbit conversion advances before the one fault check of the step, so the
+        // check sees an orbit accepted this tick; the records follow, with the faults of
+        // that check.
+        let (superseded, orbit_verdict) = match inputs.orbit {
+            Some(update) => (self.stage_orbit(&update, now), None),
+            None => (false, self.advance_orbit()),
+        };
         let snap = self.snapshot(now, inputs);
         let orbit_epoch = self.orbit_epoch(&snap);
         self.longest = snap.longest.map(|(maneuver, length_m)| Longest {
@@ -174,6 +201,10 @@ impl Controller {
             orbit_epoch,
             length_m,
         });
+        if superseded {
+            let verdict = Verdict::Rejected(Rejection::Superseded);
+            self.record(&snap, self.last_command, Reason::OrbitUpdate(verdict));
+        }
         if let Some(verdict) = orbit_verdict {
             self.record(&snap, self.last_command, Reason::OrbitUpdate(verdict));
         }
@@ -262,6 +293,9 @@ impl Controller {
             spin: snap.spin,
             tether: snap.tether,
             orbit: snap.orbit,
+            orbit_arriving: self
+                .pending
+                .is_some_and(|(_, at)| now.since(at).is_some_and(|age| age < timeout)),
             winch_off_plan: self.monitor.off_plan(&self.cfg),
             longest_length_m,
         };
@@ -299,20 +333,33 @@ impl Controller {
         }
     }
 
-    /// Takes an orbit update (the orbit is kept from `now` when it converts).
-    fn take_orbit(&mut self, update: &OrbitUpdate, now: Tick) -> Verdict {
-        let (mu, dt) = (self.cfg.config().mu_m3_s2, self.cfg.config().tick_period_us);
-        let orbit = match update {
-            OrbitUpdate::Elements(e) => Orbit::from_elements(e, mu, dt),
-            OrbitUpdate::Fix(f) => Orbit::from_fix(f, mu, dt),
+    /// Keeps an orbit update that arrived at `now` for conversion from the next tick on
+    /// (the tick of its arrival does no more: its cost is the copy); a conversion still in
+    /// progress is dropped for it (`true`: logged as superseded by the caller).
+    fn stage_orbit(&mut self, update: &OrbitUpdate, now: Tick) -> bool {
+        let c = self.cfg.config();
+        let conversion = Conversion::new(update, c.mu_m3_s2, c.tick_period_us);
+        self.pending.replace((conversion, now)).is_some()
+    }
+
+    /// Runs one stage of the pending conversion; when it ends, its verdict. An accepted
+    /// orbit replaces the one in use with the arrival tick of its update as its receipt
+    /// tick, so its age (and `orbit_timeout_ticks`) counts from when the data arrived,
+    /// not from when the conversion ended; a refused one leaves the orbit in use alone.
+    fn advance_orbit(&mut self) -> Option<Verdict> {
+        let (conversion, received) = self.pending.as_mut()?;
+        let Progress::Done(result) = conversion.advance() else {
+            return None;
         };
-        match orbit {
-            Ok(o) => {
-                self.orbit = Some((o, now));
+        let received = *received;
+        self.pending = None;
+        Some(match result {
+            Ok(orbit) => {
+                self.orbit = Some((orbit, received));
                 Verdict::Accepted
             }
             Err(_) => Verdict::Rejected(Rejection::BadOrbit),
-        }
+        })
     }
 
     fn law_inputs(&self, snap: &Snapshot) -> Option<LawInputs<'_>> {
@@ -345,7 +392,14 @@ impl Controller {
                     snap.orbit,
                     &self.cfg,
                 ));
-        safety::stopping_fault(maneuver, snap.faults, snap.spin.freshness, averaging)
+        // Without an orbit in use and none stale (the first one still being converted),
+        // the averaging condition fails for want of ḟ: the reason is the missing orbit.
+        safety::stopping_fault(maneuver, snap.faults, snap.spin.freshness, averaging).map(
+            |r| match (r, snap.orbit) {
+                (StopReason::SpinTooSlow, None) => StopReason::StaleOrbit,
+                (r, _) => r,
+            },
+        )
     }
 
     /// The law of `maneuver` this tick, after the fault checks.

@@ -40,12 +40,14 @@
 
 use core::f32::consts::{PI, TAU};
 
-use crate::input::{Elements, StateFix};
 use crate::math::{atan2, sin_cos, wrap_two_pi};
 use crate::time::Tick;
 
+/// An orbit update converted a bounded slice a tick.
+mod staged;
 /// Double-`f32` arithmetic of the orbit updates.
 mod wide;
+pub use staged::{Conversion, ELEMENTS_STAGES, FIX_STAGES, Progress};
 use wide::Wide;
 
 /// Newton iterations on Kepler's equation by eccentricity: (largest e, steps), the fewest
@@ -194,157 +196,7 @@ fn phase_units(rad: Wide) -> u64 {
     turns_units(rad.mul(INV_TAU))
 }
 
-/// The orbit's elements, converted, before the per-orbit quantities are derived.
-struct Converted {
-    semi_major_axis_m: Wide,
-    eccentricity: f32,
-    argument_of_perigee_units: u64,
-    mean_anomaly_units: u64,
-    epoch: Tick,
-}
-
 impl Orbit {
-    /// The orbit of uplinked elements; μ and the tick period from the configuration.
-    ///
-    /// # Errors
-    /// [`OrbitError`] when a value is non-finite or the orbit is not a supported ellipse
-    /// (or an angle exceeds [`ANGLE_MAX_RAD`]).
-    pub fn from_elements(
-        el: &Elements,
-        mu_m3_s2: f64,
-        tick_period_us: u32,
-    ) -> Result<Self, OrbitError> {
-        let vals = [
-            el.semi_major_axis_m,
-            el.eccentricity,
-            el.argument_of_perigee_rad,
-            el.mean_anomaly_rad,
-        ];
-        if !vals.iter().all(|v| v.is_finite()) {
-            return Err(OrbitError::NotFinite);
-        }
-        let a = el.semi_major_axis_m;
-        let angles_ok = [el.argument_of_perigee_rad, el.mean_anomaly_rad]
-            .iter()
-            .all(|x| (-ANGLE_MAX_RAD..=ANGLE_MAX_RAD).contains(x));
-        let in_range = a > 0.0 && a < 1e12 && (0.0..=ECCENTRICITY_MAX).contains(&el.eccentricity);
-        if !(in_range && angles_ok) {
-            return Err(OrbitError::Unsupported);
-        }
-        Self::derive(
-            &Converted {
-                semi_major_axis_m: Wide::from_f64(a),
-                eccentricity: el.eccentricity as f32,
-                argument_of_perigee_units: phase_units(Wide::from_f64(el.argument_of_perigee_rad)),
-                mean_anomaly_units: phase_units(Wide::from_f64(el.mean_anomaly_rad)),
-                epoch: el.epoch,
-            },
-            Wide::from_f64(mu_m3_s2),
-            tick_period_us,
-        )
-    }
-
-    /// The per-orbit quantities of converted elements: the phase increment
-    /// n·Δt/2π·2⁶⁴ with n = √(μ/a³) in [`Wide`] arithmetic (within 2.3e-14 relative:
-    /// test), the rest in `f32`.
-    fn derive(c: &Converted, mu: Wide, tick_period_us: u32) -> Result<Self, OrbitError> {
-        let a = c.semi_major_axis_m;
-        let n = mu.div(a.mul(a).mul(a)).sqrt();
-        let turns_per_tick = n.mul(Wide::from_u32(tick_period_us)).mul(INV_TAU_PER_US);
-        // A quarter turn a tick at most (and NaN refused).
-        if !(turns_per_tick.hi < 0.25 && turns_per_tick.hi > 0.0) {
-            return Err(OrbitError::Unsupported);
-        }
-        let e = c.eccentricity;
-        let (sqrt_one_plus_e, sqrt_one_minus_e) = (libm::sqrtf(1.0 + e), libm::sqrtf(1.0 - e));
-        let sqrt_one_e2 = sqrt_one_plus_e * sqrt_one_minus_e;
-        let rate_scale_rad_s = n.hi / (sqrt_one_e2 * sqrt_one_e2 * sqrt_one_e2);
-        Ok(Self {
-            sqrt_one_plus_e,
-            sqrt_one_minus_e,
-            rate_scale_rad_s,
-            max_true_anomaly_rate_rad_s: rate_scale_rad_s * (1.0 + e) * (1.0 + e),
-            semi_major_axis_m: a.hi,
-            eccentricity: e,
-            argument_of_perigee_rad: (c.argument_of_perigee_units >> 40) as f32
-                * (TAU / 16_777_216.0),
-            mean_motion_rad_s: n.hi,
-            epoch: c.epoch,
-            phase_at_epoch: c.mean_anomaly_units,
-            phase_per_tick: turns_units(turns_per_tick),
-        })
-    }
-
-    /// The orbit through a planar position/velocity fix; μ and the tick period from the
-    /// configuration.
-    ///
-    /// # Errors
-    /// [`OrbitError`] when a value is non-finite, a component exceeds 2⁴⁰ (m, m/s), the
-    /// orbit is unbound, retrograde in the frame (h ≤ 0) or too eccentric.
-    pub fn from_fix(
-        fix: &StateFix,
-        mu_m3_s2: f64,
-        tick_period_us: u32,
-    ) -> Result<Self, OrbitError> {
-        let parts = [
-            fix.position_m[0],
-            fix.position_m[1],
-            fix.velocity_m_s[0],
-            fix.velocity_m_s[1],
-        ];
-        if !parts.iter().all(|x| x.is_finite()) {
-            return Err(OrbitError::NotFinite);
-        }
-        if !parts
-            .iter()
-            .all(|x| (-FIX_COMPONENT_MAX..=FIX_COMPONENT_MAX).contains(x))
-        {
-            return Err(OrbitError::Unsupported);
-        }
-        let [rx, ry, vx, vy] = parts.map(Wide::from_f64);
-        let mu = Wide::from_f64(mu_m3_s2);
-        let rn = rx.mul(rx).add(ry.mul(ry)).sqrt();
-        let h = rx.mul(vy).sub(ry.mul(vx));
-        let v2 = vx.mul(vx).add(vy.mul(vy));
-        let mu_over_r = mu.div(rn);
-        let energy = v2.scale(0.5).sub(mu_over_r);
-        if !(rn.hi > 0.0 && h.hi > 0.0 && energy.hi < 0.0) {
-            return Err(OrbitError::Unsupported);
-        }
-        let a = mu.div(energy.scale(-2.0));
-        // e⃗ = ((v² − μ/r) r⃗ − (r⃗·v⃗) v⃗)/μ
-        let rv = rx.mul(vx).add(ry.mul(vy));
-        let c1 = v2.sub(mu_over_r);
-        let ex = c1.mul(rx).sub(rv.mul(vx)).div(mu);
-        let ey = c1.mul(ry).sub(rv.mul(vy)).div(mu);
-        let e = ex.mul(ex).add(ey.mul(ey)).sqrt();
-        if !(a.hi > 0.0 && a.hi < 1e12 && e.hi <= ECCENTRICITY_MAX as f32) {
-            return Err(OrbitError::Unsupported);
-        }
-        // The angles in f32 (`math.rs`, within 3e-7 rad): ω is kept in f32 and M is read
-        // out to 24 bits (3.7e-7 rad) every tick.
-        let (omega, mean) = if e.hi < 1e-9 {
-            (0.0, Wide::from_f32(atan2(ry.hi, rx.hi)))
-        } else {
-            let cos_e = Wide::from_f32(1.0).sub(rn.div(a)).div(e);
-            let sin_e = rv.div(e.mul(mu.mul(a).sqrt()));
-            let big_e = atan2(sin_e.hi, cos_e.hi);
-            let mean = Wide::from_f32(big_e).sub(e.mul(Wide::from_f32(sin_cos(big_e).0)));
-            (atan2(ey.hi, ex.hi), mean)
-        };
-        Self::derive(
-            &Converted {
-                semi_major_axis_m: a,
-                eccentricity: e.hi,
-                argument_of_perigee_units: phase_units(Wide::from_f32(omega)),
-                mean_anomaly_units: phase_units(mean),
-                epoch: fix.epoch,
-            },
-            mu,
-            tick_period_us,
-        )
-    }
-
     /// The tick the elements hold at.
     pub fn epoch(&self) -> Tick {
         self.epoch
@@ -401,9 +253,40 @@ pub fn solve_kepler(mean: f32, e: f32) -> f32 {
     big_e
 }
 
+/// The whole conversion of an update at once, as the tests of this module take it.
+#[cfg(test)]
+impl Orbit {
+    fn from_elements(
+        el: &crate::input::Elements,
+        mu_m3_s2: f64,
+        tick_period_us: u32,
+    ) -> Result<Self, OrbitError> {
+        Conversion::new(
+            &crate::input::OrbitUpdate::Elements(*el),
+            mu_m3_s2,
+            tick_period_us,
+        )
+        .finish()
+    }
+
+    fn from_fix(
+        fix: &crate::input::StateFix,
+        mu_m3_s2: f64,
+        tick_period_us: u32,
+    ) -> Result<Self, OrbitError> {
+        Conversion::new(
+            &crate::input::OrbitUpdate::Fix(*fix),
+            mu_m3_s2,
+            tick_period_us,
+        )
+        .finish()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::input::{Elements, StateFix};
     use core::f64::consts::TAU as TAU_F64;
 
     const MU: f64 = 3.986_004_418e14;

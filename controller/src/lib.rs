@@ -109,7 +109,7 @@ pub use controller::{
 pub use controller::{RamFlash, RamFlashError, SnapshotStore, StoreError, block_on};
 pub use estimator::{Freshness, SETTLE_MEASUREMENTS, SpinEstimate};
 pub use input::{Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading};
-pub use kepler::{ANGLE_MAX_RAD, OrbitState};
+pub use kepler::{ANGLE_MAX_RAD, ELEMENTS_STAGES, FIX_STAGES, OrbitState};
 pub use kinematics::transition_time_s;
 pub use maneuver::Maneuver;
 pub use mode::{Limit, Mode, ModeKind, Rejection, StopReason};

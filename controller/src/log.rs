@@ -49,7 +49,7 @@
 //! | 18 | 1 | reason kind (0 law, 1 telecommand, 2 stop fault, 3 over limit, 4 target reached, 5 orbit update) |
 //! | 19 | 1 | reason code (telecommand 0 idle, 1 hold, 2 engage, 3 abort, 4 clear safe; stop reason 0–9, `StopReason::code`; limit 0–2, `Limit::code`) |
 //! | 20 | 1 | verdict (0 none, 1 accepted, 2 rejected) |
-//! | 21 | 1 | rejection (0 in safe, 1 not in safe, 2 law refused, 3 limit active, 4 bad orbit; 0 if none) |
+//! | 21 | 1 | rejection (0 in safe, 1 not in safe, 2 law refused, 3 limit active, 4 bad orbit, 5 superseded; 0 if none) |
 //! | 22 | 1 | rejection detail (stop reason or limit code) |
 //! | 23 | 1 | maneuver code of an engage telecommand (`Maneuver::code`, 0 otherwise) |
 //! | 24 | 2 | active faults (u16, `Faults` bits) |

@@ -363,6 +363,9 @@ pub enum Rejection {
     LimitActive(Limit),
     /// The orbit update could not be used.
     BadOrbit,
+    /// The orbit update was still being converted when a newer one arrived, which
+    /// replaced it (`kepler/staged.rs`).
+    Superseded,
 }
 
 impl Rejection {
@@ -375,6 +378,7 @@ impl Rejection {
             Self::LawRefused(_) => "LawRefused",
             Self::LimitActive(_) => "LimitActive",
             Self::BadOrbit => "BadOrbit",
+            Self::Superseded => "Superseded",
         }
     }
 }

@@ -46,7 +46,9 @@ impl Faults {
     pub const STALE_ALPHA: u16 = 1 << 0;
     /// No winch encoder reading within `length_timeout_ticks`.
     pub const STALE_LENGTH: u16 = 1 << 1;
-    /// No usable orbit within `orbit_timeout_ticks`.
+    /// No orbit data within `orbit_timeout_ticks`: no usable orbit, and no update of that
+    /// age being converted (while the first one is, the laws are refused for want of an
+    /// orbit, but nothing is stale).
     pub const STALE_ORBIT: u16 = 1 << 2;
     /// A NaN or ∞ arrived in an input this tick.
     pub const NON_FINITE: u16 = 1 << 3;
@@ -236,6 +238,9 @@ pub struct SafetyInputs<'a> {
     pub tether: TetherEstimate,
     /// Orbit now, if a fresh one exists.
     pub orbit: Option<OrbitState>,
+    /// Whether an orbit update younger than `orbit_timeout_ticks` is being converted
+    /// (`kepler/staged.rs`): without a usable orbit, the orbit data is still not stale.
+    pub orbit_arriving: bool,
     /// Whether the winch monitor finds the winch off plan (`winch_monitor.rs`).
     pub winch_off_plan: bool,
     /// The longest length the active orbit law commands, m (l_max when none is
@@ -253,7 +258,7 @@ pub fn check(s: &SafetyInputs<'_>, cfg: &ValidConfig) -> Faults {
     if s.tether.freshness == Freshness::Stale {
         bits |= Faults::STALE_LENGTH;
     }
-    if s.orbit.is_none() {
+    if s.orbit.is_none() && !s.orbit_arriving {
         bits |= Faults::STALE_ORBIT;
     }
     if any_non_finite(s.inputs) {
@@ -349,8 +354,9 @@ mod tests {
             spin,
             tether,
             orbit: Some(orbit_7000_km()),
-            winch_off_plan: false,
+            orbit_arriving: false,
             longest_length_m: 10_000.0,
+            winch_off_plan: false,
         };
         assert_eq!(check(&ok, &cfg), Faults(0));
         let off_plan = SafetyInputs {
@@ -434,6 +440,13 @@ mod tests {
             check(&stale, &cfg),
             Faults(Faults::STALE_ORBIT | Faults::SPIN_TOO_SLOW)
         );
+        // An update being converted is orbit data: not stale, though the averaging
+        // condition has no orbit to hold on.
+        let arriving = SafetyInputs {
+            orbit_arriving: true,
+            ..stale
+        };
+        assert_eq!(check(&arriving, &cfg), Faults(Faults::SPIN_TOO_SLOW));
         let stale_spin = SpinEstimate {
             freshness: Freshness::Stale,
             ..spin
@@ -467,6 +480,7 @@ mod tests {
             },
             tether,
             orbit: Some(orbit_7000_km()),
+            orbit_arriving: false,
             winch_off_plan: false,
             longest_length_m: 10_000.0,
         };

@@ -256,7 +256,7 @@ fn rejection_text(why: Rejection) -> String {
         Rejection::LawRefused(reason) => reason.name().to_owned(),
         Rejection::InSafe => "the controller is in safe mode".to_owned(),
         Rejection::LimitActive(limit) => format!("{}({})", why.name(), limit.name()),
-        Rejection::NotInSafe | Rejection::BadOrbit => why.name().to_owned(),
+        Rejection::NotInSafe | Rejection::BadOrbit | Rejection::Superseded => why.name().to_owned(),
     }
 }
 

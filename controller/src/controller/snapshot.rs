@@ -17,7 +17,11 @@
 //! brought toward zero by a·Δt for each tick of the outage (from rest when the age is
 //! unknown: a clock that went back, another configuration, a damaged snapshot); the
 //! limiter's history of rates and the stall monitor start empty, and the averaging cache
-//! is recomputed.
+//! is recomputed. Not saved: an orbit update still being converted (`kepler/staged.rs`,
+//! at most `FIX_STAGES` ticks). The snapshot holds decided state only; that update has no
+//! verdict in the log, the restored controller flies the saved orbit (the orbit in use
+//! before it, as it would have until the verdict), and the ground, which sees a verdict
+//! for every update it sends, sends it again (test `update_in_conversion_at_save_is_dropped`).
 //!
 //! Fresh or stale, against the tick clock and the configuration: a snapshot saved at
 //! tick s and restored for a first step at tick n is fresh when s ≤ n < s +

@@ -11,7 +11,8 @@ use std::vec::Vec;
 
 const MU: f64 = 3.986_004_418e14;
 
-/// A world around the controller: a 7000 km orbit (e = 0.01) uplinked at tick 0, a spin
+/// A world around the controller: a 7000 km orbit (e = 0.01) uplinked at tick 0 (in use
+/// from tick `ELEMENTS_STAGES`, when its conversion ends), a spin
 /// of `spin_rate` rad/s measured every tick, a perfect winch following the commands
 /// (its encoder reads at tick k + 1 the rate commanded at tick k) unless `stalled`,
 /// and a tension sensor. Each sensor's reading carries the age `*_age_ticks` (0 unless a
@@ -118,6 +119,17 @@ impl World {
         self.alpha_rad = (self.alpha_rad + self.spin_rate * 0.1).rem_euclid(std::f64::consts::TAU);
         self.tick += 1;
         out
+    }
+
+    /// Uplinks `update` and steps to its verdict: the tick it arrives, then one tick per
+    /// stage of its conversion (`kepler/staged.rs`); the output of the verdict tick.
+    fn uplink(&mut self, update: OrbitUpdate) -> Output {
+        let stages = match update {
+            OrbitUpdate::Elements(_) => crate::kepler::ELEMENTS_STAGES,
+            OrbitUpdate::Fix(_) => crate::kepler::FIX_STAGES,
+        };
+        self.step_with(Some(update), None);
+        self.run(stages as usize)
     }
 
     fn command(&mut self, tc: Telecommand) -> Output {

@@ -16,6 +16,7 @@ pub(super) fn verdict_bytes(v: Verdict) -> [u8; 3] {
         Verdict::Rejected(Rejection::LawRefused(r)) => [2, 2, r.code()],
         Verdict::Rejected(Rejection::LimitActive(l)) => [2, 3, l.code()],
         Verdict::Rejected(Rejection::BadOrbit) => [2, 4, 0],
+        Verdict::Rejected(Rejection::Superseded) => [2, 5, 0],
     }
 }
 
@@ -28,6 +29,7 @@ pub(super) fn verdict_from(b: [u8; 3]) -> Option<Verdict> {
         (2, 2, d) => StopReason::from_code(d).map(|r| Verdict::Rejected(Rejection::LawRefused(r))),
         (2, 3, d) => Limit::from_code(d).map(|l| Verdict::Rejected(Rejection::LimitActive(l))),
         (2, 4, 0) => Some(Verdict::Rejected(Rejection::BadOrbit)),
+        (2, 5, 0) => Some(Verdict::Rejected(Rejection::Superseded)),
         _ => None,
     }
 }

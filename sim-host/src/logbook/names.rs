@@ -12,7 +12,9 @@ fn rejection_name(why: &Rejection) -> String {
     match why {
         Rejection::LawRefused(r) => format!("{}({})", why.name(), r.name()),
         Rejection::LimitActive(l) => format!("{}({})", why.name(), l.name()),
-        Rejection::InSafe | Rejection::NotInSafe | Rejection::BadOrbit => why.name().to_owned(),
+        Rejection::InSafe | Rejection::NotInSafe | Rejection::BadOrbit | Rejection::Superseded => {
+            why.name().to_owned()
+        }
     }
 }
 

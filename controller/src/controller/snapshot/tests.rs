@@ -379,3 +379,43 @@ proptest! {
         prop_assert_eq!(back.mode(), ctl.mode());
     }
 }
+
+/// An orbit update still being converted at the save is not in the snapshot (it holds
+/// decided state only: module doc): the restored controller flies the saved orbit and the
+/// update gets no verdict, where the controller that was not reset accepts it at the end
+/// of its conversion. The ground, which sees a verdict for every update it sends, sends
+/// it again. Catches a restore that puts a half-converted orbit in use.
+#[test]
+fn update_in_conversion_at_save_is_dropped() {
+    let (mut ctl, mut plant) = mid_maneuver(10);
+    let update = OrbitUpdate::Elements(Elements {
+        semi_major_axis_m: 7.1e6,
+        eccentricity: 0.01,
+        argument_of_perigee_rad: 0.0,
+        mean_anomaly_rad: 1.0,
+        epoch: Tick::new(plant.tick),
+    });
+    let inputs = Inputs {
+        orbit: Some(update),
+        ..plant.inputs(None)
+    };
+    ctl.step(Tick::new(plant.tick), &inputs);
+    plant.pass(1);
+    plant.step(&mut ctl, None);
+    let bytes = saved(&ctl, plant.tick - 1);
+    let mut other = Plant { ..plant };
+    let (mut back, restored) = Controller::restore(cfg(), &bytes, Tick::new(plant.tick), 1.0);
+    assert_eq!(restored, Restored::Resumed { age_ticks: 1 });
+    records(&mut back.log);
+    records(&mut ctl.log);
+    for _ in 0..crate::kepler::ELEMENTS_STAGES + 2 {
+        let out = plant.step(&mut back, None);
+        assert_eq!(out.orbit.map(|o| o.semi_major_axis_m), Some(7.0e6));
+        other.step(&mut ctl, None);
+    }
+    let verdict = |r: &Record| matches!(r.reason, Reason::OrbitUpdate(_));
+    assert!(!records(&mut back.log).iter().any(verdict));
+    assert!(records(&mut ctl.log).iter().any(verdict));
+    let out = other.step(&mut ctl, None);
+    assert_eq!(out.orbit.map(|o| o.semi_major_axis_m), Some(7.1e6));
+}

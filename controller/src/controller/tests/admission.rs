@@ -29,10 +29,8 @@ fn idle_engage_raise_apsides_flies_table_3() {
 #[test]
 fn idle_engage_raise_below_perigee_floor_refused() {
     let mut w = default_world();
-    w.step_with(
-        Some(OrbitUpdate::Elements(elements(6_671_000.0 / 0.99, 0.01))),
-        None,
-    );
+    // The low orbit is flown from its verdict on, `ELEMENTS_STAGES` ticks after it arrives.
+    w.uplink(OrbitUpdate::Elements(elements(6_671_000.0 / 0.99, 0.01)));
     let out = w.command(Telecommand::Engage(Maneuver::RaiseApsides));
     assert_eq!(out.mode, Mode::Idle);
     let refused = Reason::Telecommand(

@@ -73,14 +73,75 @@ fn boot_engage_while_settling_refused_not_converged() {
     assert_eq!(outs[25].mode, Mode::Maneuver(Maneuver::RaiseApsides));
 }
 
-/// A reel-to uses neither α nor α̇: commanded at tick 2, it is accepted at once and the
-/// winch starts moving (before, it was refused with `StaleAlpha`).
+/// A first orbit uplinked late (tick 30, the tracker settled): until then `STALE_ORBIT`
+/// is raised; from its arrival on, while it is converted (to tick 30 +
+/// `ELEMENTS_STAGES`), it is orbit data and nothing is stale, but there is no orbit to
+/// fly on: an orbit law commanded then (tick 32) is refused with `StaleOrbit`, not with
+/// the `SpinTooSlow` the averaging check gives without ḟ. After the verdict it flies.
+#[test]
+fn boot_engage_while_the_first_orbit_converts_refused_stale_orbit() {
+    let mut ctl = Controller::new(Config::default().validate().unwrap(), 7_000.0);
+    let mut outs = Vec::new();
+    let arrival = 30;
+    let verdict = arrival + u64::from(crate::kepler::ELEMENTS_STAGES);
+    let engage = |k: u64| {
+        (k == 32 || k == verdict + 1).then_some(Telecommand::Engage(Maneuver::RaiseApsides))
+    };
+    for k in 0..verdict + 2 {
+        let inputs = Inputs {
+            alpha_rad: Some(Reading {
+                value: (0.05 * k as f64) as f32,
+                age_ticks: 0,
+            }),
+            tether: Some(Reading {
+                value: TetherReading {
+                    length_m: 7_000.0,
+                    rate_m_s: 0.0,
+                },
+                age_ticks: 0,
+            }),
+            tension_n: None,
+            orbit: (k == arrival).then_some(OrbitUpdate::Elements(Elements {
+                epoch: Tick::new(arrival),
+                ..elements(7.0e6, 0.01)
+            })),
+            telecommand: engage(k),
+        };
+        outs.push(ctl.step(Tick::new(k), &inputs));
+    }
+    for (k, out) in outs.iter().enumerate() {
+        let stale = out.faults.contains(Faults::STALE_ORBIT);
+        assert_eq!(stale, (k as u64) < arrival, "tick {k}");
+    }
+    let records: Vec<Record> = core::iter::from_fn(|| ctl.log_mut().pop()).collect();
+    let refused = Reason::Telecommand(
+        CommandKind::Engage(Maneuver::RaiseApsides.code()),
+        Verdict::Rejected(Rejection::LawRefused(StopReason::StaleOrbit)),
+    );
+    assert!(
+        records
+            .iter()
+            .any(|r| r.tick == Tick::new(32) && r.reason == refused)
+    );
+    assert_eq!(
+        outs[verdict as usize + 1].mode,
+        Mode::Maneuver(Maneuver::RaiseApsides)
+    );
+}
+
+/// A reel-to uses neither α nor α̇: commanded at tick 7, while the tracker settles (to
+/// tick 20), it is accepted at once and the winch starts moving (before, it was refused
+/// with `StaleAlpha`). Tick 7 is the first after the orbit of tick 0 is accepted
+/// (`ELEMENTS_STAGES` = 6 ticks of conversion): every law, reel-to included, needs an
+/// orbit in use, and until then is refused for want of one (the tick moved from 2 when
+/// the orbit update was converted in one tick).
 #[test]
 fn boot_reel_to_while_settling_accepted() {
     let m = Maneuver::ReelTo { length_m: 8_000.0 };
-    let (outs, records) = boot(30, 2, Some(Telecommand::Engage(m)));
-    assert_eq!(outs[2].mode, Mode::Maneuver(m));
-    assert!(outs[3].command.signed_rate_m_s() > 0.0);
+    let at = crate::kepler::ELEMENTS_STAGES as usize + 1;
+    let (outs, records) = boot(30, at as u64, Some(Telecommand::Engage(m)));
+    assert_eq!(outs[at].mode, Mode::Maneuver(m));
+    assert!(outs[at + 1].command.signed_rate_m_s() > 0.0);
     assert!(records.iter().any(|r| matches!(
         r.reason,
         Reason::Telecommand(CommandKind::Engage(11), Verdict::Accepted)

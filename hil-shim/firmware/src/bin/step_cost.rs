@@ -9,14 +9,17 @@
 //!   quarter spin per transition): spin-up, then spin-down, with α integrated from the
 //!   conserved spin momentum (α̇ ∝ 1/l²) of a winch that follows the command exactly.
 //!
-//! Both fly through the whole orbit: every 10th tick brings an orbit update (elements and
-//! position/velocity fixes in turn) whose mean anomaly steps by 2π/15, so each maneuver
-//! sees every true anomaly; α readings drop out now and then, carry noise and ages of
-//! 0–2 ticks, and a NaN tension arrives once in each hold. The QEMU plugin
-//! `tools/insn_between.c`, given the markers' addresses, prints the instructions executed
-//! between them; this binary prints `tick mode update` per step on the console (update: 0
-//! none, 1 elements, 2 position/velocity fix), so the two lists
-//! pair up line by line (`tools/step-cost` does it all and prints a table per mode).
+//! Both fly through the whole orbit: every 20th tick brings an orbit update (elements and
+//! position/velocity fixes in turn) whose mean anomaly steps by 2π·7/15, so each maneuver
+//! sees true anomalies all round the orbit. An update is converted a stage a tick
+//! (`tether_controller::FIX_STAGES` ticks for a fix, fewer than 20), so every update is
+//! decided before the next arrives and every stage of both kinds is measured. α readings
+//! drop out now and then, carry noise and ages of 0–2 ticks, and a NaN tension arrives
+//! once in each hold. The QEMU plugin `tools/insn_between.c`, given the markers'
+//! addresses, prints the instructions executed between them; this binary prints `tick
+//! mode update` per step on the console (update: 0 none, 1 elements arrived, 2
+//! position/velocity fix arrived, 3 an update's verdict logged), so the two lists pair up
+//! line by line (`tools/step-cost` does it all and prints a table per mode).
 #![no_std]
 #![no_main]
 
@@ -25,6 +28,7 @@ use core::fmt::Write;
 use core::hint::black_box;
 use cortex_m_rt::entry;
 use panic_semihosting as _;
+use tether_controller::log::Reason;
 use tether_controller::{Config, Controller, Maneuver, Tick};
 use tether_controller::{Elements, Inputs, OrbitUpdate, StateFix, Telecommand};
 use tether_hil::script::{self, World};
@@ -33,8 +37,9 @@ use tether_hil_firmware::{exit::exit, uart::Uart};
 /// μ of the Earth, m³/s² (the default configuration's).
 const MU: f64 = 3.986_004_418e14;
 
-/// Ticks between orbit updates.
-const UPDATE_EVERY: u64 = 10;
+/// Ticks between orbit updates (more than `tether_controller::FIX_STAGES`).
+const UPDATE_EVERY: u64 = 20;
+const _: () = assert!(UPDATE_EVERY > tether_controller::FIX_STAGES as u64);
 
 /// The tick of each period of [`UPDATE_EVERY`] that brings the update (away from the
 /// telecommands, which come on multiples of 50: an update and an engagement in the same
@@ -136,8 +141,9 @@ fn step_end() {
     black_box(0x454E_4421_u32);
 }
 
-/// The orbit update of the flight's tick `k` (controller tick `now`), if any: elements at a = 7 000 km with the mean anomaly
-/// stepped by 2π/15 per update, or (every other update) the same orbit as a fix.
+/// The orbit update of the flight's tick `k` (controller tick `now`), if any: elements at
+/// a = 7 000 km with the mean anomaly stepped by 2π·7/15 per update, or (every other
+/// update) the same orbit as a fix.
 fn orbit_update(k: u64, now: u64, e: f64) -> Option<OrbitUpdate> {
     if k % UPDATE_EVERY != UPDATE_PHASE {
         return None;
@@ -145,7 +151,7 @@ fn orbit_update(k: u64, now: u64, e: f64) -> Option<OrbitUpdate> {
     let n = k / UPDATE_EVERY;
     let a = 7_000_000.0_f64;
     let w = 0.5_f64;
-    let mean = (n % 15) as f64 * core::f64::consts::TAU / 15.0;
+    let mean = (n * 7 % 15) as f64 * core::f64::consts::TAU / 15.0;
     if n.is_multiple_of(2) {
         return Some(OrbitUpdate::Elements(Elements {
             semi_major_axis_m: a,
@@ -203,7 +209,7 @@ fn inputs(flight: &Flight, k: u64, now: u64, alpha: f32, length_m: f32, rate_m_s
 }
 
 /// Flies `flight` with `config`, printing `tick mode update` per step (update: 0 none,
-/// 1 elements, 2 fix).
+/// 1 elements arrived, 2 fix arrived, 3 a verdict logged).
 fn fly(uart: &mut Uart, flight: &Flight, config: Config, first_tick: u64) {
     let Ok(config) = config.validate() else {
         exit(101)
@@ -227,8 +233,12 @@ fn fly(uart: &mut Uart, flight: &Flight, config: Config, first_tick: u64) {
             None => 0.5,
         };
         alpha = (alpha + spin * tick_s) % TAU;
-        while controller.log_mut().pop().is_some() {}
+        let mut verdict = false;
+        while let Some(record) = controller.log_mut().pop() {
+            verdict |= matches!(record.reason, Reason::OrbitUpdate(_));
+        }
         let update = match inputs.orbit {
+            None if verdict => 3,
             None => 0,
             Some(OrbitUpdate::Elements(_)) => 1,
             Some(OrbitUpdate::Fix(_)) => 2,
