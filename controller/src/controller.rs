@@ -394,12 +394,11 @@ impl Controller {
                 ));
         // Without an orbit in use and none stale (the first one still being converted),
         // the averaging condition fails for want of ḟ: the reason is the missing orbit.
-        safety::stopping_fault(maneuver, snap.faults, snap.spin.freshness, averaging).map(
-            |r| match (r, snap.orbit) {
-                (StopReason::SpinTooSlow, None) => StopReason::StaleOrbit,
-                (r, _) => r,
-            },
-        )
+        let stop = safety::stopping_fault(maneuver, snap.faults, snap.spin.freshness, averaging);
+        if stop == Some(StopReason::SpinTooSlow) && snap.orbit.is_none() {
+            return Some(StopReason::StaleOrbit);
+        }
+        stop
     }
 
     /// The law of `maneuver` this tick, after the fault checks.
