@@ -400,3 +400,35 @@ impl Conversion {
         Err(OrbitError::Unsupported)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The integer range tests answer as the `f64` comparisons they replace, for every
+    /// pair of a set of values that holds each bound and its neighbours one ulp away,
+    /// ±0, subnormals and the largest finite values. Catches a sign or an off-by-one in
+    /// the bits (−0 against 0, a bound itself).
+    #[test]
+    fn integer_range_tests_match_f64_comparisons() {
+        let next = |x: f64, d: i64| f64::from_bits((x.to_bits() as i64 + d) as u64);
+        let mut values = vec![0.0, -0.0, 5e-324, -5e-324, f64::MAX, f64::MIN, 1.0, -1.0];
+        for bound in [1e12, ECCENTRICITY_MAX, ANGLE_MAX_RAD, FIX_COMPONENT_MAX] {
+            for d in -2..=2 {
+                values.push(next(bound, d));
+                values.push(-next(bound, d));
+            }
+        }
+        for &x in &values {
+            for &y in &values {
+                assert_eq!(ordered(x) <= ordered(y), x <= y, "{x:e} <= {y:e}");
+                assert_eq!(ordered(x) < ordered(y), x < y, "{x:e} < {y:e}");
+            }
+            assert_eq!(ordered(x) > 0, x > 0.0, "{x:e} > 0");
+            assert_eq!(ordered(x) >= 0, x >= 0.0, "{x:e} >= 0");
+            for bound in [ANGLE_MAX_RAD, FIX_COMPONENT_MAX] {
+                assert_eq!(within(x, bound), (-bound..=bound).contains(&x), "{x:e}");
+            }
+        }
+    }
+}
