@@ -164,7 +164,9 @@ fn good_frames_step_controller_exactly_as_twin() {
         assert_eq!(answer.winch, expected.command, "tick {k}");
         assert_eq!(answer.mode, expected.mode, "tick {k}");
         let sent = sent_records(answer);
-        assert_eq!(sent, twin_records(&mut twin), "tick {k}");
+        // Compared as encoded bytes: a record's f is NaN before the first orbit is in use.
+        let bytes = |records: &[Record]| records.iter().map(Record::encode).collect::<Vec<_>>();
+        assert_eq!(bytes(&sent), bytes(&twin_records(&mut twin)), "tick {k}");
         logged += sent.len();
         // The configure frame, then one sensor frame a tick.
         assert_eq!(answer.health.rx.accepted, k as u32 + 2);
