@@ -284,7 +284,10 @@ fn closed_loop_run_conserves_momentum_and_balances_energy() {
 
 /// Orbit knowledge as on-board position/velocity fixes (50 m and 0.05 m/s per axis, every
 /// 3 h) instead of uplinked elements: the controller converts them to elements itself,
-/// and Table 3 still raises a at the averaged rate within 10 % over four orbits.
+/// and Table 3 still raises a at the averaged rate: ȧ within 2 % of its measured ratio to
+/// the averaged model (1.0068 over four orbits; 1.0086 on elements over a day). With
+/// the transitions not centred (Table 3 without its look-ahead) it is 0.958, which the
+/// 10 % band this test had let pass.
 #[test]
 fn raise_apsides_flies_on_position_velocity_fixes() {
     let mut s = scenario::builtin("raise-apsides").expect("built-in");
@@ -298,12 +301,13 @@ fn raise_apsides_flies_on_position_velocity_fixes() {
     )));
     let (full, avg) = rates(&summary);
     let r = ratio(full.a_m_per_h, avg.a_m_per_h);
-    assert!((r - 1.0).abs() < 0.10, "ȧ full/averaged = {r}");
+    assert!(near(r, 1.0068, 0.02), "ȧ full/averaged = {r}");
 }
 
 /// A motor lagging its command by a 2 s time constant on the 3 m/s winch: the law still
 /// flies (no tracking fault: the lag keeps the reel within about 0.1 m/s of the plan) and
-/// ȧ stays within 10 % of the averaged rate over four orbits.
+/// ȧ stays within 2 % of its measured ratio to the averaged rate over four orbits
+/// (1.0057; 0.60 without the look-ahead).
 #[test]
 fn realistic_winch_with_motor_lag_still_raises_a() {
     let mut s = scenario::builtin("realistic-winch").expect("built-in");
@@ -317,7 +321,7 @@ fn realistic_winch_with_motor_lag_still_raises_a() {
     let (full, avg) = rates(&summary);
     let r = ratio(full.a_m_per_h, avg.a_m_per_h);
     assert!(
-        full.a_m_per_h.unwrap() > 0.0 && (r - 1.0).abs() < 0.10,
+        full.a_m_per_h.unwrap() > 0.0 && near(r, 1.0057, 0.02),
         "ȧ full/averaged = {r}"
     );
 }
