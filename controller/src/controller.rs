@@ -10,8 +10,8 @@
 //! Orbit updates are converted a stage a tick (`kepler/staged.rs`: at most about 300
 //! instructions a stage on the Cortex-M4F, so that every step stays within its budget):
 //! the tick an update arrives only keeps it; each following tick runs one stage, the
-//! last of which ([`ELEMENTS_STAGES`](crate::kepler::ELEMENTS_STAGES) ticks after the
-//! arrival for elements, [`FIX_STAGES`](crate::kepler::FIX_STAGES) for a fix) decides it.
+//! last of which ([`ELEMENTS_STAGES`](crate::ELEMENTS_STAGES) ticks after the
+//! arrival for elements, [`FIX_STAGES`](crate::FIX_STAGES) for a fix) decides it.
 //! The verdict (accepted, or rejected as a bad orbit at the stage that finds it) is
 //! logged at that tick, and an accepted orbit is used from that tick's fault check on;
 //! until then the orbit in use before stays in use, and a refused update never touches

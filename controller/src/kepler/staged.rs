@@ -37,10 +37,12 @@ use crate::input::OrbitUpdate;
 use crate::math::{atan2, sin_cos};
 use crate::time::Tick;
 
-/// Stages of an elements update (module doc), one a tick from the tick after it arrives.
+/// Ticks from an elements update's arrival to its verdict: its conversion runs one stage
+/// a tick from the tick after it arrives (`kepler/staged.rs`), and the accepted orbit is
+/// in use from the verdict tick (a refusal may come at an earlier stage).
 pub const ELEMENTS_STAGES: u32 = 6;
-/// Stages of a position/velocity fix (module doc), one a tick from the tick after it
-/// arrives; a circular fix skips four.
+/// Ticks from a position/velocity fix's arrival to its verdict, as [`ELEMENTS_STAGES`]
+/// (a circular fix, e < 10⁻⁹, takes four fewer).
 pub const FIX_STAGES: u32 = 17;
 
 /// The stage a conversion runs next (module doc: what each computes).
