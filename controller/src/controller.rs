@@ -21,7 +21,8 @@
 //! whatever the delay (the phase is integer arithmetic from the epoch). Laws decide on
 //! the old orbit for those few ticks (0.6 s and 1.7 s at 10 Hz), as they did before the
 //! update arrived. A newer update arriving while one is converted replaces it; the
-//! replaced one is logged as rejected, `Superseded`, at that tick. While the first orbit
+//! replaced one is logged as rejected, `Superseded`, at that tick (so of updates sent
+//! closer together than a conversion, only the last of the burst is ever accepted). While the first orbit
 //! is converted there is no orbit to fly on (laws are refused with `StaleOrbit`), but the
 //! orbit data is not stale (no `STALE_ORBIT` fault: `safety.rs`).
 //!
