@@ -6,7 +6,10 @@
 //! sensor message and waits for the command message that answers it;
 //! [`HostLink::drain`] flushes the log records still waiting on the target at the end of
 //! a run; [`HostLink::send_raw`] puts arbitrary bytes on the line (the
-//! PIL run's corruption injection). [`Qemu::start`] runs `qemu-system-arm -machine
+//! PIL run's corruption injection). A rig's reset: [`HostLink::arm_reset`] makes the
+//! target lose power during the save of the next exchange's step (it answers that
+//! exchange, then resets); [`HostLink::restore`] powers it back: the target, numbering its
+//! frames from 0 again, rebuilds its controller from what it kept. [`Qemu::start`] runs `qemu-system-arm -machine
 //! mps2-an386` on a firmware ELF and returns the connected stream (`TCP_NODELAY` on both
 //! ends: without it a round trip takes 45 ms, see `docs/embedded.md`) and collects QEMU's
 //! stdout; [`Qemu::stop`] kills QEMU and returns that output (the firmware's defmt
@@ -21,6 +24,8 @@
 //! [`HostLink::exchange`]: crate::host::HostLink::exchange
 //! [`HostLink::drain`]: crate::host::HostLink::drain
 //! [`HostLink::send_raw`]: crate::host::HostLink::send_raw
+//! [`HostLink::arm_reset`]: crate::host::HostLink::arm_reset
+//! [`HostLink::restore`]: crate::host::HostLink::restore
 //! [`Qemu::start`]: crate::host::Qemu::start
 //! [`Qemu::stop`]: crate::host::Qemu::stop
 //! [`defmt_log::decode`]: crate::host::defmt_log::decode
@@ -30,7 +35,8 @@
 use crate::link::records::records;
 use crate::link::{
     CommandMessage, ConfigureMessage, Direction, ENCODED_LEN_MAX, EncodeError, Kind, Message,
-    ReceiveError, Received, Receiver, RxCounters, SensorMessage, Transmitter, Verdict,
+    ReceiveError, Received, Receiver, ResetMessage, RestoreMessage, RxCounters, SensorMessage,
+    Transmitter, Verdict,
 };
 use std::io::{self, Read, Write};
 use std::net::{TcpListener, TcpStream};
@@ -40,7 +46,7 @@ use std::time::{Duration, Instant};
 use tether_controller::Inputs;
 use tether_controller::Problem;
 use tether_controller::log::{DecodeError, Record};
-use tether_controller::{Config, Tick};
+use tether_controller::{Config, Restored, Tick};
 
 /// Why an exchange with the target failed.
 #[derive(Debug)]
@@ -148,6 +154,48 @@ impl<S: Read + Write> HostLink<S> {
                     field: field.as_str().to_owned(),
                     problem,
                 }),
+            },
+            other => Err(HostError::UnexpectedAnswer(other.kind())),
+        }
+    }
+
+    /// Arms the target's power cut: during the snapshot save of the next exchange's step,
+    /// after `save_bytes` bytes of it changed. The target answers that exchange (with its
+    /// records only when the save completed), then resets; no answer to this message.
+    ///
+    /// # Errors
+    /// A link failure.
+    pub fn arm_reset(&mut self, save_bytes: u32) -> Result<(), HostError> {
+        self.send(&Message::Reset(ResetMessage { save_bytes }))
+    }
+
+    /// Powers the target back after a reset: it validates `config` and rebuilds its
+    /// controller from what it kept, for a first exchange at `tick` (the tether at
+    /// `length_m` when it kept nothing readable); returns what the restore found. The
+    /// target numbers its frames from 0 again: the host's receiver starts anew.
+    ///
+    /// # Errors
+    /// [`HostError::Refused`] with the field the target refused, or a link failure.
+    pub fn restore(
+        &mut self,
+        tick: Tick,
+        config: &Config,
+        length_m: f32,
+    ) -> Result<Restored, HostError> {
+        self.rx = Receiver::new(Direction::ToHost);
+        self.send(&Message::Restore(RestoreMessage {
+            tick,
+            config: *config,
+            length_m,
+        }))?;
+        match self.answer()? {
+            Message::Restored(answer) => Ok(answer.restored),
+            Message::Configured(answer) => match answer.verdict {
+                Verdict::Refused { field, problem } => Err(HostError::Refused {
+                    field: field.as_str().to_owned(),
+                    problem,
+                }),
+                Verdict::Accepted => Err(HostError::UnexpectedAnswer(Kind::Configured)),
             },
             other => Err(HostError::UnexpectedAnswer(other.kind())),
         }

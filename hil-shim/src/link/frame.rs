@@ -26,8 +26,9 @@
 use crc::{CRC_32_ISCSI, Crc};
 
 /// Protocol version carried in every frame; bumped on any change of the wire layout or of a
-/// message encoding (2: the command message carries the expected efficiency).
-pub const VERSION: u8 = 2;
+/// message encoding (2: the command message carries the expected efficiency; 3: the reset
+/// and restore messages of a rig that cuts the target's power).
+pub const VERSION: u8 = 3;
 
 /// Length of the header (version, kind, sequence), bytes.
 pub const HEADER_LEN: usize = 6;

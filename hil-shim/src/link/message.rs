@@ -11,8 +11,13 @@
 //! frame payload. The configure, configured and flush kinds were added in version 1 after
 //! the first two without changing their encodings (an older peer counts the new kinds as
 //! unknown and never acts on them); version 2 added the command's expected efficiency,
-//! a change of an encoding, so the protocol [`VERSION`] is 2 (a version-1 peer rejects
-//! every frame, counted as `version`).
+//! a change of an encoding. Version 3 adds the reset of a rig that cuts the target's
+//! power: [`ResetMessage`] (the power fails during the snapshot save of the next step,
+//! after a given number of flash bytes; the target answers that step, then resets; the
+//! only message with no answer of its own), [`RestoreMessage`] (power back: rebuild the
+//! controller from the kept snapshot) and its answer [`RestoredMessage`] (what the restore
+//! found). A version-2 target would count them unknown and never reset, so the protocol
+//! [`VERSION`] is 3 (a version-2 peer rejects every frame, counted as `version`).
 //!
 //! Encoding: postcard 1 (stable, documented wire format: varint integers, `f32` as 4
 //! little-endian bytes, `Option` as a 0/1 tag, enums as a varint variant index). Parsing is
@@ -27,6 +32,9 @@
 //! [`ConfigureMessage`]: crate::link::ConfigureMessage
 //! [`ConfiguredMessage`]: crate::link::ConfiguredMessage
 //! [`Message::Flush`]: crate::link::Message::Flush
+//! [`ResetMessage`]: crate::link::ResetMessage
+//! [`RestoreMessage`]: crate::link::RestoreMessage
+//! [`RestoredMessage`]: crate::link::RestoredMessage
 //! [`Message`]: crate::link::Message
 //! [`Kind`]: crate::link::Kind
 //! [`VERSION`]: crate::link::frame::VERSION
@@ -40,9 +48,9 @@ use super::mirror;
 use serde::{Deserialize, Serialize};
 use tether_controller::Inputs;
 use tether_controller::Mode;
-use tether_controller::Problem;
 use tether_controller::Tick;
 use tether_controller::{Config, ConfigError, WinchCommand};
+use tether_controller::{Problem, Restored};
 
 /// Most controller log records one command message carries (more wait in the
 /// controller's ring for the next tick).
@@ -82,10 +90,16 @@ pub enum Kind {
     Configure,
     /// [`Message::Flush`], host to target (0x03).
     Flush,
+    /// [`ResetMessage`], host to target (0x04).
+    Reset,
+    /// [`RestoreMessage`], host to target (0x05).
+    Restore,
     /// [`CommandMessage`], target to host (0x81).
     Command,
     /// [`ConfiguredMessage`], target to host (0x82).
     Configured,
+    /// [`RestoredMessage`], target to host (0x83).
+    Restored,
     /// Any other byte.
     Unknown(u8),
 }
@@ -94,8 +108,10 @@ impl Kind {
     /// The direction messages of this kind travel, `None` for an unknown kind.
     pub const fn direction(self) -> Option<Direction> {
         match self {
-            Self::Sensor | Self::Configure | Self::Flush => Some(Direction::ToTarget),
-            Self::Command | Self::Configured => Some(Direction::ToHost),
+            Self::Sensor | Self::Configure | Self::Flush | Self::Reset | Self::Restore => {
+                Some(Direction::ToTarget)
+            }
+            Self::Command | Self::Configured | Self::Restored => Some(Direction::ToHost),
             Self::Unknown(_) => None,
         }
     }
@@ -107,8 +123,11 @@ impl From<u8> for Kind {
             0x01 => Self::Sensor,
             0x02 => Self::Configure,
             0x03 => Self::Flush,
+            0x04 => Self::Reset,
+            0x05 => Self::Restore,
             0x81 => Self::Command,
             0x82 => Self::Configured,
+            0x83 => Self::Restored,
             other => Self::Unknown(other),
         }
     }
@@ -120,8 +139,11 @@ impl From<Kind> for u8 {
             Kind::Sensor => 0x01,
             Kind::Configure => 0x02,
             Kind::Flush => 0x03,
+            Kind::Reset => 0x04,
+            Kind::Restore => 0x05,
             Kind::Command => 0x81,
             Kind::Configured => 0x82,
+            Kind::Restored => 0x83,
             Kind::Unknown(other) => other,
         }
     }
@@ -214,6 +236,45 @@ pub struct ConfiguredMessage {
     pub unconfigured_frames: u32,
 }
 
+/// Host to target, from a rig that cuts the target's power (the `reset` fault): the power
+/// fails during the snapshot save that follows the next sensor message's step, after
+/// `save_bytes` bytes of the kept flash changed (0: none of the save; more than the save
+/// needs: all of it). The target answers that sensor message (its log records only when
+/// the save completed: the others die with the RAM), then resets. No answer of its own.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ResetMessage {
+    /// Flash bytes the save changes before the power fails.
+    pub save_bytes: u32,
+}
+
+/// Host to target, after a reset: power is back. The target validates the configuration
+/// as for a [`ConfigureMessage`] (it stands for the constants of a flight image: the
+/// flight's state is in the snapshot, which records the configuration's CRC) and rebuilds
+/// the controller from the snapshot kept across the reset (`Controller::restore`) for a
+/// first step at `tick`; answered with a [`RestoredMessage`], or a [`ConfiguredMessage`]
+/// with the refused field.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RestoreMessage {
+    /// The tick of the first sensor message after the reset.
+    #[serde(with = "mirror::tick")]
+    pub tick: Tick,
+    /// The controller's configuration, every field.
+    #[serde(with = "mirror::config")]
+    pub config: Config,
+    /// The tether length at boot (as the encoder reads it), m: the controller's length
+    /// when the snapshot cannot be read.
+    pub length_m: f32,
+}
+
+/// Target to host: what the restore after a reset found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RestoredMessage {
+    /// Resumed, stale (holding) or damaged (holding, a new log), as `Controller::restore`
+    /// returned it.
+    #[serde(with = "mirror::restored")]
+    pub restored: Restored,
+}
+
 /// Any message of the link.
 #[derive(Clone, Debug, PartialEq)]
 #[allow(
@@ -231,6 +292,12 @@ pub enum Message {
     Configured(ConfiguredMessage),
     /// Host to target, at the end of a run: send the log records still waiting (no body).
     Flush,
+    /// Host to target: a power cut during the next step's save.
+    Reset(ResetMessage),
+    /// Host to target, after a reset: restore from the kept snapshot.
+    Restore(RestoreMessage),
+    /// Target to host, the answer to a restore.
+    Restored(RestoredMessage),
 }
 
 /// Why a payload is not a message.
@@ -281,6 +348,9 @@ impl Message {
             Self::Configure(_) => Kind::Configure,
             Self::Configured(_) => Kind::Configured,
             Self::Flush => Kind::Flush,
+            Self::Reset(_) => Kind::Reset,
+            Self::Restore(_) => Kind::Restore,
+            Self::Restored(_) => Kind::Restored,
         }
     }
 
@@ -292,6 +362,9 @@ impl Message {
             Kind::Configure => parse_exact(payload).map(Self::Configure),
             Kind::Configured => parse_exact(payload).map(Self::Configured),
             Kind::Flush => parse_exact::<()>(payload).map(|()| Self::Flush),
+            Kind::Reset => parse_exact(payload).map(Self::Reset),
+            Kind::Restore => parse_exact(payload).map(Self::Restore),
+            Kind::Restored => parse_exact(payload).map(Self::Restored),
             Kind::Unknown(byte) => Err(ParseError::UnknownKind(byte)),
         }
     }
@@ -304,6 +377,9 @@ impl Message {
             Self::Configure(body) => postcard::to_slice(body, buffer),
             Self::Configured(body) => postcard::to_slice(body, buffer),
             Self::Flush => postcard::to_slice(&(), buffer),
+            Self::Reset(body) => postcard::to_slice(body, buffer),
+            Self::Restore(body) => postcard::to_slice(body, buffer),
+            Self::Restored(body) => postcard::to_slice(body, buffer),
         };
         written
             .map(|bytes| bytes.len())
@@ -514,6 +590,9 @@ mod tests {
             Kind::Configure,
             Kind::Configured,
             Kind::Flush,
+            Kind::Reset,
+            Kind::Restore,
+            Kind::Restored,
         ];
         for kind in kinds {
             assert_eq!(Kind::from(u8::from(kind)), kind);

@@ -4,7 +4,7 @@
 //! Summary: the controller crate has no serde (it need not know about the link); each of
 //! its types that crosses the link has a private mirror here with the same fields, and the
 //! `with` modules ([`tick`], [`inputs`], [`mode`], [`winch_command`], [`config`],
-//! [`problem`]) serialize the
+//! [`problem`], [`restored`]) serialize the
 //! controller's type through its mirror. Conversions are exhaustive struct literals and
 //! matches with no `_` arm: a change of a controller type breaks this build rather than the
 //! wire. `f64` orbit values and `f32` readings travel as their exact bits, so the firmware
@@ -21,16 +21,18 @@
 //! [`winch_command`]: crate::link::mirror::winch_command
 //! [`config`]: crate::link::mirror::config
 //! [`problem`]: crate::link::mirror::problem
+//! [`restored`]: crate::link::mirror::restored
 //! [`VERSION`]: crate::link::frame::VERSION
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use tether_controller::Tick;
+use tether_controller::log::DecodeError;
 use tether_controller::{Config, WinchCommand};
 use tether_controller::{
     Elements, Inputs, OrbitUpdate, Reading, StateFix, Telecommand, TetherReading,
 };
 use tether_controller::{Maneuver, Mode};
-use tether_controller::{Problem, SafeReaction};
+use tether_controller::{Problem, Restored, SafeReaction, Staleness};
 
 #[derive(Serialize, Deserialize)]
 struct ReadingWire<T> {
@@ -151,6 +153,30 @@ struct ConfigWire {
 enum ProblemWire {
     NotFinite,
     OutOfRange,
+}
+
+#[derive(Serialize, Deserialize)]
+enum RestoredWire {
+    Resumed { age_ticks: u64 },
+    Stale(StalenessWire),
+    Damaged(DecodeErrorWire),
+}
+
+#[derive(Serialize, Deserialize)]
+enum StalenessWire {
+    ClockBack,
+    TooOld { age_ticks: u64 },
+    OtherConfig,
+}
+
+#[derive(Serialize, Deserialize)]
+enum DecodeErrorWire {
+    Truncated,
+    BadMagic,
+    UnsupportedVersion,
+    BadSync,
+    BadChecksum,
+    BadField,
 }
 
 fn reading_to_wire<T, W>(reading: Reading<T>, value: impl FnOnce(T) -> W) -> ReadingWire<W> {
@@ -381,6 +407,48 @@ impl From<ProblemWire> for Problem {
     }
 }
 
+impl From<Restored> for RestoredWire {
+    fn from(r: Restored) -> Self {
+        match r {
+            Restored::Resumed { age_ticks } => Self::Resumed { age_ticks },
+            Restored::Stale(s) => Self::Stale(match s {
+                Staleness::ClockBack => StalenessWire::ClockBack,
+                Staleness::TooOld { age_ticks } => StalenessWire::TooOld { age_ticks },
+                Staleness::OtherConfig => StalenessWire::OtherConfig,
+            }),
+            Restored::Damaged(e) => Self::Damaged(match e {
+                DecodeError::Truncated => DecodeErrorWire::Truncated,
+                DecodeError::BadMagic => DecodeErrorWire::BadMagic,
+                DecodeError::UnsupportedVersion => DecodeErrorWire::UnsupportedVersion,
+                DecodeError::BadSync => DecodeErrorWire::BadSync,
+                DecodeError::BadChecksum => DecodeErrorWire::BadChecksum,
+                DecodeError::BadField => DecodeErrorWire::BadField,
+            }),
+        }
+    }
+}
+
+impl From<RestoredWire> for Restored {
+    fn from(w: RestoredWire) -> Self {
+        match w {
+            RestoredWire::Resumed { age_ticks } => Self::Resumed { age_ticks },
+            RestoredWire::Stale(s) => Self::Stale(match s {
+                StalenessWire::ClockBack => Staleness::ClockBack,
+                StalenessWire::TooOld { age_ticks } => Staleness::TooOld { age_ticks },
+                StalenessWire::OtherConfig => Staleness::OtherConfig,
+            }),
+            RestoredWire::Damaged(e) => Self::Damaged(match e {
+                DecodeErrorWire::Truncated => DecodeError::Truncated,
+                DecodeErrorWire::BadMagic => DecodeError::BadMagic,
+                DecodeErrorWire::UnsupportedVersion => DecodeError::UnsupportedVersion,
+                DecodeErrorWire::BadSync => DecodeError::BadSync,
+                DecodeErrorWire::BadChecksum => DecodeError::BadChecksum,
+                DecodeErrorWire::BadField => DecodeError::BadField,
+            }),
+        }
+    }
+}
+
 /// Generates both conversions between [`Config`] and its mirror from one field list, as
 /// exhaustive struct literals (a field added to `Config` breaks this build).
 macro_rules! config_mirror {
@@ -475,4 +543,9 @@ with_mirror!(
 with_mirror!(
     /// `#[serde(with)]` for the controller's configuration [`Problem`].
     problem, Problem, ProblemWire
+);
+with_mirror!(
+    /// `#[serde(with)]` for the controller's [`Restored`] (what a restore after a reset
+    /// found).
+    restored, Restored, RestoredWire
 );

@@ -26,6 +26,8 @@
 pub mod frame;
 /// Receive counters, link state and the health report.
 pub mod health;
+/// What the target keeps across a reset.
+pub mod keeper;
 /// The messages and their payload encoding.
 pub mod message;
 /// Serde mirrors of the controller's types that cross the link (the byte layer is `frame`).
@@ -48,8 +50,8 @@ mod fixture;
 
 pub use health::{Health, LinkState, RxCounters};
 pub use message::{
-    CommandMessage, ConfigureMessage, ConfiguredMessage, Direction, Kind, Message, SensorMessage,
-    Verdict,
+    CommandMessage, ConfigureMessage, ConfiguredMessage, Direction, Kind, Message, ResetMessage,
+    RestoreMessage, RestoredMessage, SensorMessage, Verdict,
 };
 pub use monitor::LinkMonitor;
 pub use receiver::{ReceiveError, Received, Receiver};

@@ -16,9 +16,9 @@
 
 use super::frame::{self, Frame, HEADER_LEN, VERSION};
 use super::message::{
-    CommandMessage, ConfiguredMessage, EmitError, Kind, Message, PAYLOAD_LEN_MAX,
+    CommandMessage, ConfiguredMessage, EmitError, Kind, Message, PAYLOAD_LEN_MAX, RestoredMessage,
 };
-use super::writer::{write_command, write_configured};
+use super::writer::{write_command, write_configured, write_restored};
 
 /// Longest unstuffed frame, bytes.
 pub const FRAME_LEN_MAX: usize = frame::buffer_len(PAYLOAD_LEN_MAX);
@@ -159,6 +159,19 @@ impl Transmitter {
         let payload_len =
             write_configured(configured, payload).map_err(|_| EncodeError::PayloadTooLarge)?;
         self.finish(payload_len, Kind::Configured, out)
+    }
+
+    /// Encodes `restored` as the next frame into `out`, as [`Transmitter::encode_command`]
+    /// does a command.
+    pub fn encode_restored(
+        &mut self,
+        restored: &RestoredMessage,
+        out: &mut [u8],
+    ) -> Result<usize, EncodeError> {
+        let payload = self.raw.get_mut(HEADER_LEN..).unwrap_or(&mut []);
+        let payload_len =
+            write_restored(restored, payload).map_err(|_| EncodeError::PayloadTooLarge)?;
+        self.finish(payload_len, Kind::Restored, out)
     }
 
     fn finish(

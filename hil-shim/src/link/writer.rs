@@ -1,8 +1,9 @@
 //! The bodies the target sends, written in postcard's encoding without postcard, so that
 //! the transmitter has no panicking path.
 //!
-//! Summary: [`write_command`] and [`write_configured`] produce exactly the bytes that
-//! `postcard::to_slice` produces for a [`CommandMessage`] and a [`ConfiguredMessage`]
+//! Summary: [`write_command`], [`write_configured`] and [`write_restored`] produce exactly
+//! the bytes that `postcard::to_slice` produces for a [`CommandMessage`], a
+//! [`ConfiguredMessage`] and a [`RestoredMessage`]
 //! through the serde mirrors (tests below compare them on random messages); every write
 //! goes through `slice::get_mut`, so a full buffer is an error, never a panic.
 //! postcard 1.2's varint writers index an array in a loop the compiler cannot bound
@@ -14,8 +15,9 @@
 //! declaration order.
 
 use super::health::{Health, LinkState};
-use super::message::{CommandMessage, ConfiguredMessage, Verdict};
-use tether_controller::{Maneuver, Mode, Problem, WinchCommand};
+use super::message::{CommandMessage, ConfiguredMessage, RestoredMessage, Verdict};
+use tether_controller::log::DecodeError;
+use tether_controller::{Maneuver, Mode, Problem, Restored, Staleness, WinchCommand};
 
 /// The output buffer is too small for the body.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -181,6 +183,44 @@ pub(crate) fn write_configured(
     w.finish()
 }
 
+/// Writes the body of `restored` into `out`; returns its length.
+pub(crate) fn write_restored(restored: &RestoredMessage, out: &mut [u8]) -> Result<usize, Full> {
+    let mut w = Writer {
+        out,
+        len: 0,
+        full: false,
+    };
+    match restored.restored {
+        Restored::Resumed { age_ticks } => {
+            w.varint(0);
+            w.varint(age_ticks);
+        }
+        Restored::Stale(staleness) => {
+            w.varint(1);
+            match staleness {
+                Staleness::ClockBack => w.varint(0),
+                Staleness::TooOld { age_ticks } => {
+                    w.varint(1);
+                    w.varint(age_ticks);
+                }
+                Staleness::OtherConfig => w.varint(2),
+            }
+        }
+        Restored::Damaged(error) => {
+            w.varint(2);
+            w.varint(match error {
+                DecodeError::Truncated => 0,
+                DecodeError::BadMagic => 1,
+                DecodeError::UnsupportedVersion => 2,
+                DecodeError::BadSync => 3,
+                DecodeError::BadChecksum => 4,
+                DecodeError::BadField => 5,
+            });
+        }
+    }
+    w.finish()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -297,6 +337,32 @@ mod tests {
             let want = postcard::to_slice(&body, &mut want).unwrap();
             let mut got = [0_u8; PAYLOAD_LEN_MAX];
             let len = write_configured(&body, &mut got).unwrap();
+            prop_assert_eq!(&got[..len], &*want);
+        }
+
+        /// The restored body likewise, every outcome with any age.
+        #[test]
+        fn restored_matches_postcard(variant in 0_usize..11, age_ticks in any::<u64>()) {
+            let errors = [
+                DecodeError::Truncated,
+                DecodeError::BadMagic,
+                DecodeError::UnsupportedVersion,
+                DecodeError::BadSync,
+                DecodeError::BadChecksum,
+                DecodeError::BadField,
+            ];
+            let restored = match variant {
+                0 => Restored::Resumed { age_ticks },
+                1 => Restored::Stale(Staleness::ClockBack),
+                2 => Restored::Stale(Staleness::TooOld { age_ticks }),
+                3 => Restored::Stale(Staleness::OtherConfig),
+                n => Restored::Damaged(errors[(n - 4) % errors.len()]),
+            };
+            let body = RestoredMessage { restored };
+            let mut want = [0_u8; PAYLOAD_LEN_MAX];
+            let want = postcard::to_slice(&body, &mut want).unwrap();
+            let mut got = [0_u8; PAYLOAD_LEN_MAX];
+            let len = write_restored(&body, &mut got).unwrap();
             prop_assert_eq!(&got[..len], &*want);
         }
     }

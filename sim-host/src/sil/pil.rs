@@ -19,6 +19,18 @@
 //! answered (an answered one would be taken for the next tick's answer:
 //! [`HostError::WrongTick`]).
 //!
+//! Resets (the scenario's `reset` fault, as in SIL): [`TargetComputer`] arms the target's
+//! power cut ([`HostLink::arm_reset`]) before the step of the fault's tick, so the target
+//! loses power during that step's snapshot save after the fault's number of bytes; it
+//! answers the step (its records only when the save completed) and resets (the `pil`
+//! firmware: `SCB::sys_reset`, its snapshot in RAM no ELF section covers). At the boot tick
+//! the runner restarts it: [`HostLink::restore`] with the configuration and the tether
+//! length at boot, answered with what the restore found (kept in [`Flight::restores`]).
+//! The target's restored ring repeats records the host has: they are dropped by their
+//! sequence number, as SIL's ground does, unless the snapshot was damaged (a new log,
+//! numbered from 0). The target's rejection counters restart at its reset: the count
+//! before is carried over for the corruption check.
+//!
 //! Assumptions and limitations: the target's command frame carries the law's expected
 //! efficiency, so a PIL `summary.json` reports it as the SIL one does.
 //!
@@ -35,6 +47,9 @@
 //! [`TargetComputer::finish`]: crate::sil::pil::TargetComputer::finish
 //! [`FlightComputer`]: crate::sil::FlightComputer
 //! [`HostLink::exchange`]: tether_hil::host::HostLink::exchange
+//! [`HostLink::arm_reset`]: tether_hil::host::HostLink::arm_reset
+//! [`HostLink::restore`]: tether_hil::host::HostLink::restore
+//! [`Flight::restores`]: crate::sil::Flight::restores
 //! [`Loopback`]: tether_hil::host::loopback::Loopback
 //! [`fly_on_qemu`]: crate::sil::pil::fly_on_qemu
 //! [`controller_config`]: crate::scenario::controller_config
@@ -47,7 +62,7 @@ use std::io::{Read, Write};
 use std::path::Path;
 use std::time::{Duration, Instant};
 use tether_controller::log::{DecodeError, Record};
-use tether_controller::{Inputs, Tick};
+use tether_controller::{Config, Inputs, Restored, Tick};
 use tether_hil::host::defmt_log::{self, DecodedLog};
 use tether_hil::host::{HostError, HostLink, Qemu};
 use tether_hil::link::Health;
@@ -139,8 +154,17 @@ impl PilRun {
 #[derive(Debug)]
 pub struct TargetComputer<S> {
     link: HostLink<S>,
+    config: Config,
     corrupt_every_ticks: Option<u64>,
     injected: u64,
+    /// A power cut to arm before the next step: its bytes.
+    cut: Option<usize>,
+    /// Rejections the target counted before its last reset.
+    rejected_before: u64,
+    /// Rejections in the target's last answer (since its last boot).
+    rejected_now: u64,
+    /// The sequence number of the last record received (`None`: a new log).
+    received: Option<u32>,
 }
 
 impl<S: Read + Write> TargetComputer<S> {
@@ -160,9 +184,26 @@ impl<S: Read + Write> TargetComputer<S> {
         link.configure(&config, scenario.tether.length_m as f32)?;
         Ok(Self {
             link,
+            config,
             corrupt_every_ticks: corrupt_every_ticks.filter(|&n| n > 0),
             injected: 0,
+            cut: None,
+            rejected_before: 0,
+            rejected_now: 0,
+            received: None,
         })
+    }
+
+    /// Appends to `out` the records of `log` the host does not have yet (module doc).
+    fn receive(&mut self, log: &[u8], out: &mut Vec<Record>) -> Result<(), PilError> {
+        for record in records(log) {
+            let record = record.map_err(PilError::Record)?;
+            if self.received.is_none_or(|last| record.sequence > last) {
+                self.received = Some(record.sequence);
+                out.push(record);
+            }
+        }
+        Ok(())
     }
 
     /// Drains the records left in the target's ring into `flight` (records and encoded
@@ -171,14 +212,19 @@ impl<S: Read + Write> TargetComputer<S> {
     /// # Errors
     /// [`PilError::Link`], [`PilError::Unaccounted`].
     pub fn finish(mut self, flight: &mut Flight) -> Result<LinkEnd, PilError> {
-        let drained = self.link.drain(MAX_FLUSHES)?;
+        let drained: Vec<Record> = self
+            .link
+            .drain(MAX_FLUSHES)?
+            .into_iter()
+            .filter(|r| self.received.is_none_or(|last| r.sequence > last))
+            .collect();
         for record in &drained {
             flight.log.extend_from_slice(&record.encode());
         }
         let count = drained.len();
         flight.records.extend(drained);
         let health = self.link.flush()?.health;
-        let rejected = health.rx.rejected();
+        let rejected = self.rejected_before + health.rx.rejected();
         if rejected != self.injected {
             return Err(PilError::Unaccounted {
                 injected: self.injected,
@@ -236,20 +282,45 @@ impl<S: Read + Write> FlightComputer for TargetComputer<S> {
         inputs: &Inputs,
         records_out: &mut Vec<Record>,
     ) -> Result<Decision, Self::Error> {
+        if let Some(bytes) = self.cut.take() {
+            // Saturated: more than a save needs is all of it.
+            self.link
+                .arm_reset(u32::try_from(bytes).unwrap_or(u32::MAX))?;
+        }
         if let Some(every) = self.corrupt_every_ticks
             && now.count() % every == every - 1
         {
             self.inject(now, inputs)?;
         }
         let answer = self.link.exchange(now, inputs)?;
-        for record in records(&answer.log) {
-            records_out.push(record.map_err(PilError::Record)?);
-        }
+        self.rejected_now = answer.health.rx.rejected();
+        self.receive(&answer.log, records_out)?;
         Ok(Decision {
             command: answer.winch,
             mode: answer.mode,
             expected_efficiency: answer.expected_efficiency,
         })
+    }
+
+    fn cut_power_after(&mut self, bytes: usize) {
+        self.cut = Some(bytes);
+    }
+
+    fn restart(
+        &mut self,
+        now: Tick,
+        length_m: f32,
+        _records: &mut Vec<Record>,
+    ) -> Result<Option<Restored>, Self::Error> {
+        // The target's counters and frame numbers start again at its boot.
+        self.rejected_before += std::mem::take(&mut self.rejected_now);
+        let restored = self.link.restore(now, &self.config, length_m)?;
+        if matches!(restored, Restored::Damaged(_)) {
+            self.received = None;
+        }
+        // The restore's records wait in the target's ring: they come with the next
+        // answers, before that step's own.
+        Ok(Some(restored))
     }
 }
 
@@ -351,6 +422,70 @@ mod tests {
         assert_eq!(end.drained_records, 0);
         // Configure, 3 000 sensor frames, one flush in the drain and one for the health.
         assert_eq!(end.health.rx.accepted, 3_003);
+    }
+
+    /// `realistic-winch` with a 50 m/s, 2 m/s² winch reeling from 25 km to 21 km from
+    /// 10 s, for 200 s, with `resets` (at s, off for s, bytes of the save kept).
+    fn reeling_with_resets(resets: &[(f64, f64, f64)]) -> Scenario {
+        use crate::scenario::{
+            FaultKind, SelectableMode, TelecommandKind, TimedFault, TimedTelecommand,
+        };
+        let mut s = scenario::builtin("realistic-winch").unwrap();
+        s.duration_s = 200.0;
+        s.winch.rate_max_m_s = 50.0;
+        s.winch.accel_max_m_s2 = 2.0;
+        s.telecommands = vec![TimedTelecommand {
+            at_s: 10.0,
+            command: TelecommandKind::Select,
+            mode: Some(SelectableMode::ReelTo),
+            target: Some(21_000.0),
+        }];
+        s.faults = resets
+            .iter()
+            .map(|&(at_s, duration_s, magnitude)| TimedFault {
+                at_s,
+                kind: FaultKind::Reset,
+                duration_s,
+                magnitude,
+            })
+            .collect();
+        s.validate().unwrap();
+        s
+    }
+
+    /// The `reset` fault in PIL, on the in-process target that keeps its snapshot as the
+    /// firmware does: power cut mid-maneuver at several bytes of a save (17, 2 999: inside
+    /// it; 10⁶: after it), off shorter and longer than `alpha_timeout_ticks`, one run cut
+    /// before any snapshot and two in the engage's tick (its save cut before any byte, and
+    /// whole: the restored ring repeats the engage's record), a bad frame before every 7th
+    /// tick's: `commands.log`, every row and every restore's outcome equal
+    /// SIL's. Catches a target that sends records before they are saved (the cut tick's
+    /// records would be in PIL's log only), a host that keeps the restored ring's repeats
+    /// (planted: no dedup by sequence number; the logs differ) and a rejection count lost
+    /// at the reset (`Unaccounted`).
+    #[test]
+    fn loopback_pil_equals_sil_across_resets() {
+        let runs: [&[(f64, f64, f64)]; 4] = [
+            &[
+                (12.3, 1.0, 17.0),
+                (55.1, 0.5, 2_999.0),
+                (77.7, 0.1, 1e6),
+                (120.0, 3.0, 1e6),
+            ],
+            &[(0.0, 0.5, 0.0)],
+            &[(10.0, 0.3, 0.0)],
+            &[(10.0, 0.3, 1e6)],
+        ];
+        for resets in runs {
+            let s = reeling_with_resets(resets);
+            let sil = sil::fly(&s, &options()).unwrap();
+            let (pil, _) = fly_on_target(Loopback::new(20), &s, &options(), Some(7)).unwrap();
+            assert_eq!(sil.restores.len(), resets.len(), "{resets:?}");
+            assert_eq!(pil.restores, sil.restores, "{resets:?}");
+            // The log's bytes hold every record (a record's NaN fields fail `==`).
+            assert_eq!(pil.log, sil.log, "{resets:?}");
+            assert_eq!(pil.rows, sil.rows, "{resets:?}");
+        }
     }
 
     /// `pil-defmt.log` holds the decoded lines in order, one per frame, each ended by a

@@ -25,8 +25,10 @@ use tether_controller::{
     Controller, Inputs, RamFlash, Restored, SnapshotStore, Tick, ValidConfig, block_on,
 };
 
-/// Bytes of the simulated flash: four 4 KiB erase pages, each holding one full snapshot.
-pub const FLASH_LEN: usize = 4 * 4_096;
+/// Bytes of the simulated flash: four 4 KiB erase pages, each holding one full snapshot
+/// (the geometry of the PIL target's kept flash, so that a cut save leaves the same
+/// flash in both).
+pub const FLASH_LEN: usize = tether_hil::link::keeper::KEPT_FLASH_LEN;
 
 /// The simulated flash.
 pub type Flash = RamFlash<FLASH_LEN>;
