@@ -56,6 +56,12 @@ impl Uart {
         bytes.iter().for_each(|&byte| self.write_byte(byte));
     }
 
+    /// Waits until the last byte written has left the transmit buffer (before a reset,
+    /// which would drop it).
+    pub fn flush(&mut self) {
+        while read_register(STATE) & STATE_TX_FULL != 0 {}
+    }
+
     /// Sends one byte, waiting while the transmit buffer is full.
     pub fn write_byte(&mut self, byte: u8) {
         while read_register(STATE) & STATE_TX_FULL != 0 {}

@@ -7,20 +7,32 @@
 //! health the answers carry. The target clock is SysTick at 10 Hz (the default tick);
 //! a link silent for more than 20 ticks makes the winch command `Hold`.
 //!
+//! Reset: after every step the controller's snapshot is saved into the kept RAM
+//! (`kept.rs`: RAM no ELF section covers, so a system reset keeps it, used as a NOR flash
+//! by the controller's `SnapshotStore`), and the step's log records are answered only
+//! once it is saved; a configuration erases it (a new flight). A reset message from the
+//! host (a rig's power switch) cuts the power during the next step's save after the bytes
+//! it names: that step is answered, the UART drained, and the core reset
+//! (`SCB::sys_reset`, SYSRESETREQ). The firmware boots again from the top with the kept
+//! RAM as the cut left it; the host's restore message then rebuilds the controller from it
+//! (`Controller::restore`: resumed, or holding with the reason logged).
+//!
 //! Log (defmt, `info`, from this loop only, never from inside `Controller::step`): each
 //! configure verdict (accepted, or the refused field and problem), each change of the
 //! answered mode (its `Mode::code`) or winch direction, at the controller tick of the
-//! answer, and each change of the link state, at the target clock's tick (with the stale
+//! answer, each restore's outcome, each reset (at the tick of the step whose save it cut)
+//! and each change of the link state, at the target clock's tick (with the stale
 //! episodes and the rejected-frame total so far). Under QEMU the frames go
 //! out on semihosting stdout (`defmt-semihosting`), which `tether-sim pil` decodes into
 //! `pil-defmt.log`; with the feature `rtt` the same lines go to `defmt-rtt` for a real
 //! board.
 //!
-//! Stack: painted at start (`stack.rs`); the high-water mark is logged after each
-//! configuration (which builds the controller) and the stack repainted, then read every
-//! 100th answer and logged when it grew ("stack high water N bytes stepping"). The link,
-//! the controller and every message live in a static initialized at build time, not on
-//! `main`'s stack.
+//! Stack: painted at start (`stack.rs`); the high-water mark is logged once the snapshot
+//! store is built ("at boot") and after each configuration or restore (which build the
+//! controller), the stack repainted each time, then read every 100th answer and logged
+//! when it grew ("stack high water N bytes stepping"). The link, the controller and every
+//! message live in a static initialized at build time, not on `main`'s stack; the store in
+//! a static filled at boot.
 //!
 //! Run by the host: `tether-sim pil` (the scenario's plant in the loop) and
 //! `cargo run --release -p tether-hil --features std --example pil_twin -- <this ELF>`
@@ -29,16 +41,17 @@
 #![no_std]
 #![no_main]
 
-use cortex_m::peripheral::{Peripherals, syst::SystClkSource};
+use cortex_m::peripheral::{Peripherals, SCB, syst::SystClkSource};
 use cortex_m_rt::entry;
 #[cfg(feature = "rtt")]
 use defmt_rtt as _;
 #[cfg(not(feature = "rtt"))]
 use defmt_semihosting as _;
 use panic_semihosting as _;
-use tether_controller::Problem;
 use tether_controller::{Config, Mode};
+use tether_controller::{Problem, Restored, Staleness};
 use tether_hil::link::{LinkState, TargetLink};
+use tether_hil_firmware::kept::{Kept, KeptFlash};
 use tether_hil_firmware::{exit::exit, stack, uart::Uart};
 
 /// Target ticks without a good frame before the link is stale.
@@ -54,9 +67,20 @@ fn main() -> ! {
     // The link (the controller and every message in it) lives in a static, initialized
     // at build time: built at run time, it would pass through this stack.
     static mut LINK: TargetLink = TargetLink::new(STALE_TIMEOUT_TICKS);
+    // The snapshot store over the kept RAM (its buffers, 7 KB, in this static).
+    static mut KEPT: Option<Kept> = None;
+    stack::paint();
     let (Some(mut uart), Some(peripherals)) = (Uart::take(), Peripherals::take()) else {
         exit(100)
     };
+    let Some(kept) = KeptFlash::take().and_then(Kept::new) else {
+        exit(101)
+    };
+    let kept: &'static mut Kept = KEPT.insert(kept);
+    defmt::info!(
+        "stack high water {=usize} bytes at boot",
+        stack::used_bytes()
+    );
     // The staleness clock runs before any configuration arrives, at the default tick.
     let reload = CORE_CLOCK_HZ * u64::from(Config::default().tick_period_us) / 1_000_000;
     let mut systick = peripherals.SYST;
@@ -71,7 +95,7 @@ fn main() -> ! {
 
     let link: &'static mut TargetLink = LINK;
     let (mut answered, mut stack_high) = (0_u32, 0_usize);
-    let mut configures = 0_u32;
+    let (mut configures, mut restores) = (0_u32, 0_u32);
     stack::paint();
     let mut now_tick: u64 = 0;
     let mut logged = Logged::of(link);
@@ -86,19 +110,29 @@ fn main() -> ! {
         let Some(byte) = uart.read_byte() else {
             continue;
         };
-        if let Some(Ok(answer)) = link.serve(byte, now_tick) {
+        if let Some(Ok(answer)) = link.serve_kept(byte, now_tick, kept) {
             uart.write_all(answer);
             logged.log_changes(link, now_tick);
+            if link.reset_due() {
+                // The power cut of the host's reset: the answer out, then the core reset.
+                uart.flush();
+                defmt::info!("tick {=u64}: power cut, reset", link.decision().0.count());
+                SCB::sys_reset();
+            }
             answered = answered.wrapping_add(1);
             let (count, _) = link.configure_outcome();
-            if count != configures {
-                // Configuring builds the controller, passing through the stack: its peak
-                // is logged apart, and the stepping is measured from a fresh paint.
+            let (restored, _) = link.restore_outcome();
+            if count != configures || restored != restores {
+                // Configuring and restoring build the controller, passing through the
+                // stack: the peak is logged apart, and the stepping is measured from a
+                // fresh paint.
                 configures = count;
+                restores = restored;
                 defmt::info!(
-                    "stack high water {=usize} bytes at configure #{=u32}",
+                    "stack high water {=usize} bytes at configure #{=u32}, restore #{=u32}",
                     stack::used_bytes(),
-                    count
+                    count,
+                    restored
                 );
                 stack::paint();
                 stack_high = 0;
@@ -120,6 +154,7 @@ fn main() -> ! {
 /// What the log last said about the link: a line goes out when the link moves off it.
 struct Logged {
     configures: u32,
+    restores: u32,
     mode: Mode,
     direction: &'static str,
     state: LinkState,
@@ -131,6 +166,7 @@ impl Logged {
         let (_, command, mode) = link.decision();
         Self {
             configures: link.configure_outcome().0,
+            restores: link.restore_outcome().0,
             mode,
             direction: command.name(),
             state: link.health().link,
@@ -155,6 +191,24 @@ impl Logged {
                     }
                 ),
             }
+        }
+        if let (count, Some(restored)) = link.restore_outcome()
+            && count != self.restores
+        {
+            self.restores = count;
+            let (outcome, age_ticks) = match restored {
+                Restored::Resumed { age_ticks } => ("resumed", age_ticks),
+                Restored::Stale(Staleness::TooOld { age_ticks }) => ("stale (too old)", age_ticks),
+                Restored::Stale(Staleness::ClockBack) => ("stale (clock back)", 0),
+                Restored::Stale(Staleness::OtherConfig) => ("stale (another configuration)", 0),
+                Restored::Damaged(_) => ("damaged", 0),
+            };
+            defmt::info!(
+                "restore #{=u32}: {=str}, snapshot {=u64} ticks old",
+                count,
+                outcome,
+                age_ticks
+            );
         }
         let (tick, command, mode) = link.decision();
         if mode != self.mode {
