@@ -198,6 +198,14 @@ impl Kept {
         let store = SnapshotStore::new(flash, 0..KEPT_FLASH_LEN as u32).ok()?;
         Some(Self { store })
     }
+
+    /// Builds the store over `flash` into `slot` and returns it there. Never inlined: the
+    /// store (7 KB of buffers) passes through this frame, which is gone once booted,
+    /// instead of staying in the caller's for good.
+    #[inline(never)]
+    pub fn boot(flash: KeptFlash, slot: &'static mut Option<Self>) -> Option<&'static mut Self> {
+        Some(slot.insert(Self::new(flash)?))
+    }
 }
 
 impl Keeper for Kept {
@@ -213,8 +221,17 @@ impl Keeper for Kept {
         block_on(self.store.save(controller, now)).is_ok()
     }
 
-    fn restore(&mut self, config: ValidConfig, now: Tick, length_m: f32) -> (Controller, Restored) {
-        block_on(self.store.restore(config, now, length_m))
+    #[inline(never)]
+    fn restore(
+        &mut self,
+        config: ValidConfig,
+        now: Tick,
+        length_m: f32,
+        slot: &mut Option<Controller>,
+    ) -> Restored {
+        let (controller, restored) = block_on(self.store.restore(config, now, length_m));
+        *slot = Some(controller);
+        restored
     }
 
     fn cut_power_after(&mut self, bytes: u32) {

@@ -69,8 +69,16 @@ impl Keeper for RamKeeper {
         block_on(self.store.save(controller, now)).is_ok()
     }
 
-    fn restore(&mut self, config: ValidConfig, now: Tick, length_m: f32) -> (Controller, Restored) {
-        block_on(self.store.restore(config, now, length_m))
+    fn restore(
+        &mut self,
+        config: ValidConfig,
+        now: Tick,
+        length_m: f32,
+        slot: &mut Option<Controller>,
+    ) -> Restored {
+        let (controller, restored) = block_on(self.store.restore(config, now, length_m));
+        *slot = Some(controller);
+        restored
     }
 
     fn cut_power_after(&mut self, bytes: u32) {

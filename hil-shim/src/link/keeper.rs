@@ -37,9 +37,17 @@ pub trait Keeper {
     /// what a restore finds.
     fn save(&mut self, controller: &Controller, now: Tick) -> bool;
 
-    /// The controller after a reset, for a first step at `now`: restored from what was
-    /// kept (`Controller::restore`; the tether at `length_m` when nothing readable was).
-    fn restore(&mut self, config: ValidConfig, now: Tick, length_m: f32) -> (Controller, Restored);
+    /// The controller after a reset, for a first step at `now`, put into `slot`: restored
+    /// from what was kept (`Controller::restore`; the tether at `length_m` when nothing
+    /// readable was). Into a slot, not returned: a 3 KB controller returned by value is
+    /// copied through every frame on the way (the stack figures in BENCHMARKS.md).
+    fn restore(
+        &mut self,
+        config: ValidConfig,
+        now: Tick,
+        length_m: f32,
+        slot: &mut Option<Controller>,
+    ) -> Restored;
 
     /// The power fails during the next save, after `bytes` bytes of it changed.
     fn cut_power_after(&mut self, bytes: u32);
@@ -57,8 +65,16 @@ impl Keeper for Forgetful {
         true
     }
 
-    fn restore(&mut self, config: ValidConfig, now: Tick, length_m: f32) -> (Controller, Restored) {
-        Controller::restore(config, &[], now, length_m)
+    fn restore(
+        &mut self,
+        config: ValidConfig,
+        now: Tick,
+        length_m: f32,
+        slot: &mut Option<Controller>,
+    ) -> Restored {
+        let (controller, restored) = Controller::restore(config, &[], now, length_m);
+        *slot = Some(controller);
+        restored
     }
 
     fn cut_power_after(&mut self, _: u32) {}

@@ -339,11 +339,20 @@ impl Served {
     #[inline(never)]
     fn configure(&mut self, configure: &ConfigureMessage) -> ConfiguredMessage {
         let length = configure.initial_length_m;
-        let outcome = check_length(length, "initial_length_m")
-            .and_then(|()| configure.config.validate())
-            .map(|valid| {
+        let outcome = if !length.is_finite() || length <= 0.0 {
+            Err(ConfigError {
+                field: "initial_length_m",
+                problem: if length.is_finite() {
+                    Problem::OutOfRange
+                } else {
+                    Problem::NotFinite
+                },
+            })
+        } else {
+            configure.config.validate().map(|valid| {
                 self.controller = Some(Controller::new(valid, length));
-            });
+            })
+        };
         self.configured(outcome)
     }
 
@@ -373,8 +382,7 @@ impl Served {
         let valid = check_length(restore.length_m, "length_m")
             .and_then(|()| restore.config.validate())
             .map_err(|error| self.configured(Err(error)))?;
-        let (controller, restored) = keeper.restore(valid, restore.tick, restore.length_m);
-        self.controller = Some(controller);
+        let restored = keeper.restore(valid, restore.tick, restore.length_m, &mut self.controller);
         self.restores = self.restores.saturating_add(1);
         self.last_restore = Some(restored);
         Ok(restored)

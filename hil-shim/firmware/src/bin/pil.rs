@@ -73,10 +73,9 @@ fn main() -> ! {
     let (Some(mut uart), Some(peripherals)) = (Uart::take(), Peripherals::take()) else {
         exit(100)
     };
-    let Some(kept) = KeptFlash::take().and_then(Kept::new) else {
+    let Some(kept) = KeptFlash::take().and_then(|flash| Kept::boot(flash, KEPT)) else {
         exit(101)
     };
-    let kept: &'static mut Kept = KEPT.insert(kept);
     defmt::info!(
         "stack high water {=usize} bytes at boot",
         stack::used_bytes()
