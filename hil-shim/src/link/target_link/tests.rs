@@ -7,7 +7,8 @@ use crate::link::frame::{self, Frame};
 use crate::link::health::LinkState;
 use crate::link::records::records;
 use crate::link::{
-    ConfigureMessage, ConfiguredMessage, ENCODED_LEN_MAX, Message, Received, SensorMessage, Verdict,
+    ConfigureMessage, ConfiguredMessage, ENCODED_LEN_MAX, Message, Received, ResetMessage,
+    RestoreMessage, RestoredMessage, SensorMessage, Verdict,
 };
 use tether_controller::Problem;
 use tether_controller::log::Record;
@@ -510,4 +511,136 @@ fn flush_repeats_last_decision_with_waiting_records() {
     );
     assert!(answer.log.is_empty());
     assert_eq!(answer.health.rx.accepted, last.health.rx.accepted + 1);
+}
+
+/// A keeper that counts what the link asks of it: a save fails while a cut is armed.
+#[derive(Default)]
+struct Counting {
+    forgotten: u32,
+    saved: u32,
+    cut: Option<u32>,
+}
+
+impl Keeper for Counting {
+    fn forget(&mut self) {
+        self.forgotten += 1;
+    }
+
+    fn save(&mut self, _: &Controller, _: Tick) -> bool {
+        self.saved += 1;
+        self.cut.take().is_none()
+    }
+
+    fn restore(
+        &mut self,
+        config: tether_controller::ValidConfig,
+        now: Tick,
+        length_m: f32,
+        slot: &mut Option<Controller>,
+    ) -> Restored {
+        Forgetful.restore(config, now, length_m, slot)
+    }
+
+    fn cut_power_after(&mut self, bytes: u32) {
+        self.cut = Some(bytes);
+    }
+}
+
+/// Serves `bytes` with `keeper`; returns every decoded answer.
+fn serve_kept(
+    host: &mut Host,
+    target: &mut TargetLink,
+    keeper: &mut Counting,
+    bytes: &[u8],
+) -> Vec<Message> {
+    let mut answers = Vec::new();
+    for &byte in bytes {
+        if let Some(encoded) = target.serve_kept(byte, 0, keeper) {
+            for &answer_byte in encoded.unwrap() {
+                if let Some(Ok(Received { message, .. })) = host.rx.push(answer_byte) {
+                    answers.push(message);
+                }
+            }
+        }
+    }
+    answers
+}
+
+/// A configuration erases what was kept; each step is saved, and its records are sent
+/// only when the save completed. A reset message is not answered; it arms the cut of the
+/// next step's save, whose answer carries the command but no record, and the link then
+/// asks for the reset. After it, a restore message rebuilds the controller from the
+/// keeper (nothing kept here: damaged, a new controller in hold that logs why) and is
+/// answered with the outcome; a restore with a length that is not positive is refused
+/// naming `length_m`. Catches records sent before their save and a reset that does not
+/// wait for the step it cuts.
+#[test]
+fn reset_cuts_the_next_save_and_restore_rebuilds_from_the_keeper() {
+    let mut host = Host::new();
+    let mut target = TargetLink::new(TIMEOUT_TICKS);
+    let mut keeper = Counting::default();
+    let frame = host.configure_frame(&Config::default(), 5_000.0);
+    serve_kept(&mut host, &mut target, &mut keeper, &frame);
+    assert_eq!(keeper.forgotten, 1);
+    let frame = host.frame(0, inputs(0, None, None));
+    serve_kept(&mut host, &mut target, &mut keeper, &frame);
+    let reset = host.encode(&Message::Reset(ResetMessage { save_bytes: 17 }));
+    assert!(serve_kept(&mut host, &mut target, &mut keeper, &reset).is_empty());
+    assert!(!target.reset_due());
+    let engage = Some(Telecommand::Engage(Maneuver::RaiseApsides));
+    let frame = host.frame(1, inputs(1, None, engage));
+    let answers = serve_kept(&mut host, &mut target, &mut keeper, &frame);
+    let [Message::Command(answer)] = answers.as_slice() else {
+        panic!("one command answer expected: {answers:?}")
+    };
+    assert_eq!(answer.tick, Tick::new(1));
+    assert!(answer.log.is_empty(), "records of a cut save were sent");
+    assert_eq!((keeper.saved, keeper.cut), (2, None));
+    assert!(target.reset_due());
+
+    let mut target = TargetLink::new(TIMEOUT_TICKS);
+    host.rx = Receiver::new(Direction::ToHost);
+    let refused = host.encode(&Message::Restore(RestoreMessage {
+        tick: Tick::new(5),
+        config: Config::default(),
+        length_m: 0.0,
+    }));
+    let answers = serve_kept(&mut host, &mut target, &mut keeper, &refused);
+    assert!(
+        matches!(answers.as_slice(), [Message::Configured(ConfiguredMessage {
+            verdict: Verdict::Refused { field, problem: Problem::OutOfRange }, ..
+        })] if field == "length_m"),
+        "{answers:?}"
+    );
+    assert!(target.controller().is_none());
+    let restore = host.encode(&Message::Restore(RestoreMessage {
+        tick: Tick::new(5),
+        config: Config::default(),
+        length_m: 5_000.0,
+    }));
+    let answers = serve_kept(&mut host, &mut target, &mut keeper, &restore);
+    assert!(
+        matches!(
+            answers.as_slice(),
+            [Message::Restored(RestoredMessage {
+                restored: Restored::Damaged(_)
+            })]
+        ),
+        "{answers:?}"
+    );
+    assert_eq!(target.restore_outcome().0, 1);
+    assert_eq!(keeper.forgotten, 1, "a restore erased the keeper");
+    let frame = host.frame(5, inputs(5, None, None));
+    let answers = serve_kept(&mut host, &mut target, &mut keeper, &frame);
+    let [Message::Command(answer)] = answers.as_slice() else {
+        panic!("one command answer expected: {answers:?}")
+    };
+    assert_eq!(answer.mode, Mode::Hold);
+    let logged: Vec<_> = records(&answer.log).map(Result::unwrap).collect();
+    assert_eq!(
+        logged.first().map(|r| r.reason),
+        Some(tether_controller::log::Reason::Stop(
+            tether_controller::StopReason::DamagedSnapshot
+        ))
+    );
 }
