@@ -15,6 +15,12 @@
 //! the host's in-process target keeps it in a `RamFlash` the same way.
 //!
 //! [`TargetLink`]: crate::link::TargetLink
+//! [`Keeper`]: crate::link::keeper::Keeper
+//! [`Keeper::forget`]: crate::link::keeper::Keeper::forget
+//! [`Keeper::save`]: crate::link::keeper::Keeper::save
+//! [`Keeper::restore`]: crate::link::keeper::Keeper::restore
+//! [`Keeper::cut_power_after`]: crate::link::keeper::Keeper::cut_power_after
+//! [`Forgetful`]: crate::link::keeper::Forgetful
 
 use tether_controller::{Controller, Restored, Tick, ValidConfig};
 
