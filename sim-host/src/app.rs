@@ -290,7 +290,7 @@ pub fn execute(command: &Command, verbosity: Verbosity) -> Result<Finished, AppE
             emit(text)?;
             Ok(Finished::Nominal)
         }
-        Command::Log(cmd) => log(cmd),
+        Command::Log(cmd) => log(cmd, verbosity),
         Command::Montecarlo(args) => montecarlo_command(args, verbosity),
         Command::Pil(args) => pil(args, verbosity),
         Command::Report { dir } => {
@@ -442,22 +442,8 @@ fn say(verbosity: Verbosity, text: &str) {
 
 /// Under `-v`: the controller's decisions, one line each, on stderr.
 fn say_decisions(verbosity: Verbosity, flight: &Flight) {
-    if verbosity < Verbosity::Verbose {
-        return;
-    }
-    let decisions = events::of_records(&flight.records, flight.tick_s);
-    eprintln!(
-        "{} log records, {} decisions (mode changes, refusals, faults, safe mode):",
-        flight.records.len(),
-        decisions.len()
-    );
-    for e in &decisions {
-        eprintln!(
-            "  t = {:>12} s  {:<11}  {}",
-            report::round_us(e.t_s),
-            e.kind.name(),
-            e.text
-        );
+    if verbosity == Verbosity::Verbose {
+        eprint!("{}", events::listing(&flight.records, flight.tick_s));
     }
 }
 
@@ -682,45 +668,70 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<(), AppError> {
     writer.flush().map_err(io(path))
 }
 
-/// `tether-sim log ...`.
-fn log(cmd: &LogCommand) -> Result<Finished, AppError> {
+/// `tether-sim log ...`: `-q` prints errors and the verdict line only, `-v` adds every
+/// decision, gap, transition and damaged span (`inspect`), every differing field
+/// (`diff`), and what was read and written (`export`, `plot`, on stderr).
+fn log(cmd: &LogCommand, verbosity: Verbosity) -> Result<Finished, AppError> {
     match cmd {
         LogCommand::Inspect { file, json } => {
             let log = Log::read(file)?;
-            emit(&if *json {
-                logbook::inspect_json(&log)
-            } else {
-                logbook::inspect(&log)
-            })?;
-        }
-        LogCommand::Export {
-            file, ulog: false, ..
-        } => {
-            let log = Log::read(file)?;
-            emit(&logbook::export_csv(&log))?;
-            if let Some(damaged) = log.damaged(file) {
-                return Err(damaged.into());
-            }
-        }
-        LogCommand::Export {
-            file, ulog: true, ..
-        } => {
-            let log = Log::read(file)?;
-            let name = file.display().to_string();
-            let about = ulog::About {
-                scenario: &name,
-                outcome: "command log only (no run outcome)",
+            let text = match verbosity {
+                _ if *json => logbook::inspect_json(&log),
+                Verbosity::Quiet => format!("{}: {}\n", file.display(), logbook::verdict(&log)),
+                Verbosity::Normal => logbook::inspect(&log),
+                Verbosity::Verbose => {
+                    logbook::inspect(&log)
+                        + &logbook::details(&log)
+                        + &events::listing(&log.records, log.tick_s())
+                }
             };
-            let bytes = ulog::encode(about, &log.header, &log.records, &[], log.tick_s());
-            emit_bytes(&bytes)?;
+            emit(&text)?;
+        }
+        LogCommand::Export { file, ulog, .. } => {
+            let log = Log::read(file)?;
+            if *ulog {
+                let name = file.display().to_string();
+                let about = ulog::About {
+                    scenario: &name,
+                    outcome: "command log only (no run outcome)",
+                };
+                emit_bytes(&ulog::encode(
+                    about,
+                    &log.header,
+                    &log.records,
+                    &[],
+                    log.tick_s(),
+                ))?;
+            } else {
+                emit(&logbook::export_csv(&log))?;
+            }
+            say(
+                verbosity,
+                &format!(
+                    "exported {} records of {} ({})",
+                    log.records.len(),
+                    file.display(),
+                    logbook::verdict(&log)
+                ),
+            );
             if let Some(damaged) = log.damaged(file) {
                 return Err(damaged.into());
             }
         }
         LogCommand::Plot { file, out } => {
             let log = Log::read(file)?;
+            say(
+                verbosity,
+                &format!("{}: {}", file.display(), logbook::verdict(&log)),
+            );
             std::fs::create_dir_all(out).map_err(io(out))?;
             figures::of_log(out, &log)?;
+            if verbosity > Verbosity::Quiet {
+                emit(&format!(
+                    "plot written to {}\n",
+                    out.join("log.svg").display()
+                ))?;
+            }
         }
         LogCommand::Diff { a, b, json } => {
             let (a, b) = (Log::read(a)?, Log::read(b)?);
@@ -728,9 +739,11 @@ fn log(cmd: &LogCommand) -> Result<Finished, AppError> {
             if *json {
                 emit(&logbook::diff_json(&a, &b))?;
             } else {
-                match logbook::diff(&a, &b) {
-                    None => emit("identical\n")?,
-                    Some(difference) => emit(&format!("{difference}\n"))?,
+                let all = verbosity == Verbosity::Verbose;
+                let text = logbook::diff(&a, &b, all).unwrap_or_else(|| "identical".to_owned());
+                match verbosity {
+                    Verbosity::Quiet => emit(&format!("{}\n", text.lines().next().unwrap_or("")))?,
+                    Verbosity::Normal | Verbosity::Verbose => emit(&format!("{text}\n"))?,
                 }
             }
             if differ {

@@ -22,10 +22,13 @@ pub struct Cli {
 /// `-q` and `-v`, accepted before or after the subcommand.
 #[derive(Debug, Args)]
 pub struct VerbosityArgs {
-    /// Quiet: print only errors and the outcome line.
+    /// Quiet: print only errors and the outcome line (for `log`: the verdict line;
+    /// `log export` still writes its records).
     #[arg(short, long, global = true, conflicts_with = "verbose")]
     pub quiet: bool,
-    /// Verbose: also print progress and every decision of the controller (on stderr).
+    /// Verbose: also print progress and every decision of the controller (on stderr);
+    /// `log inspect` adds every decision, gap, transition and damaged span, `log diff`
+    /// every differing field.
     #[arg(short, long, global = true)]
     pub verbose: bool,
 }

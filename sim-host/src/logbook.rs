@@ -29,7 +29,7 @@ pub use commands::{commanded_rates, rate_extremes, ticks_covered};
 pub use diff::{Comparison, Difference, compare, diff, diff_json};
 pub use export::export_csv;
 pub use gaps::{Gap, gaps, tick_steps_back};
-pub use inspect::{Inspection, inspect, inspect_json, inspection};
+pub use inspect::{Inspection, details, inspect, inspect_json, inspection, verdict};
 pub use names::{fault_names, mode_name, reason_name, seconds};
 pub use read::{Log, LogError, describe_damage};
 pub use switching::{Switch, switches};

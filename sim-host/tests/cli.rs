@@ -502,3 +502,79 @@ fn json_output_for_scripts() {
     assert_eq!(summary["outcome"]["kind"], "nominal");
     assert!(summary["version"].as_str().unwrap().contains("commit"));
 }
+
+/// `-q` and `-v` mean for `log` what they mean elsewhere: `-q log inspect` prints the
+/// verdict line alone, `-q log diff` its first line, `-q log plot` nothing (errors only),
+/// while `-q log export` still writes the records asked for; `-v log inspect` adds every
+/// decision of the controller, `-v log diff` every differing field. Catches flags that
+/// were parsed and ignored by the `log` subcommands (they printed the same either way).
+#[test]
+fn quiet_and_verbose_apply_to_the_log_tool() {
+    let dir = scratch("log-verbosity");
+    let run_dir = dir.join("run");
+    let run = tether_sim(&[
+        "-q",
+        "run",
+        "raise-apsides",
+        "--duration-s",
+        "60",
+        "--model",
+        "full",
+        "--out",
+        run_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&run), 0, "{}", String::from_utf8_lossy(&run.stderr));
+    let log = run_dir.join("commands.log");
+    let log_s = log.to_str().unwrap();
+    let text = |o: &Output| String::from_utf8_lossy(&o.stdout).into_owned();
+
+    let quiet = tether_sim(&["-q", "log", "inspect", log_s]);
+    assert_eq!(code(&quiet), 0);
+    let line = text(&quiet);
+    assert_eq!(line.lines().count(), 1, "{line}");
+    assert!(line.starts_with(&format!("{log_s}: complete: ")), "{line}");
+    assert!(
+        line.contains(" records over ") && line.contains(" lost, faults "),
+        "{line}"
+    );
+    assert!(quiet.stderr.is_empty());
+    let normal = text(&tether_sim(&["log", "inspect", log_s]));
+    assert!(normal.contains("by command") && !normal.contains("decisions"));
+    let verbose = text(&tether_sim(&["log", "inspect", log_s, "-v"]));
+    assert!(verbose.starts_with(&normal), "-v adds to the report");
+    assert!(
+        verbose.contains("decisions") && verbose.contains("telecommand engage raise-apsides"),
+        "{verbose}"
+    );
+
+    let mut other = std::fs::read(&log).unwrap();
+    let last = other.len() - 10;
+    other[last] ^= 0x01;
+    let other_path = dir.join("other.log");
+    std::fs::write(&other_path, other).unwrap();
+    let other_s = other_path.to_str().unwrap();
+    let same = tether_sim(&["-q", "log", "diff", log_s, log_s]);
+    assert_eq!((code(&same), text(&same).as_str()), (0, "identical\n"));
+    let differ = tether_sim(&["-q", "log", "diff", log_s, other_s]);
+    assert_eq!(code(&differ), 1);
+    assert_eq!(text(&differ).lines().count(), 1, "{}", text(&differ));
+    assert!(text(&differ).starts_with("logs differ"));
+    let normal = text(&tether_sim(&["log", "diff", log_s, other_s]));
+    assert!(normal.lines().count() > 1, "{normal}");
+
+    let plot = dir.join("plot");
+    let quiet = tether_sim(&["-q", "log", "plot", log_s, "--out", plot.to_str().unwrap()]);
+    assert_eq!(code(&quiet), 0);
+    assert!(quiet.stdout.is_empty() && quiet.stderr.is_empty());
+    assert!(plot.join("log.svg").exists());
+    let normal = tether_sim(&["log", "plot", log_s, "--out", plot.to_str().unwrap()]);
+    assert!(text(&normal).starts_with("plot written to "));
+
+    let csv = tether_sim(&["-q", "log", "export", "--csv", log_s]);
+    assert_eq!(code(&csv), 0);
+    assert!(
+        text(&csv).starts_with("tick,t_s,"),
+        "-q keeps the data asked for"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -69,6 +69,11 @@ fn compare_fields(
 /// field by field (reserved bytes, sync words and CRCs included), then any bytes one file
 /// has beyond the other's last whole slot.
 pub fn compare(a: &Log, b: &Log) -> Comparison {
+    compare_listing(a, b, SHOWN)
+}
+
+/// [`compare`], listing the first `shown` differences.
+fn compare_listing(a: &Log, b: &Log, shown: usize) -> Comparison {
     let (x, y) = (&a.bytes[..], &b.bytes[..]);
     let mut all = compare_fields(x, y, 0, "header", &header_fields());
     let mut records_differing = 0;
@@ -102,7 +107,7 @@ pub fn compare(a: &Log, b: &Log) -> Comparison {
         }
     }
     let fields_differing = all.len();
-    all.truncate(SHOWN);
+    all.truncate(shown);
     Comparison {
         identical: x == y,
         a_bytes: x.len(),
@@ -113,10 +118,10 @@ pub fn compare(a: &Log, b: &Log) -> Comparison {
     }
 }
 
-/// The differences between two logs as text; `None` when they are identical byte for
-/// byte.
-pub fn diff(a: &Log, b: &Log) -> Option<String> {
-    let c = compare(a, b);
+/// The differences between two logs as text (the first 20, or every one when `all`);
+/// `None` when they are identical byte for byte.
+pub fn diff(a: &Log, b: &Log, all: bool) -> Option<String> {
+    let c = compare_listing(a, b, if all { usize::MAX } else { SHOWN });
     if c.identical {
         return None;
     }

@@ -245,6 +245,68 @@ pub fn inspect_json(log: &Log) -> String {
     serde_json::to_string_pretty(&inspection(log)).unwrap_or_default() + "\n"
 }
 
+/// The `log inspect` verdict in one line (what `-q` prints): whether the log is complete,
+/// its records and span, records lost and the faults seen.
+pub fn verdict(log: &Log) -> String {
+    let i = inspection(log);
+    let state = if i.damage.is_empty() {
+        "complete".to_owned()
+    } else {
+        let bytes: usize = i.damage.iter().map(|d| d.end - d.start).sum();
+        format!(
+            "DAMAGED ({bytes} bytes in {} spans skipped)",
+            i.damage.len()
+        )
+    };
+    let span = i
+        .span
+        .map_or_else(String::new, |s| format!(" over {} s", s.duration_s));
+    let lost = i.gaps.records_lost + u64::from(i.dropped_before);
+    format!(
+        "{state}: {} records{span}, {lost} lost, faults {}",
+        i.records, i.faults_seen
+    )
+}
+
+/// What `-v` adds to the report: every damaged span, every sequence gap and every
+/// switching transition with its error.
+pub fn details(log: &Log) -> String {
+    let mut s = String::new();
+    if !log.damage.is_empty() {
+        let _ = writeln!(s, "damaged spans");
+        for d in &log.damage {
+            let _ = writeln!(s, "  bytes {}..{}  {}", d.start, d.end, d.error);
+        }
+    }
+    let all = gaps(&log.records);
+    if !all.is_empty() {
+        let _ = writeln!(s, "sequence gaps (expected → found)");
+        for &(expected, found) in &all {
+            let what = match Gap::of((expected, found)) {
+                Gap::Lost(n) => format!("{n} records lost"),
+                Gap::Back => "step back".to_owned(),
+            };
+            let _ = writeln!(s, "  {expected:>10} → {found:<10}  {what}");
+        }
+    }
+    let sw = switches(&log.records);
+    if !sw.is_empty() {
+        let _ = writeln!(s, "transitions (start, mode, midpoint phase, error)");
+        for t in &sw {
+            let _ = writeln!(
+                s,
+                "  t = {:>12} s  {:<16} {} {:>8.4} rad  error {:>8.4} rad",
+                seconds(t.start_tick, log.header.tick_period_us),
+                mode_name(t.mode_code),
+                t.phase,
+                t.mid_rad,
+                t.error_rad
+            );
+        }
+    }
+    s
+}
+
 /// The `log inspect` report as text.
 pub fn inspect(log: &Log) -> String {
     let i = inspection(log);

@@ -160,10 +160,10 @@ fn diff_names_fields_and_values() {
     let mut a = sample();
     a[0].true_anomaly_rad = f32::NAN;
     let la = Log::parse(&bytes(&a)).unwrap();
-    assert_eq!(diff(&la, &la.clone()), None);
+    assert_eq!(diff(&la, &la.clone(), false), None);
     let mut b = a.clone();
     b[2].length_m = 20_001.5;
-    let text = diff(&la, &Log::parse(&bytes(&b)).unwrap()).unwrap();
+    let text = diff(&la, &Log::parse(&bytes(&b)).unwrap(), false).unwrap();
     let at = HEADER_LEN + 2 * RECORD_LEN;
     assert!(
         text.contains(&format!(
@@ -209,11 +209,11 @@ fn diff_of_a_nan_header_with_itself_is_none() {
     let mut b = header.encode().to_vec();
     b.extend_from_slice(&sample()[0].encode());
     let log = Log::parse(&b).unwrap();
-    assert_eq!(diff(&log, &log.clone()), None);
+    assert_eq!(diff(&log, &log.clone(), false), None);
     header.tick_period_us += 1;
     let mut c = header.encode().to_vec();
     c.extend_from_slice(&sample()[0].encode());
-    let text = diff(&log, &Log::parse(&c).unwrap()).unwrap();
+    let text = diff(&log, &Log::parse(&c).unwrap(), false).unwrap();
     assert!(
         text.contains("header tick_period_us (byte 36): a 100000, b 100001"),
         "{text}"

@@ -114,6 +114,26 @@ pub fn of_records(records: &[Record], tick_s: f64) -> Vec<Event> {
     events
 }
 
+/// The events of a log's records, one line each (`t = 10 s  mode change  …`), under a
+/// title line with the counts (what `-v` prints).
+pub fn listing(records: &[Record], tick_s: f64) -> String {
+    let events = of_records(records, tick_s);
+    let mut s = format!(
+        "{} log records, {} decisions (mode changes, refusals, faults, safe mode):\n",
+        records.len(),
+        events.len()
+    );
+    for e in &events {
+        s += &format!(
+            "  t = {:>12} s  {:<11}  {}\n",
+            crate::output::report::round_us(e.t_s),
+            e.kind.name(),
+            e.text
+        );
+    }
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
