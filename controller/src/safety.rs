@@ -54,7 +54,7 @@ impl Faults {
     pub const TENSION: u16 = 1 << 4;
     /// |α̇| above `spin_rate_max_rad_s`.
     pub const SPIN_RATE: u16 = 1 << 5;
-    /// |α̇| not ≫ |ḟ|: orbit laws refused.
+    /// |α̇| not ≫ |ḟ|: orbit laws refused (judged on a converged spin and a known orbit).
     pub const SPIN_TOO_SLOW: u16 = 1 << 6;
     /// The winch does not follow the planned reel rate (`winch_monitor.rs`).
     pub const WINCH_TRACKING: u16 = 1 << 7;
@@ -239,7 +239,11 @@ pub fn check(s: &SafetyInputs<'_>, cfg: &ValidConfig) -> Faults {
     if fresh_spin && !(s.spin.rate_rad_s.abs() <= c.spin_rate_max_rad_s) {
         bits |= Faults::SPIN_RATE;
     }
-    if !spin_fast_enough(s.spin, s.tether.length_m, s.longest_length_m, s.orbit, cfg) {
+    // Judged on a converged spin and a known orbit only: a settling tracker (every boot)
+    // or a missing orbit is its own condition (`NotConverged`, `STALE_*`), not a spin found
+    // too slow.
+    let measured = fresh_spin && s.orbit.is_some();
+    if measured && !spin_fast_enough(s.spin, s.tether.length_m, s.longest_length_m, s.orbit, cfg) {
         bits |= Faults::SPIN_TOO_SLOW;
     }
     Faults(bits)
@@ -360,10 +364,7 @@ mod tests {
         );
 
         let stale = SafetyInputs { orbit: None, ..ok };
-        assert_eq!(
-            check(&stale, &cfg),
-            Faults(Faults::STALE_ORBIT | Faults::SPIN_TOO_SLOW)
-        );
+        assert_eq!(check(&stale, &cfg), Faults(Faults::STALE_ORBIT));
         let stale_spin = SpinEstimate {
             freshness: Freshness::Stale,
             ..spin
@@ -375,15 +376,16 @@ mod tests {
             },
             &cfg,
         );
-        assert_eq!(f, Faults(Faults::STALE_ALPHA | Faults::SPIN_TOO_SLOW));
+        assert_eq!(f, Faults(Faults::STALE_ALPHA));
         assert_eq!(
-            f.newly_set(Faults(Faults::STALE_ALPHA)),
-            Faults(Faults::SPIN_TOO_SLOW)
+            Faults(Faults::STALE_ALPHA | Faults::STALE_ORBIT).newly_set(f),
+            Faults(Faults::STALE_ORBIT)
         );
     }
 
-    /// A settling spin estimate (measured, not converged) is no stale-α fault; the
-    /// averaging condition cannot hold on it.
+    /// A settling spin estimate (measured, not converged: the first ticks of every boot)
+    /// is no stale-α fault, and no spin-too-slow either: the orbit laws wait for it as
+    /// `NotConverged`. Catches the spin-too-slow bit every log carried at t = 0.
     #[test]
     fn settling_spin_is_not_stale() {
         let cfg = Config::default().validate().unwrap();
@@ -400,7 +402,7 @@ mod tests {
             winch_off_plan: false,
             longest_length_m: 10_000.0,
         };
-        assert_eq!(check(&settling, &cfg), Faults(Faults::SPIN_TOO_SLOW));
+        assert_eq!(check(&settling, &cfg), Faults(0));
     }
 
     /// The averaging condition refers the spin to the law's longest length: 0.02 rad/s

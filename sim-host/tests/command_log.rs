@@ -124,3 +124,48 @@ fn damaged_log_export_warns_and_exits_3() {
     assert_eq!(json["differences"][0]["field"], "f_rad");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// No built-in has a fault at boot, and the averaging condition is no fault event: flown
+/// for 600 s, the first record of each (the orbit update at t = 0) carries no fault bit,
+/// no event of the run is a fault, and `log inspect` lists no fault; a spin law whose
+/// spin is too slow for the orbit laws (`spin-up`: 0.011 rad/s at 10 km) has the
+/// condition counted on its own line. Catches the spin-too-slow bit the controller set
+/// while its α tracker settled (every log listed it, every plot marked a fault at t = 0)
+/// and an admission condition drawn as a fault of the flight.
+#[test]
+fn no_fault_at_boot_and_the_averaging_condition_is_no_fault() {
+    use tether_sim::output::events::{EventKind, of_records};
+    for (name, _) in BUILTIN {
+        let mut s = builtin(name).unwrap();
+        s.duration_s = 600.0;
+        let options = RunOptions {
+            sample_period_s: 10.0,
+            progress: None,
+            interrupt: None,
+        };
+        let flight = fly(&s, &options).unwrap();
+        let log = Log::parse(&flight.log).unwrap();
+        let first = log.records.first().unwrap();
+        assert_eq!((first.tick.count(), first.faults.0), (0, 0), "{name}");
+        let events = of_records(&log.records, log.tick_s());
+        let faults: Vec<_> = events
+            .iter()
+            .filter(|e| e.kind == EventKind::Fault)
+            .collect();
+        assert!(faults.is_empty(), "{name}: {faults:?}");
+        let inspection = logbook::inspection(&log);
+        assert_eq!(inspection.faults_seen, "none", "{name}");
+        if *name == "spin-up" {
+            let slow = inspection.spin_too_slow_records;
+            assert_eq!(
+                slow,
+                log.records.len() - 1,
+                "{name}: all but the boot record"
+            );
+            assert!(logbook::inspect(&log).contains(&format!(
+                "spin-too-slow in {slow} of {} records",
+                log.records.len()
+            )));
+        }
+    }
+}

@@ -42,8 +42,13 @@ pub struct Inspection {
     pub rate_m_s: Option<(f32, f32)>,
     /// The length acted on in the records, m (min, max).
     pub length_m: Option<(f32, f32)>,
-    /// Every fault seen in a record, by name.
+    /// Every fault seen in a record, by name (the averaging condition apart: see
+    /// `spin_too_slow_records`).
     pub faults_seen: String,
+    /// Records with the averaging condition not met (`spin-too-slow`: |α̇| ≫ |ḟ| of
+    /// Section III, judged on a converged spin): the orbit laws' admission condition,
+    /// not a fault; a spin law flies with it set.
+    pub spin_too_slow_records: usize,
     /// Stale-α stops.
     pub stale_alpha_stops: usize,
     /// The bang-bang laws' transitions, without the engage transition and trims.
@@ -171,7 +176,14 @@ pub fn inspection(log: &Log) -> Inspection {
         by_reason,
         rate_m_s: rate_extremes(&log.records, &log.header),
         length_m: extremes(log.records.iter().map(|r| r.length_m)),
-        faults_seen: fault_names(Faults(log.records.iter().fold(0, |f, r| f | r.faults.0))),
+        faults_seen: fault_names(Faults(
+            log.records.iter().fold(0, |f, r| f | r.faults.0) & !Faults::SPIN_TOO_SLOW,
+        )),
+        spin_too_slow_records: log
+            .records
+            .iter()
+            .filter(|r| r.faults.contains(Faults::SPIN_TOO_SLOW))
+            .count(),
         stale_alpha_stops: log
             .records
             .iter()
@@ -418,6 +430,11 @@ fn value_lines(s: &mut String, i: &Inspection) {
         let _ = writeln!(s, "length      {lo} … {hi} m (acted on)");
     }
     let _ = writeln!(s, "faults      {}", i.faults_seen);
+    let _ = writeln!(
+        s,
+        "averaging   spin-too-slow in {} of {} records (|α̇| ≫ |ḟ| not met: orbit laws not admitted; a condition, not a fault)",
+        i.spin_too_slow_records, i.records
+    );
     let _ = writeln!(s, "dropouts    {} stale-α stops", i.stale_alpha_stops);
     if let Some(sw) = i.switching {
         let _ = writeln!(

@@ -2,7 +2,7 @@
 //! refusals, safe mode and faults. The plots mark them, the report lists them and `-v`
 //! prints them.
 
-use crate::logbook::{mode_name, reason_name};
+use crate::logbook::{fault_names, mode_name, reason_name};
 use tether_controller::Faults;
 use tether_controller::log::{Reason, Record};
 
@@ -47,27 +47,11 @@ pub struct Event {
     pub text: String,
 }
 
-/// The names of the fault bits, in bit order.
-const FAULT_NAMES: [(u16, &str); 8] = [
-    (Faults::STALE_ALPHA, "stale-alpha"),
-    (Faults::STALE_LENGTH, "stale-length"),
-    (Faults::STALE_ORBIT, "stale-orbit"),
-    (Faults::NON_FINITE, "non-finite-input"),
-    (Faults::TENSION, "tension"),
-    (Faults::SPIN_RATE, "spin-rate"),
-    (Faults::SPIN_TOO_SLOW, "spin-too-slow"),
-    (Faults::WINCH_TRACKING, "winch-tracking"),
-];
-
-/// The names of the bits set in `faults`, joined by `+` (`stale-alpha+tension`).
-pub fn fault_names(faults: Faults) -> String {
-    let names: Vec<&str> = FAULT_NAMES
-        .iter()
-        .filter(|(bit, _)| faults.contains(*bit))
-        .map(|(_, name)| *name)
-        .collect();
-    names.join("+")
-}
+/// The fault bits that are events when raised: every bit but the averaging condition
+/// (`Faults::SPIN_TOO_SLOW`), which the controller keeps as a law admission condition,
+/// not a fault (its `FAULT_PRIORITY`): a spin law flies with it set from boot to the end
+/// (`spin-up`), and the refusals and stops it causes are events by their own reasons.
+const EVENT_FAULTS: u16 = !Faults::SPIN_TOO_SLOW;
 
 /// The kind of one record's decision, or `None` for a record that decides nothing a
 /// reader looks for (a law's direction change, an accepted orbit update).
@@ -93,7 +77,7 @@ pub fn of_records(records: &[Record], tick_s: f64) -> Vec<Event> {
     let mut events = Vec::new();
     for r in records {
         let changed = r.mode_code != mode_before;
-        let new_faults = r.faults.newly_set(faults_before);
+        let new_faults = Faults(r.faults.newly_set(faults_before).0 & EVENT_FAULTS);
         if let Some(kind) = kind_of(r, changed, new_faults) {
             let mut text = reason_name(&r.reason);
             if changed {
