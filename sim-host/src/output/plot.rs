@@ -155,9 +155,25 @@ pub fn draw(path: &Path, figure: &Figure<'_>) -> Result<(), PlotError> {
         .x_range
         .filter(|(a, b)| b > a)
         .unwrap_or_else(|| x_extent(&figure.panels, &figure.markers));
-    for (panel, area) in figure.panels.iter().zip(root.split_evenly((n as usize, 1))) {
+    let scales: Vec<YScale> = figure.panels.iter().map(YScale::of).collect();
+    // One left margin for every panel, wide enough for the widest y labels of any: the
+    // panels share the time axis, so t = 0 must sit at the same x in each.
+    let label_w = figure
+        .panels
+        .iter()
+        .zip(&scales)
+        .map(|(p, scale)| y_label_chars(p, scale))
+        .max()
+        .unwrap_or(0);
+    let areas = root.split_evenly((n as usize, 1));
+    for ((panel, scale), area) in figure.panels.iter().zip(&scales).zip(areas) {
         let (plot_area, legend_area) = area.split_horizontally(WIDTH - LEGEND_W);
-        let legend = draw_panel(&plot_area, panel, x_range, figure).map_err(|e| fail(&e))?;
+        let frame = PanelFrame {
+            x_range,
+            label_w,
+            figure,
+        };
+        let legend = draw_panel(&plot_area, panel, scale, &frame).map_err(|e| fail(&e))?;
         draw_legend(&legend_area, &legend).map_err(|e| fail(&e))?;
     }
     root.present().map_err(|e| fail(&e))
@@ -181,16 +197,33 @@ enum Swatch {
 
 type DrawResult<T> = Result<T, DrawingAreaErrorKind<std::io::Error>>;
 
+/// What every panel of a figure shares: the x range, the width of the y labels'
+/// column (characters), the markers and the x label.
+struct PanelFrame<'f, 'a> {
+    x_range: (f64, f64),
+    label_w: usize,
+    figure: &'f Figure<'a>,
+}
+
+/// Characters of a panel's widest y label on `scale`.
+fn y_label_chars(panel: &Panel, scale: &YScale) -> usize {
+    match panel.categories.iter().map(|c| c.chars().count()).max() {
+        Some(widest) => widest,
+        None => {
+            ticks::Ticks::new(scale.range.0, scale.range.1).widest(scale.range.0, scale.range.1)
+        }
+    }
+}
+
 /// Draws one panel's axes, data, levels and markers; returns its legend entries.
 fn draw_panel(
     area: &Area<'_>,
     panel: &Panel,
-    x_range: (f64, f64),
-    figure: &Figure<'_>,
+    scale: &YScale,
+    frame: &PanelFrame<'_, '_>,
 ) -> DrawResult<Vec<Entry>> {
-    let scale = YScale::of(panel);
-    let mut chart = axes(area, panel, &scale, x_range, figure.x_label)?;
-    let mut legend = draw_markers(&mut chart, &figure.markers, scale.range)?;
+    let mut chart = axes(area, panel, scale, frame)?;
+    let mut legend = draw_markers(&mut chart, &frame.figure.markers, scale.range)?;
     if panel.is_empty() {
         let (w, h) = area.dim_in_pixel();
         let text = format!("no data: {}", panel.empty_note);
@@ -202,11 +235,11 @@ fn draw_panel(
         area.draw(&Text::new(text, at, font))?;
         return Ok(legend);
     }
-    legend.splice(0..0, draw_data(&mut chart, panel, &scale)?);
-    legend.extend(draw_levels(&mut chart, panel, &scale)?);
-    if let Some(note) = scale.note {
+    legend.splice(0..0, draw_data(&mut chart, panel, scale)?);
+    legend.extend(draw_levels(&mut chart, panel, scale)?);
+    if let Some(note) = &scale.note {
         legend.push(Entry {
-            label: note,
+            label: note.clone(),
             color: BLACK,
             swatch: Swatch::Note,
         });
@@ -216,15 +249,15 @@ fn draw_panel(
 
 type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// The panel's chart with its axes drawn: labels as wide as they need, the names of a
-/// categorical axis at its integers.
+/// The panel's chart with its axes drawn: the figure's shared y label column, the names
+/// of a categorical axis at its integers.
 fn axes<'a, 'b>(
     area: &'a Area<'b>,
     panel: &Panel,
     scale: &YScale,
-    x_range: (f64, f64),
-    x_label: &str,
+    frame: &PanelFrame<'_, '_>,
 ) -> DrawResult<Chart<'a, 'b>> {
+    let x_range = frame.x_range;
     let (y0, y1) = scale.range;
     let (y_ticks, x_ticks) = (
         ticks::Ticks::new(y0, y1),
@@ -238,18 +271,14 @@ fn axes<'a, 'b>(
             category_label(categories, *v)
         }
     };
-    let label_w = match categories.iter().map(|c| c.chars().count()).max() {
-        Some(widest) => widest,
-        None => y_ticks.widest(y0, y1),
-    };
     let mut chart = ChartBuilder::on(area)
         .margin(8)
         .x_label_area_size(38)
-        .y_label_area_size(28 + 7 * u32::try_from(label_w).unwrap_or(12))
+        .y_label_area_size(28 + 7 * u32::try_from(frame.label_w).unwrap_or(12))
         .build_cartesian_2d(x_range.0..x_range.1, y0..y1)?;
     let x_label_of = |v: &f64| x_ticks.label(*v);
     let mut mesh = chart.configure_mesh();
-    mesh.x_desc(x_label)
+    mesh.x_desc(frame.figure.x_label)
         .y_desc(panel.y_label.as_str())
         .x_labels(8)
         .x_label_formatter(&x_label_of)
@@ -557,6 +586,57 @@ mod tests {
         );
         let note = scale.note.unwrap_or_default();
         assert!(note.starts_with("1 off scale"), "{note}");
+    }
+
+    /// The x of every x tick label `0` in an SVG (the label is on the line after its
+    /// `<text … text-anchor="middle">`; y labels are anchored at their end).
+    fn x_of_zero_labels(svg: &str) -> Vec<String> {
+        let lines: Vec<&str> = svg.lines().collect();
+        lines
+            .windows(2)
+            .filter(|w| w[0].contains("text-anchor=\"middle\"") && w[1].trim() == "0")
+            .filter_map(|w| w[0].split('"').nth(1).map(str::to_owned))
+            .collect()
+    }
+
+    /// Panels whose y labels differ in width (mode names, six-digit values, one digit)
+    /// put t = 0 at the same x: the time axes line up. Catches the left margin that
+    /// followed each panel's own labels (t = 0 between 55 and 120 px in `tether.svg`).
+    #[test]
+    fn every_panel_puts_t0_at_the_same_x() {
+        let dir = std::env::temp_dir().join(format!("tether-plot-x0-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let series = |ys: &[f64]| {
+            let samples = ys
+                .iter()
+                .enumerate()
+                .map(|(i, &y)| Sample::exact(i as f64, y))
+                .collect();
+            vec![Series {
+                label: "s".to_owned(),
+                samples,
+                style: Style::Line,
+            }]
+        };
+        let mut mode = Panel::new("mode", series(&[0.0, 1.0, 1.0]), 0.0, "");
+        mode.categories = vec!["idle".to_owned(), "raise-apsides".to_owned()];
+        let figure = Figure {
+            title: "t",
+            x_label: "t (h)",
+            panels: vec![
+                mode,
+                Panel::new("h", series(&[0.0, -300_000.0, -150_000.0]), 1e-9, ""),
+                Panel::new("w", series(&[0.0, 4.0, 1.0]), 1e-9, ""),
+            ],
+            markers: Vec::new(),
+            x_range: Some((0.0, 2.0)),
+        };
+        let path = dir.join("x0.svg");
+        draw(&path, &figure).unwrap();
+        let xs = x_of_zero_labels(&std::fs::read_to_string(&path).unwrap());
+        assert_eq!(xs.len(), 3, "one t = 0 label per panel: {xs:?}");
+        assert!(xs.iter().all(|x| *x == xs[0]), "{xs:?}");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     /// Float noise (an e that varies by 1e-21) is drawn flat at its mean on a scale of
