@@ -112,6 +112,6 @@ fuzz_target!(|input: &[u8]| {
         records.len() + 1,
         "one CSV row per record"
     );
-    assert_eq!(diff(&log, &log), None, "a log differs from itself");
+    assert_eq!(diff(&log, &log, false), None, "a log differs from itself");
     assert!(compare(&log, &log).identical);
 });

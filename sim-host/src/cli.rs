@@ -218,7 +218,8 @@ pub enum LogCommand {
         #[arg(long)]
         out: PathBuf,
     },
-    /// Every field where two logs differ, byte for byte (exit 1 if they differ).
+    /// Every byte of two logs compared: the header by field, the records aligned by
+    /// sequence number (inserted, missing, changed, damaged), exit 1 if they differ.
     Diff {
         /// First log.
         a: PathBuf,

@@ -26,7 +26,7 @@ mod read;
 mod switching;
 
 pub use commands::{commanded_rates, rate_extremes, ticks_covered};
-pub use diff::{Comparison, Difference, compare, diff, diff_json};
+pub use diff::{Change, Comparison, FieldDifference, RecordDifference, compare, diff, diff_json};
 pub use export::export_csv;
 pub use gaps::{Gap, gaps, tick_steps_back};
 pub use inspect::{Inspection, details, inspect, inspect_json, inspection, verdict};

@@ -121,7 +121,10 @@ fn damaged_log_export_warns_and_exits_3() {
     assert_eq!(diff.status.code(), Some(1));
     let json: serde_json::Value = serde_json::from_slice(&diff.stdout).unwrap();
     assert_eq!(json["identical"], false);
-    assert_eq!(json["differences"][0]["field"], "f_rad");
+    assert_eq!(json["records"][0]["change"], "damaged_in_b");
+    assert_eq!(json["records"][0]["sequence"], 2);
+    assert_eq!(json["records"][0]["fields"][0]["field"], "f_rad");
+    assert_eq!(json["records_same"], records - 1);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

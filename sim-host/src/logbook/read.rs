@@ -1,4 +1,6 @@
-use tether_controller::log::{Damage, DecodeError, HEADER_LEN, Header, Record, RecordReader};
+use tether_controller::log::{
+    Damage, DecodeError, HEADER_LEN, Header, RECORD_LEN, Record, RecordReader,
+};
 
 /// A log read into memory: every valid record, and every damaged span by byte range.
 #[derive(Debug, Clone)]
@@ -7,6 +9,8 @@ pub struct Log {
     pub header: Header,
     /// The valid records, in file order.
     pub records: Vec<Record>,
+    /// The byte offset of each record in the file (parallel to `records`).
+    pub offsets: Vec<usize>,
     /// The damaged spans, in file order: bytes that hold no valid record (a record that
     /// failed its sync word, CRC or a field check, up to the next valid record; a file
     /// that ends inside a record).
@@ -74,17 +78,27 @@ impl Log {
     /// The header's decode error (a damaged record is not an error here).
     pub fn parse(bytes: &[u8]) -> Result<Self, DecodeError> {
         let (header, reader) = RecordReader::new(bytes)?;
-        let mut records = Vec::new();
-        let mut damage = Vec::new();
+        let (mut records, mut offsets, mut damage) = (Vec::new(), Vec::new(), Vec::new());
+        // The reader takes a valid record at the current offset and moves on by its
+        // length, or skips a damaged span to its end.
+        let mut at = HEADER_LEN;
         for item in reader {
             match item {
-                Ok(record) => records.push(record),
-                Err(span) => damage.push(span),
+                Ok(record) => {
+                    records.push(record);
+                    offsets.push(at);
+                    at += RECORD_LEN;
+                }
+                Err(span) => {
+                    at = span.end;
+                    damage.push(span);
+                }
             }
         }
         Ok(Self {
             header,
             records,
+            offsets,
             damage,
             bytes: bytes.to_vec(),
         })

@@ -166,13 +166,14 @@ fn diff_names_fields_and_values() {
     let text = diff(&la, &Log::parse(&bytes(&b)).unwrap(), false).unwrap();
     let at = HEADER_LEN + 2 * RECORD_LEN;
     assert!(
-        text.contains(&format!(
-            "record 2 length_m (byte {}): a 20000, b 20001.5",
-            at + 44
-        )),
+        text.contains(&format!("  changed: sequence 2, byte {at}: tick 20 (2 s)")),
         "{text}"
     );
-    assert!(text.contains("record 2 crc"), "{text}");
+    assert!(
+        text.contains("      length_m: a 20000, b 20001.5\n"),
+        "{text}"
+    );
+    assert!(text.contains("      crc: a 0x"), "{text}");
     assert!(!text.contains('['), "{text}");
 }
 
@@ -190,12 +191,18 @@ fn diff_compares_reserved_bytes() {
     let (la, lb) = (Log::parse(&a).unwrap(), Log::parse(&b).unwrap());
     let c = compare(&la, &lb);
     assert!(!c.identical);
-    let fields: Vec<&str> = c.differences.iter().map(|d| d.field.as_str()).collect();
+    assert_eq!((c.damaged, c.only_in_a, c.records_same), (1, 0, 4));
+    let fields: Vec<&str> = c.records[0]
+        .fields
+        .iter()
+        .map(|d| d.field.as_str())
+        .collect();
     assert_eq!(fields, ["reserved", "crc"]);
-    assert_eq!(c.differences[0].b, "0x01 0x00");
+    assert_eq!(c.records[0].fields[0].b, "0x01 0x00");
     let json: serde_json::Value = serde_json::from_str(&diff_json(&la, &lb)).unwrap();
     assert_eq!(json["identical"], false);
-    assert_eq!(json["differences"][0]["field"], "reserved");
+    assert_eq!(json["records"][0]["change"], "damaged_in_b");
+    assert_eq!(json["records"][0]["fields"][0]["field"], "reserved");
 }
 
 /// A header holding a NaN (a damaged or foreign writer's file: the header's CRC covers
@@ -215,9 +222,52 @@ fn diff_of_a_nan_header_with_itself_is_none() {
     c.extend_from_slice(&sample()[0].encode());
     let text = diff(&log, &Log::parse(&c).unwrap(), false).unwrap();
     assert!(
-        text.contains("header tick_period_us (byte 36): a 100000, b 100001"),
+        text.contains("header tick_period_us: a 100000, b 100001"),
         "{text}"
     );
+}
+
+/// Records are aligned by sequence number: one record inserted into the second log (the
+/// sequence 3 the first lacks) is that one record only in b, and every later record is
+/// the same; one removed is only in a. Catches the slot-by-slot comparison, where one
+/// inserted record made every later one differ.
+#[test]
+fn diff_aligns_records_by_sequence() {
+    let a = sample();
+    let la = Log::parse(&bytes(&a)).unwrap();
+    let mut inserted = a.clone();
+    let mut extra = record(25, 3, WinchCommand::Hold, 1.0);
+    extra.reason = Reason::TargetReached;
+    inserted.insert(3, extra);
+    let lb = Log::parse(&bytes(&inserted)).unwrap();
+    let c = compare(&la, &lb);
+    assert_eq!(
+        (
+            c.only_in_b,
+            c.only_in_a,
+            c.changed,
+            c.damaged,
+            c.records_same
+        ),
+        (1, 0, 0, 0, 5)
+    );
+    let only = &c.records[0];
+    assert_eq!((only.change, only.sequence), (Change::OnlyInB, Some(3)));
+    assert_eq!(only.b_offset, Some(HEADER_LEN + 3 * RECORD_LEN));
+    let text = diff(&la, &lb, false).unwrap();
+    assert!(
+        text.contains(&format!(
+            "  only in b: sequence 3, byte {}: tick 25 (2.5 s), raise-apsides, target reached, hold 0 m/s",
+            HEADER_LEN + 3 * RECORD_LEN
+        )),
+        "{text}"
+    );
+    assert_eq!(text.lines().count(), 2, "{text}");
+    let mut removed = a;
+    removed.remove(1);
+    let c = compare(&la, &Log::parse(&bytes(&removed)).unwrap());
+    assert_eq!((c.only_in_a, c.only_in_b, c.records_same), (1, 0, 4));
+    assert_eq!(c.records[0].sequence, Some(1));
 }
 
 /// CSV export has a header with units and one line per record.
