@@ -719,13 +719,23 @@ fn log(cmd: &LogCommand, verbosity: Verbosity) -> Result<Finished, AppError> {
             }
         }
         LogCommand::Plot { file, out } => {
-            let log = Log::read(file)?;
+            // In bounded memory: the time span from the file's ends, then one pass.
+            let (header, ticks) = Log::tick_span(file)?;
+            let tick_s = f64::from(header.tick_period_us) * 1e-6;
+            let mut figure = figures::LogFigure::new(tick_s, ticks);
+            let read = Log::for_each(file, |r| figure.push(r))?;
             say(
                 verbosity,
-                &format!("{}: {}", file.display(), logbook::verdict(&log)),
+                &format!(
+                    "{}: {} bytes, {} records, {} damaged spans",
+                    file.display(),
+                    read.file_bytes,
+                    read.records,
+                    read.damage.len()
+                ),
             );
             std::fs::create_dir_all(out).map_err(io(out))?;
-            figures::of_log(out, &log)?;
+            figure.draw(out)?;
             if verbosity > Verbosity::Quiet {
                 emit(&format!(
                     "plot written to {}\n",

@@ -31,8 +31,8 @@ pub use export::export_csv;
 pub use gaps::{Gap, gaps, tick_steps_back};
 pub use inspect::{Inspection, details, inspect, inspect_json, inspection, verdict};
 pub use names::{fault_names, mode_name, reason_name, seconds};
-pub use read::{Log, LogError, describe_damage};
-pub use switching::{Switch, switches};
+pub use read::{Log, LogError, Streamed, describe_damage};
+pub use switching::{Switch, SwitchFinder, switches};
 
 #[cfg(test)]
 mod tests;

@@ -57,43 +57,63 @@ pub struct Switch {
 /// and trims (moves shorter than a tenth of the longest transition's length change:
 /// encoder corrections at the end of a ramp).
 pub fn switches(records: &[Record]) -> Vec<Switch> {
-    let mut moves: Vec<(&Record, &Record)> = Vec::new();
-    let mut entered_tick = None;
-    let mut previous_mode = None;
-    let mut held = true;
-    let mut start: Option<&Record> = None;
+    let mut finder = SwitchFinder::default();
     for r in records {
-        if previous_mode != Some(r.mode_code) {
-            entered_tick = Some(r.tick.count());
-            previous_mode = Some(r.mode_code);
-            start = None;
-            held = matches!(r.command, WinchCommand::Hold);
+        finder.push(r);
+    }
+    finder.finish()
+}
+
+/// [`switches`] of records pushed one at a time (a log read in bounded memory): keeps
+/// the transitions' two end records only.
+#[derive(Debug, Clone, Default)]
+pub struct SwitchFinder {
+    moves: Vec<(Record, Record)>,
+    entered_tick: Option<u64>,
+    previous_mode: Option<u8>,
+    held: bool,
+    start: Option<Record>,
+}
+
+impl SwitchFinder {
+    /// Takes the next record of the log.
+    pub fn push(&mut self, r: &Record) {
+        if self.previous_mode != Some(r.mode_code) {
+            self.entered_tick = Some(r.tick.count());
+            self.previous_mode = Some(r.mode_code);
+            self.start = None;
+            self.held = matches!(r.command, WinchCommand::Hold);
         }
         if r.reason != Reason::Law {
-            continue;
+            return;
         }
         let holds = matches!(r.command, WinchCommand::Hold);
-        match (start, holds) {
-            (None, false) if held => start = Some(r),
+        match (self.start, holds) {
+            (None, false) if self.held => self.start = Some(*r),
             (Some(s), true) => {
-                if Some(s.tick.count()) != entered_tick {
-                    moves.push((s, r));
+                if Some(s.tick.count()) != self.entered_tick {
+                    self.moves.push((s, *r));
                 }
-                start = None;
+                self.start = None;
             }
             _ => {}
         }
-        held = holds;
+        self.held = holds;
     }
-    let longest = moves
-        .iter()
-        .map(|(s, e)| (e.length_m - s.length_m).abs())
-        .fold(0.0f32, f32::max);
-    moves
-        .into_iter()
-        .filter(|(s, e)| (e.length_m - s.length_m).abs() >= 0.1 * longest)
-        .filter_map(|(s, e)| switch_of(s, e))
-        .collect()
+
+    /// The transitions of the records pushed, trims left out.
+    pub fn finish(self) -> Vec<Switch> {
+        let longest = self
+            .moves
+            .iter()
+            .map(|(s, e)| (e.length_m - s.length_m).abs())
+            .fold(0.0f32, f32::max);
+        self.moves
+            .iter()
+            .filter(|(s, e)| (e.length_m - s.length_m).abs() >= 0.1 * longest)
+            .filter_map(|(s, e)| switch_of(s, e))
+            .collect()
+    }
 }
 
 /// The switch of a move from `start` to `end`, if its mode has ideal phases.

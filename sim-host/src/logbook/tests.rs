@@ -381,3 +381,49 @@ fn commands_replay_from_law_records() {
         "{laws} law records for {moving} moving ticks"
     );
 }
+
+/// Reading a file in chunks finds what parsing it whole finds: the same records in the
+/// same order and the same damaged spans, for chunks from 1 byte to longer than the file,
+/// on a log with a flipped bit, garbage bytes between records, a cut record and a file
+/// that ends inside a record (each chunk boundary falls somewhere in a damaged span);
+/// the time span read from the file's ends is that of the first and last record.
+/// Catches a span split or lost at a chunk's end, and a record read twice.
+#[test]
+fn streaming_reads_what_parsing_reads() {
+    let mut records = Vec::new();
+    for k in 0..40u32 {
+        let mut r = record(u64::from(k) * 10, k, WinchCommand::Hold, 0.1 * k as f32);
+        r.length_m = 20_000.0 + k as f32;
+        records.push(r);
+    }
+    let good = bytes(&records);
+    let mut bad = good.clone();
+    bad[HEADER_LEN + 3 * RECORD_LEN + 30] ^= 0x10;
+    let garbage_at = HEADER_LEN + 10 * RECORD_LEN;
+    bad.splice(
+        garbage_at..garbage_at,
+        b"TTRC garbage TTRC and more".iter().copied(),
+    );
+    let cut = HEADER_LEN + 20 * RECORD_LEN + 26 + 7;
+    bad.drain(cut..cut + 20);
+    bad.truncate(bad.len() - 9);
+    let dir = std::env::temp_dir().join(format!("tether-stream-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, file) in [("good", &good), ("bad", &bad)] {
+        let path = dir.join(name);
+        std::fs::write(&path, file).unwrap();
+        let whole = Log::parse(file).unwrap();
+        for chunk in [1, 7, 51, 52, 53, 100, 333, 4096] {
+            let mut seen = Vec::new();
+            let s = Log::for_each_in_chunks(&path, chunk, |r| seen.push(*r)).unwrap();
+            assert_eq!(seen, whole.records, "{name}, chunk {chunk}");
+            assert_eq!(s.damage, whole.damage, "{name}, chunk {chunk}");
+            assert_eq!((s.records, s.file_bytes), (whole.records.len(), file.len()));
+        }
+        let ends = whole.records.first().zip(whole.records.last());
+        let (_, span) = Log::tick_span(&path).unwrap();
+        assert_eq!(span, ends.map(|(a, b)| (a.tick.count(), b.tick.count())));
+    }
+    assert_eq!(Log::parse(&bad).unwrap().damage.len(), 4);
+    let _ = std::fs::remove_dir_all(&dir);
+}

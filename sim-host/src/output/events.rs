@@ -73,29 +73,48 @@ fn kind_of(r: &Record, mode_changed: bool, new_faults: Faults) -> Option<EventKi
 
 /// The events of a log's records, in order (the controller boots in idle without faults).
 pub fn of_records(records: &[Record], tick_s: f64) -> Vec<Event> {
-    let (mut mode_before, mut faults_before) = (0u8, Faults::default());
-    let mut events = Vec::new();
-    for r in records {
-        let changed = r.mode_code != mode_before;
-        let new_faults = Faults(r.faults.newly_set(faults_before).0 & EVENT_FAULTS);
-        if let Some(kind) = kind_of(r, changed, new_faults) {
-            let mut text = reason_name(&r.reason);
-            if changed {
-                text += &format!(" → {}", mode_name(r.mode_code));
-            }
-            if new_faults.0 != 0 {
-                text += &format!(" (fault raised: {})", fault_names(new_faults));
-            }
-            events.push(Event {
-                t_s: r.tick.count() as f64 * tick_s,
-                kind,
-                mode: mode_name(r.mode_code),
-                text,
-            });
+    let mut finder = EventFinder::new(tick_s);
+    records.iter().filter_map(|r| finder.push(r)).collect()
+}
+
+/// [`of_records`] of records pushed one at a time (a log read in bounded memory).
+#[derive(Debug, Clone, Copy)]
+pub struct EventFinder {
+    tick_s: f64,
+    mode_before: u8,
+    faults_before: Faults,
+}
+
+impl EventFinder {
+    /// Before the first record: idle, no faults, ticks of `tick_s` seconds.
+    pub fn new(tick_s: f64) -> Self {
+        Self {
+            tick_s,
+            mode_before: 0,
+            faults_before: Faults::default(),
         }
-        (mode_before, faults_before) = (r.mode_code, r.faults);
     }
-    events
+
+    /// The event of the next record, if it is one.
+    pub fn push(&mut self, r: &Record) -> Option<Event> {
+        let changed = r.mode_code != self.mode_before;
+        let new_faults = Faults(r.faults.newly_set(self.faults_before).0 & EVENT_FAULTS);
+        (self.mode_before, self.faults_before) = (r.mode_code, r.faults);
+        let kind = kind_of(r, changed, new_faults)?;
+        let mut text = reason_name(&r.reason);
+        if changed {
+            text += &format!(" → {}", mode_name(r.mode_code));
+        }
+        if new_faults.0 != 0 {
+            text += &format!(" (fault raised: {})", fault_names(new_faults));
+        }
+        Some(Event {
+            t_s: r.tick.count() as f64 * self.tick_s,
+            kind,
+            mode: mode_name(r.mode_code),
+            text,
+        })
+    }
 }
 
 /// The events of a log's records, one line each (`t = 10 s  mode change  …`), under a

@@ -6,10 +6,10 @@
 
 use crate::averaged::mean_elements::MeanElements;
 use crate::averaged::prediction::Prediction;
-use crate::logbook::{self, Log};
+use crate::logbook;
 use crate::outcome::{self, ModeSpan};
 use crate::output::decimate::{self, Decimator};
-use crate::output::events::{self, Event};
+use crate::output::events::{self, Event, EventKind};
 use crate::output::plot::{self, Figure, Level, Marker, Panel, PlotError, Series, Style};
 use crate::scenario::Scenario;
 use crate::sil::{self, Flight, Row};
@@ -363,73 +363,135 @@ fn switching_figure(dir: &Path, fl: &Flight, frame: &Frame) -> Result<(), PlotEr
     plot::draw(&dir.join("switching.svg"), &figure)
 }
 
-/// A record's field against time (held until the next record when `steps`), decimated
-/// as it is read (bounded memory).
-fn record_series(log: &Log, label: &str, steps: bool, f: impl Fn(&Record) -> f64) -> Series {
-    let tick_h = log.tick_s() / 3_600.0;
-    let at = |r: &Record| r.tick.count() as f64 * tick_h;
-    let (t0, t1) = (
-        log.records.first().map_or(0.0, at),
-        log.records.last().map_or(1.0, at),
-    );
-    let mut d = Decimator::new(t0, t1);
-    let mut before = None;
-    for r in &log.records {
-        let (t, y) = (at(r), f(r));
-        // A command holds until the next record: a step, not a ramp between records.
-        if let Some(held) = before.filter(|_| steps) {
-            d.push(t, held);
-        }
-        d.push(t, y);
-        before = Some(y);
-    }
-    Series {
-        label: label.to_owned(),
-        samples: d.finish(),
-        style: Style::Line,
-    }
+/// The figure of a command log, `log.svg` (mode, commanded rate, length acted on and
+/// switching errors against time, the log's decisions marked), built from the records
+/// pushed one at a time in file order: a log of any length is drawn in bounded memory
+/// (the rate and length decimated as they come, the transitions' end records, the mode
+/// changes and at most one marker per kind and bucket kept).
+pub struct LogFigure {
+    tick_h: f64,
+    end_s: f64,
+    records: usize,
+    rate: Decimator,
+    rate_before: Option<f64>,
+    length: Decimator,
+    switches: logbook::SwitchFinder,
+    events: events::EventFinder,
+    marked: std::collections::BTreeSet<(EventKind, u64)>,
+    markers: Vec<Marker>,
+    mode_changes: Vec<Record>,
+    mode_before: u8,
 }
 
-/// The figure of a command log, `log.svg`: mode, commanded rate, length acted on and
-/// switching errors against time, with the log's decisions marked.
-///
-/// # Errors
-/// [`PlotError`] when the file cannot be drawn.
-pub fn of_log(out: &Path, log: &Log) -> Result<(), PlotError> {
-    let tick_s = log.tick_s();
-    let end_s = log
-        .records
-        .last()
-        .map_or(0.0, |r| r.tick.count() as f64 * tick_s);
-    let none = "the log holds no valid record";
-    let (_, errors) = switch_points(&log.records, tick_s);
-    let mut error = Panel::new(
-        "switch error (deg)",
-        vec![dots("midpoint − ideal", &errors)],
-        1e-3,
-        "no length transition of a bang-bang law in the log",
-    );
-    error.robust = true;
-    let rate = record_series(log, "commanded rate", true, |r| {
-        f64::from(r.command.signed_rate_m_s())
-    });
-    let length = record_series(log, "length", false, |r| f64::from(r.length_m) / 1e3);
-    let panels = vec![
-        if log.records.is_empty() {
-            Panel::new("mode", Vec::new(), 0.0, none)
-        } else {
-            mode_panel(&outcome::timeline(&log.records, tick_s, end_s))
-        },
-        Panel::new("commanded rate (m/s)", vec![rate], 1e-6, none),
-        Panel::new("l acted on (km)", vec![length], 1e-9, none),
-        error,
-    ];
-    let figure = Figure {
-        title: "Winch command log",
-        x_label: "t (h)",
-        panels,
-        markers: markers(&events::of_records(&log.records, tick_s)),
-        x_range: Some((0.0, hours(end_s))),
-    };
-    plot::draw(&out.join("log.svg"), &figure)
+impl LogFigure {
+    /// A figure for a log of ticks of `tick_s` seconds whose first and last records are
+    /// at `ticks` (`None`: a log without a valid record).
+    pub fn new(tick_s: f64, ticks: Option<(u64, u64)>) -> Self {
+        let tick_h = tick_s / 3_600.0;
+        let (first, last) =
+            ticks.map_or((0.0, 1.0), |(a, b)| (a as f64 * tick_h, b as f64 * tick_h));
+        Self {
+            tick_h,
+            end_s: ticks.map_or(0.0, |(_, b)| b as f64 * tick_s),
+            records: 0,
+            rate: Decimator::new(first, last),
+            rate_before: None,
+            length: Decimator::new(first, last),
+            switches: logbook::SwitchFinder::default(),
+            events: events::EventFinder::new(tick_s),
+            marked: std::collections::BTreeSet::new(),
+            markers: Vec::new(),
+            mode_changes: Vec::new(),
+            mode_before: 0,
+        }
+    }
+
+    /// Takes the next record of the log.
+    pub fn push(&mut self, r: &Record) {
+        self.records += 1;
+        let t = r.tick.count() as f64 * self.tick_h;
+        // A command holds until the next record: a step, not a ramp between records.
+        let rate = f64::from(r.command.signed_rate_m_s());
+        if let Some(held) = self.rate_before {
+            self.rate.push(t, held);
+        }
+        self.rate.push(t, rate);
+        self.rate_before = Some(rate);
+        self.length.push(t, f64::from(r.length_m) / 1e3);
+        self.switches.push(r);
+        if let Some(e) = self.events.push(r) {
+            let bucket = (e.t_s / self.end_s.max(1.0) * decimate::BUCKETS as f64) as u64;
+            if self.marked.insert((e.kind, bucket)) {
+                self.markers.push(Marker {
+                    x: hours(e.t_s),
+                    kind: e.kind,
+                });
+            }
+        }
+        if self.mode_changes.is_empty() || r.mode_code != self.mode_before {
+            self.mode_changes.push(*r);
+        }
+        self.mode_before = r.mode_code;
+    }
+
+    /// Draws `log.svg` into `out`.
+    ///
+    /// # Errors
+    /// [`PlotError`] when the file cannot be drawn.
+    pub fn draw(self, out: &Path) -> Result<(), PlotError> {
+        let tick_s = self.tick_h * 3_600.0;
+        let none = "the log holds no valid record";
+        let errors: Points = self
+            .switches
+            .finish()
+            .iter()
+            .map(|sw| {
+                (
+                    hours(sw.start_tick as f64 * tick_s),
+                    sw.error_rad.to_degrees(),
+                )
+            })
+            .collect();
+        let mut error = Panel::new(
+            "switch error (deg)",
+            vec![dots("midpoint − ideal", &errors)],
+            1e-3,
+            "no length transition of a bang-bang law in the log",
+        );
+        error.robust = true;
+        let series = |label: &str, d: Decimator| Series {
+            label: label.to_owned(),
+            samples: d.finish(),
+            style: Style::Line,
+        };
+        let panels = vec![
+            if self.records == 0 {
+                Panel::new("mode", Vec::new(), 0.0, none)
+            } else {
+                // The mode spans need only the records where the mode changes.
+                mode_panel(&outcome::timeline(&self.mode_changes, tick_s, self.end_s))
+            },
+            Panel::new(
+                "commanded rate (m/s)",
+                vec![series("commanded rate", self.rate)],
+                1e-6,
+                none,
+            ),
+            Panel::new(
+                "l acted on (km)",
+                vec![series("length", self.length)],
+                1e-9,
+                none,
+            ),
+            error,
+        ];
+        let figure = Figure {
+            title: "Winch command log",
+            x_label: "t (h)",
+            panels,
+            markers: self.markers,
+            x_range: Some((0.0, hours(self.end_s))),
+        };
+        plot::draw(&out.join("log.svg"), &figure)
+    }
 }
