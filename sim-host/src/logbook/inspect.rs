@@ -26,7 +26,9 @@ pub struct Inspection {
     pub records: usize,
     /// Damaged spans: `start`, `end` (bytes) and why.
     pub damage: Vec<DamageSpan>,
-    /// Records the ring dropped before the first (the header's overflow count).
+    /// Records the ring dropped before the first (the header's overflow count, set once
+    /// when the log is started; drops after it are sequence gaps). Always 0 in SIL and
+    /// PIL logs: their runners drain the ring every tick and write the header once.
     pub dropped_before: u32,
     /// First and last tick of the records, and the time between, s.
     pub span: Option<Span>,
@@ -393,7 +395,7 @@ fn file_lines(s: &mut String, i: &Inspection) {
     );
     let _ = writeln!(
         s,
-        "overflow    {} records dropped by the ring before the first",
+        "overflow    {} records dropped by the ring before the first record (the header's count, set once when the log starts; later drops show as sequence gaps; the SIL and PIL runners drain the ring every tick, so their count is always 0)",
         i.dropped_before
     );
     if let Some(span) = i.span {

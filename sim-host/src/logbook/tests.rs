@@ -142,6 +142,13 @@ fn inspect_prints_values_at_their_precision() {
         text.contains("faults      stale-alpha+winch-tracking"),
         "{text}"
     );
+    assert!(
+        text.contains("overflow    0 records dropped by the ring before the first record")
+            && text.contains(
+                "the SIL and PIL runners drain the ring every tick, so their count is always 0"
+            ),
+        "the overflow line says what its count can and cannot show: {text}"
+    );
     let json: serde_json::Value = serde_json::from_str(&inspect_json(&log)).unwrap();
     assert_eq!(json["rate_m_s"][0].to_string(), "-245.3974");
     assert_eq!(json["span"]["duration_s"].to_string(), "2613.9");
