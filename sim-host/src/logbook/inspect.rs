@@ -26,7 +26,9 @@ pub struct Inspection {
     pub records: usize,
     /// Damaged spans: `start`, `end` (bytes) and why.
     pub damage: Vec<DamageSpan>,
-    /// Records the ring dropped before the first (the header's overflow count).
+    /// Records the ring dropped before the first (the header's overflow count, set once
+    /// when the log is started; drops after it are sequence gaps). Always 0 in SIL and
+    /// PIL logs: their runners drain the ring every tick and write the header once.
     pub dropped_before: u32,
     /// First and last tick of the records, and the time between, s.
     pub span: Option<Span>,
@@ -42,8 +44,13 @@ pub struct Inspection {
     pub rate_m_s: Option<(f32, f32)>,
     /// The length acted on in the records, m (min, max).
     pub length_m: Option<(f32, f32)>,
-    /// Every fault seen in a record, by name.
+    /// Every fault seen in a record, by name (the averaging condition apart: see
+    /// `spin_too_slow_records`).
     pub faults_seen: String,
+    /// Records with the averaging condition not met (`spin-too-slow`: |α̇| ≫ |ḟ| of
+    /// Section III, judged on a converged spin): the orbit laws' admission condition,
+    /// not a fault; a spin law flies with it set.
+    pub spin_too_slow_records: usize,
     /// Stale-α stops.
     pub stale_alpha_stops: usize,
     /// The bang-bang laws' transitions, without the engage transition and trims.
@@ -171,7 +178,14 @@ pub fn inspection(log: &Log) -> Inspection {
         by_reason,
         rate_m_s: rate_extremes(&log.records, &log.header),
         length_m: extremes(log.records.iter().map(|r| r.length_m)),
-        faults_seen: fault_names(Faults(log.records.iter().fold(0, |f, r| f | r.faults.0))),
+        faults_seen: fault_names(Faults(
+            log.records.iter().fold(0, |f, r| f | r.faults.0) & !Faults::SPIN_TOO_SLOW,
+        )),
+        spin_too_slow_records: log
+            .records
+            .iter()
+            .filter(|r| r.faults.contains(Faults::SPIN_TOO_SLOW))
+            .count(),
         stale_alpha_stops: log
             .records
             .iter()
@@ -243,6 +257,68 @@ fn extremes(values: impl Iterator<Item = f32>) -> Option<(f32, f32)> {
 /// The `log inspect` report as JSON.
 pub fn inspect_json(log: &Log) -> String {
     serde_json::to_string_pretty(&inspection(log)).unwrap_or_default() + "\n"
+}
+
+/// The `log inspect` verdict in one line (what `-q` prints): whether the log is complete,
+/// its records and span, records lost and the faults seen.
+pub fn verdict(log: &Log) -> String {
+    let i = inspection(log);
+    let state = if i.damage.is_empty() {
+        "complete".to_owned()
+    } else {
+        let bytes: usize = i.damage.iter().map(|d| d.end - d.start).sum();
+        format!(
+            "DAMAGED ({bytes} bytes in {} spans skipped)",
+            i.damage.len()
+        )
+    };
+    let span = i
+        .span
+        .map_or_else(String::new, |s| format!(" over {} s", s.duration_s));
+    let lost = i.gaps.records_lost + u64::from(i.dropped_before);
+    format!(
+        "{state}: {} records{span}, {lost} lost, faults {}",
+        i.records, i.faults_seen
+    )
+}
+
+/// What `-v` adds to the report: every damaged span, every sequence gap and every
+/// switching transition with its error.
+pub fn details(log: &Log) -> String {
+    let mut s = String::new();
+    if !log.damage.is_empty() {
+        let _ = writeln!(s, "damaged spans");
+        for d in &log.damage {
+            let _ = writeln!(s, "  bytes {}..{}  {}", d.start, d.end, d.error);
+        }
+    }
+    let all = gaps(&log.records);
+    if !all.is_empty() {
+        let _ = writeln!(s, "sequence gaps (expected → found)");
+        for &(expected, found) in &all {
+            let what = match Gap::of((expected, found)) {
+                Gap::Lost(n) => format!("{n} records lost"),
+                Gap::Back => "step back".to_owned(),
+            };
+            let _ = writeln!(s, "  {expected:>10} → {found:<10}  {what}");
+        }
+    }
+    let sw = switches(&log.records);
+    if !sw.is_empty() {
+        let _ = writeln!(s, "transitions (start, mode, midpoint phase, error)");
+        for t in &sw {
+            let _ = writeln!(
+                s,
+                "  t = {:>12} s  {:<16} {} {:>8.4} rad  error {:>8.4} rad",
+                seconds(t.start_tick, log.header.tick_period_us),
+                mode_name(t.mode_code),
+                t.phase,
+                t.mid_rad,
+                t.error_rad
+            );
+        }
+    }
+    s
 }
 
 /// The `log inspect` report as text.
@@ -319,7 +395,7 @@ fn file_lines(s: &mut String, i: &Inspection) {
     );
     let _ = writeln!(
         s,
-        "overflow    {} records dropped by the ring before the first",
+        "overflow    {} records dropped by the ring before the first record (the header's count, set once when the log starts; later drops show as sequence gaps; the SIL and PIL runners drain the ring every tick, so their count is always 0)",
         i.dropped_before
     );
     if let Some(span) = i.span {
@@ -356,6 +432,11 @@ fn value_lines(s: &mut String, i: &Inspection) {
         let _ = writeln!(s, "length      {lo} … {hi} m (acted on)");
     }
     let _ = writeln!(s, "faults      {}", i.faults_seen);
+    let _ = writeln!(
+        s,
+        "averaging   spin-too-slow in {} of {} records (|α̇| ≫ |ḟ| not met: orbit laws not admitted; a condition, not a fault)",
+        i.spin_too_slow_records, i.records
+    );
     let _ = writeln!(s, "dropouts    {} stale-α stops", i.stale_alpha_stops);
     if let Some(sw) = i.switching {
         let _ = writeln!(

@@ -142,6 +142,13 @@ fn inspect_prints_values_at_their_precision() {
         text.contains("faults      stale-alpha+winch-tracking"),
         "{text}"
     );
+    assert!(
+        text.contains("overflow    0 records dropped by the ring before the first record")
+            && text.contains(
+                "the SIL and PIL runners drain the ring every tick, so their count is always 0"
+            ),
+        "the overflow line says what its count can and cannot show: {text}"
+    );
     let json: serde_json::Value = serde_json::from_str(&inspect_json(&log)).unwrap();
     assert_eq!(json["rate_m_s"][0].to_string(), "-245.3974");
     assert_eq!(json["span"]["duration_s"].to_string(), "2613.9");
@@ -160,19 +167,20 @@ fn diff_names_fields_and_values() {
     let mut a = sample();
     a[0].true_anomaly_rad = f32::NAN;
     let la = Log::parse(&bytes(&a)).unwrap();
-    assert_eq!(diff(&la, &la.clone()), None);
+    assert_eq!(diff(&la, &la.clone(), false), None);
     let mut b = a.clone();
     b[2].length_m = 20_001.5;
-    let text = diff(&la, &Log::parse(&bytes(&b)).unwrap()).unwrap();
+    let text = diff(&la, &Log::parse(&bytes(&b)).unwrap(), false).unwrap();
     let at = HEADER_LEN + 2 * RECORD_LEN;
     assert!(
-        text.contains(&format!(
-            "record 2 length_m (byte {}): a 20000, b 20001.5",
-            at + 44
-        )),
+        text.contains(&format!("  changed: sequence 2, byte {at}: tick 20 (2 s)")),
         "{text}"
     );
-    assert!(text.contains("record 2 crc"), "{text}");
+    assert!(
+        text.contains("      length_m: a 20000, b 20001.5\n"),
+        "{text}"
+    );
+    assert!(text.contains("      crc: a 0x"), "{text}");
     assert!(!text.contains('['), "{text}");
 }
 
@@ -190,12 +198,18 @@ fn diff_compares_reserved_bytes() {
     let (la, lb) = (Log::parse(&a).unwrap(), Log::parse(&b).unwrap());
     let c = compare(&la, &lb);
     assert!(!c.identical);
-    let fields: Vec<&str> = c.differences.iter().map(|d| d.field.as_str()).collect();
+    assert_eq!((c.damaged, c.only_in_a, c.records_same), (1, 0, 4));
+    let fields: Vec<&str> = c.records[0]
+        .fields
+        .iter()
+        .map(|d| d.field.as_str())
+        .collect();
     assert_eq!(fields, ["reserved", "crc"]);
-    assert_eq!(c.differences[0].b, "0x01 0x00");
+    assert_eq!(c.records[0].fields[0].b, "0x01 0x00");
     let json: serde_json::Value = serde_json::from_str(&diff_json(&la, &lb)).unwrap();
     assert_eq!(json["identical"], false);
-    assert_eq!(json["differences"][0]["field"], "reserved");
+    assert_eq!(json["records"][0]["change"], "damaged_in_b");
+    assert_eq!(json["records"][0]["fields"][0]["field"], "reserved");
 }
 
 /// A header holding a NaN (a damaged or foreign writer's file: the header's CRC covers
@@ -209,15 +223,58 @@ fn diff_of_a_nan_header_with_itself_is_none() {
     let mut b = header.encode().to_vec();
     b.extend_from_slice(&sample()[0].encode());
     let log = Log::parse(&b).unwrap();
-    assert_eq!(diff(&log, &log.clone()), None);
+    assert_eq!(diff(&log, &log.clone(), false), None);
     header.tick_period_us += 1;
     let mut c = header.encode().to_vec();
     c.extend_from_slice(&sample()[0].encode());
-    let text = diff(&log, &Log::parse(&c).unwrap()).unwrap();
+    let text = diff(&log, &Log::parse(&c).unwrap(), false).unwrap();
     assert!(
-        text.contains("header tick_period_us (byte 36): a 100000, b 100001"),
+        text.contains("header tick_period_us: a 100000, b 100001"),
         "{text}"
     );
+}
+
+/// Records are aligned by sequence number: one record inserted into the second log (the
+/// sequence 3 the first lacks) is that one record only in b, and every later record is
+/// the same; one removed is only in a. Catches the slot-by-slot comparison, where one
+/// inserted record made every later one differ.
+#[test]
+fn diff_aligns_records_by_sequence() {
+    let a = sample();
+    let la = Log::parse(&bytes(&a)).unwrap();
+    let mut inserted = a.clone();
+    let mut extra = record(25, 3, WinchCommand::Hold, 1.0);
+    extra.reason = Reason::TargetReached;
+    inserted.insert(3, extra);
+    let lb = Log::parse(&bytes(&inserted)).unwrap();
+    let c = compare(&la, &lb);
+    assert_eq!(
+        (
+            c.only_in_b,
+            c.only_in_a,
+            c.changed,
+            c.damaged,
+            c.records_same
+        ),
+        (1, 0, 0, 0, 5)
+    );
+    let only = &c.records[0];
+    assert_eq!((only.change, only.sequence), (Change::OnlyInB, Some(3)));
+    assert_eq!(only.b_offset, Some(HEADER_LEN + 3 * RECORD_LEN));
+    let text = diff(&la, &lb, false).unwrap();
+    assert!(
+        text.contains(&format!(
+            "  only in b: sequence 3, byte {}: tick 25 (2.5 s), raise-apsides, target reached, hold 0 m/s",
+            HEADER_LEN + 3 * RECORD_LEN
+        )),
+        "{text}"
+    );
+    assert_eq!(text.lines().count(), 2, "{text}");
+    let mut removed = a;
+    removed.remove(1);
+    let c = compare(&la, &Log::parse(&bytes(&removed)).unwrap());
+    assert_eq!((c.only_in_a, c.only_in_b, c.records_same), (1, 0, 4));
+    assert_eq!(c.records[0].sequence, Some(1));
 }
 
 /// CSV export has a header with units and one line per record.
@@ -330,4 +387,50 @@ fn commands_replay_from_law_records() {
         laws < moving / 2,
         "{laws} law records for {moving} moving ticks"
     );
+}
+
+/// Reading a file in chunks finds what parsing it whole finds: the same records in the
+/// same order and the same damaged spans, for chunks from 1 byte to longer than the file,
+/// on a log with a flipped bit, garbage bytes between records, a cut record and a file
+/// that ends inside a record (each chunk boundary falls somewhere in a damaged span);
+/// the time span read from the file's ends is that of the first and last record.
+/// Catches a span split or lost at a chunk's end, and a record read twice.
+#[test]
+fn streaming_reads_what_parsing_reads() {
+    let mut records = Vec::new();
+    for k in 0..40u32 {
+        let mut r = record(u64::from(k) * 10, k, WinchCommand::Hold, 0.1 * k as f32);
+        r.length_m = 20_000.0 + k as f32;
+        records.push(r);
+    }
+    let good = bytes(&records);
+    let mut bad = good.clone();
+    bad[HEADER_LEN + 3 * RECORD_LEN + 30] ^= 0x10;
+    let garbage_at = HEADER_LEN + 10 * RECORD_LEN;
+    bad.splice(
+        garbage_at..garbage_at,
+        b"TTRC garbage TTRC and more".iter().copied(),
+    );
+    let cut = HEADER_LEN + 20 * RECORD_LEN + 26 + 7;
+    bad.drain(cut..cut + 20);
+    bad.truncate(bad.len() - 9);
+    let dir = std::env::temp_dir().join(format!("tether-stream-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, file) in [("good", &good), ("bad", &bad)] {
+        let path = dir.join(name);
+        std::fs::write(&path, file).unwrap();
+        let whole = Log::parse(file).unwrap();
+        for chunk in [1, 7, 51, 52, 53, 100, 333, 4096] {
+            let mut seen = Vec::new();
+            let s = Log::for_each_in_chunks(&path, chunk, |r| seen.push(*r)).unwrap();
+            assert_eq!(seen, whole.records, "{name}, chunk {chunk}");
+            assert_eq!(s.damage, whole.damage, "{name}, chunk {chunk}");
+            assert_eq!((s.records, s.file_bytes), (whole.records.len(), file.len()));
+        }
+        let ends = whole.records.first().zip(whole.records.last());
+        let (_, span) = Log::tick_span(&path).unwrap();
+        assert_eq!(span, ends.map(|(a, b)| (a.tick.count(), b.tick.count())));
+    }
+    assert_eq!(Log::parse(&bad).unwrap().damage.len(), 4);
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -2,7 +2,7 @@
 //! refusals, safe mode and faults. The plots mark them, the report lists them and `-v`
 //! prints them.
 
-use crate::logbook::{mode_name, reason_name};
+use crate::logbook::{fault_names, mode_name, reason_name};
 use tether_controller::Faults;
 use tether_controller::log::{Reason, Record};
 
@@ -47,27 +47,11 @@ pub struct Event {
     pub text: String,
 }
 
-/// The names of the fault bits, in bit order.
-const FAULT_NAMES: [(u16, &str); 8] = [
-    (Faults::STALE_ALPHA, "stale-alpha"),
-    (Faults::STALE_LENGTH, "stale-length"),
-    (Faults::STALE_ORBIT, "stale-orbit"),
-    (Faults::NON_FINITE, "non-finite-input"),
-    (Faults::TENSION, "tension"),
-    (Faults::SPIN_RATE, "spin-rate"),
-    (Faults::SPIN_TOO_SLOW, "spin-too-slow"),
-    (Faults::WINCH_TRACKING, "winch-tracking"),
-];
-
-/// The names of the bits set in `faults`, joined by `+` (`stale-alpha+tension`).
-pub fn fault_names(faults: Faults) -> String {
-    let names: Vec<&str> = FAULT_NAMES
-        .iter()
-        .filter(|(bit, _)| faults.contains(*bit))
-        .map(|(_, name)| *name)
-        .collect();
-    names.join("+")
-}
+/// The fault bits that are events when raised: every bit but the averaging condition
+/// (`Faults::SPIN_TOO_SLOW`), which the controller keeps as a law admission condition,
+/// not a fault (its `FAULT_PRIORITY`): a spin law flies with it set from boot to the end
+/// (`spin-up`), and the refusals and stops it causes are events by their own reasons.
+const EVENT_FAULTS: u16 = !Faults::SPIN_TOO_SLOW;
 
 /// The kind of one record's decision, or `None` for a record that decides nothing a
 /// reader looks for (a law's direction change, an accepted orbit update).
@@ -89,29 +73,68 @@ fn kind_of(r: &Record, mode_changed: bool, new_faults: Faults) -> Option<EventKi
 
 /// The events of a log's records, in order (the controller boots in idle without faults).
 pub fn of_records(records: &[Record], tick_s: f64) -> Vec<Event> {
-    let (mut mode_before, mut faults_before) = (0u8, Faults::default());
-    let mut events = Vec::new();
-    for r in records {
-        let changed = r.mode_code != mode_before;
-        let new_faults = r.faults.newly_set(faults_before);
-        if let Some(kind) = kind_of(r, changed, new_faults) {
-            let mut text = reason_name(&r.reason);
-            if changed {
-                text += &format!(" → {}", mode_name(r.mode_code));
-            }
-            if new_faults.0 != 0 {
-                text += &format!(" (fault raised: {})", fault_names(new_faults));
-            }
-            events.push(Event {
-                t_s: r.tick.count() as f64 * tick_s,
-                kind,
-                mode: mode_name(r.mode_code),
-                text,
-            });
+    let mut finder = EventFinder::new(tick_s);
+    records.iter().filter_map(|r| finder.push(r)).collect()
+}
+
+/// [`of_records`] of records pushed one at a time (a log read in bounded memory).
+#[derive(Debug, Clone, Copy)]
+pub struct EventFinder {
+    tick_s: f64,
+    mode_before: u8,
+    faults_before: Faults,
+}
+
+impl EventFinder {
+    /// Before the first record: idle, no faults, ticks of `tick_s` seconds.
+    pub fn new(tick_s: f64) -> Self {
+        Self {
+            tick_s,
+            mode_before: 0,
+            faults_before: Faults::default(),
         }
-        (mode_before, faults_before) = (r.mode_code, r.faults);
     }
-    events
+
+    /// The event of the next record, if it is one.
+    pub fn push(&mut self, r: &Record) -> Option<Event> {
+        let changed = r.mode_code != self.mode_before;
+        let new_faults = Faults(r.faults.newly_set(self.faults_before).0 & EVENT_FAULTS);
+        (self.mode_before, self.faults_before) = (r.mode_code, r.faults);
+        let kind = kind_of(r, changed, new_faults)?;
+        let mut text = reason_name(&r.reason);
+        if changed {
+            text += &format!(" → {}", mode_name(r.mode_code));
+        }
+        if new_faults.0 != 0 {
+            text += &format!(" (fault raised: {})", fault_names(new_faults));
+        }
+        Some(Event {
+            t_s: r.tick.count() as f64 * self.tick_s,
+            kind,
+            mode: mode_name(r.mode_code),
+            text,
+        })
+    }
+}
+
+/// The events of a log's records, one line each (`t = 10 s  mode change  …`), under a
+/// title line with the counts (what `-v` prints).
+pub fn listing(records: &[Record], tick_s: f64) -> String {
+    let events = of_records(records, tick_s);
+    let mut s = format!(
+        "{} log records, {} decisions (mode changes, refusals, faults, safe mode):\n",
+        records.len(),
+        events.len()
+    );
+    for e in &events {
+        s += &format!(
+            "  t = {:>12} s  {:<11}  {}\n",
+            crate::output::report::round_us(e.t_s),
+            e.kind.name(),
+            e.text
+        );
+    }
+    s
 }
 
 #[cfg(test)]
