@@ -129,7 +129,8 @@ fn damaged_log_export_warns_and_exits_3() {
 }
 
 /// No built-in has a fault at boot, and the averaging condition is no fault event: flown
-/// for 600 s, the first record of each (the orbit update at t = 0) carries no fault bit,
+/// for 600 s, the first record of each (the verdict on the orbit update sent at t = 0,
+/// `ELEMENTS_STAGES` ticks later) carries no fault bit,
 /// no event of the run is a fault, and `log inspect` lists no fault; a spin law whose
 /// spin is too slow for the orbit laws (`spin-up`: 0.011 rad/s at 10 km) has the
 /// condition counted on its own line. Catches the spin-too-slow bit the controller set
@@ -149,7 +150,12 @@ fn no_fault_at_boot_and_the_averaging_condition_is_no_fault() {
         let flight = fly(&s, &options).unwrap();
         let log = Log::parse(&flight.log).unwrap();
         let first = log.records.first().unwrap();
-        assert_eq!((first.tick.count(), first.faults.0), (0, 0), "{name}");
+        let verdict_tick = u64::from(tether_controller::ELEMENTS_STAGES);
+        assert_eq!(
+            (first.tick.count(), first.faults.0),
+            (verdict_tick, 0),
+            "{name}"
+        );
         let events = of_records(&log.records, log.tick_s());
         let faults: Vec<_> = events
             .iter()
