@@ -67,6 +67,6 @@ pub use dynamics::diagnostics::Diagnostics;
 pub use dynamics::elements::Elements;
 pub use dynamics::length::{ConstantLength, LengthProfile, LengthSample, SmoothChange};
 pub use dynamics::params::{ParamError, PlantParams, ValidParams};
-pub use dynamics::plant::{AdvanceError, EndMass, Plant, StepLimits};
+pub use dynamics::plant::{AdvanceError, EndMass, Plant, StepLimits, Stepping};
 pub use dynamics::state::{State, Turns};
 pub use dynamics::winch::{Winch, WinchLimits};

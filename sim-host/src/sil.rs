@@ -13,7 +13,7 @@ use crate::dynamics::winch::Drive;
 use crate::outcome::{self, ModeSpan, Outcome};
 use crate::scenario::{Scenario, controller_config, initial_state, plant_params};
 use crate::sil::sensor::Sensors;
-use crate::{AdvanceError, Plant, Winch, WinchLimits};
+use crate::{AdvanceError, Plant, Stepping, Winch, WinchLimits};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Processor in the loop: the SIL runner with the controller on QEMU behind the link.
@@ -24,6 +24,9 @@ mod recorder;
 pub mod reset;
 /// Sensor model: noisy, late, dropping α; quantized encoder; uplinked orbit elements.
 pub mod sensor;
+/// Free stepping against exact stops, every built-in.
+#[cfg(test)]
+mod stepping_tests;
 /// Telecommands and fault windows on the tick clock.
 mod timeline;
 /// The plant's truth as the sensors see it.
@@ -36,8 +39,16 @@ use tether_controller::{Controller, Inputs, Mode, Restored, Tick, WinchCommand};
 pub use timeline::{Timeline, WinchFaults};
 pub use truth::{mean_anomaly, truth_of};
 
-/// Relative tolerance of the plant's integrator in a run.
+/// Relative tolerance of the plant's integrator in a run with exact stops.
 pub const RUN_RTOL: f64 = 1e-10;
+
+/// Relative tolerance of the plant's integrator in a run with free stepping. Tighter than
+/// [`RUN_RTOL`]: stopped at every 0.1 s tick the integration is far more accurate than its
+/// tolerance asks (its steps are much shorter than the error control would take), while
+/// free steps are as accurate as the tolerance. Where a short tether spins fast (20 km at
+/// 4 rad/s in raise-apsides, whose spin energy is 30 times |E0|) free steps at 1e-10 let
+/// E − W drift 7e-8 of |E0| in 3 h against 1e-11 stopped; at this tolerance MEASURED.
+pub const FREE_RUN_RTOL: f64 = 1e-13;
 
 /// Why a run could not start or stopped early.
 #[derive(Debug, thiserror::Error)]
@@ -258,6 +269,15 @@ pub fn fly_with<C: FlightComputer>(
     Ok(run.finish(ended))
 }
 
+/// What the runner sensed at one tick: the plant's diagnostics and truth as the recorder
+/// and the restart need them, and the controller's inputs.
+struct Sensed {
+    diag: crate::Diagnostics,
+    tension_n: f64,
+    length_m: f64,
+    inputs: Inputs,
+}
+
 /// Everything a lockstep run carries from tick to tick: the plant and the models around
 /// the controller, the recorder and the controller's log.
 struct Lockstep<'s> {
@@ -317,27 +337,49 @@ impl<'s> Lockstep<'s> {
         k: u64,
         computer: &mut C,
     ) -> Result<Option<Outcome>, RunError> {
-        let t = k as f64 * self.tick_s;
+        let sensed = self.sense(k);
+        self.act(k, &sensed, computer)
+    }
+
+    /// Tick k's truth and the controller's inputs from it.
+    fn sense(&mut self, k: u64) -> Sensed {
         let diag = self.plant.diagnostics();
         let truth = truth_of(&self.plant, &diag, self.scenario.tether.total_mass_kg);
         let mut inputs = self
             .sensors
             .measure(Tick::new(k), &truth, self.timeline.sensor_faults(k));
         inputs.telecommand = self.timeline.telecommand_due(k);
+        Sensed {
+            diag,
+            tension_n: truth.tension_n,
+            length_m: truth.length_m,
+            inputs,
+        }
+    }
+
+    /// The rest of tick k from what was `sensed`: the controller, its records, the
+    /// recorder, the winch and the plant to t_k+1.
+    fn act<C: FlightComputer>(
+        &mut self,
+        k: u64,
+        sensed: &Sensed,
+        computer: &mut C,
+    ) -> Result<Option<Outcome>, RunError> {
+        let t = k as f64 * self.tick_s;
+        let Sensed {
+            diag,
+            tension_n,
+            length_m,
+            inputs,
+        } = sensed;
         let logged = self.records.len();
-        let out = self.decide(k, t, &inputs, truth.length_m as f32, computer)?;
+        let out = self.decide(k, t, inputs, *length_m as f32, computer)?;
         self.expected_efficiency = out.expected_efficiency.or(self.expected_efficiency);
         for record in self.records.get(logged..).unwrap_or_default() {
             self.log.extend_from_slice(&record.encode());
         }
-        self.recorder.record(
-            k,
-            &self.plant,
-            &diag,
-            truth.tension_n,
-            out.mode,
-            out.command,
-        );
+        self.recorder
+            .record(k, &self.plant, diag, *tension_n, out.mode, out.command);
         let faults = self.timeline.winch_faults(k);
         let commanded = f64::from(out.command.signed_rate_m_s());
         let rate = self.drive.rate_m_s(commanded, faults.stalled, faults.slip);
@@ -421,7 +463,7 @@ impl<'s> Lockstep<'s> {
 }
 
 /// The plant a scenario flies: its parameters, its winch at the initial length, its
-/// initial state, at the runner's tolerance.
+/// initial state, at the runner's tolerance, with the scenario's stepping.
 ///
 /// # Errors
 /// [`RunError::Plant`] when the plant refuses the scenario.
@@ -438,8 +480,12 @@ pub fn plant_of(s: &Scenario) -> Result<Plant<Winch>, RunError> {
         winch,
         initial_state(s),
         0.0,
-        RUN_RTOL,
-    )?)
+        match s.stepping {
+            Stepping::Exact => RUN_RTOL,
+            Stepping::Free => FREE_RUN_RTOL,
+        },
+    )?
+    .with_stepping(s.stepping))
 }
 
 /// The outcome of a plant that stopped advancing during the tick that started at `t_s`.

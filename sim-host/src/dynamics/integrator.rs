@@ -118,6 +118,9 @@ pub(crate) struct Integrator {
     pub evaluations: u64,
     /// Most steps rejected in a row so far.
     pub most_rejections: u32,
+    /// The derivative at the start and at the end of the last step, `(t, f(t, y))`, when
+    /// [`Self::interpolate`] has needed them (evaluated at most once per step end).
+    slopes: [Option<(f64, [f64; DIM])>; 2],
 }
 
 impl Integrator {
@@ -147,6 +150,7 @@ impl Integrator {
             attempted: 0,
             evaluations: evals.function as u64,
             most_rejections: 0,
+            slopes: [None, None],
         })
     }
 
@@ -160,16 +164,30 @@ impl Integrator {
         ode: &F,
         y: &[f64; DIM],
     ) -> Result<(), StepError> {
-        let (t, h) = (self.solver.t(), self.solver.h());
+        self.restart_at(ode, self.solver.t(), y)
+    }
+
+    /// Goes on from (`t`, `y`) with the step size the controller had chosen: `t` at the
+    /// last accepted step (see [`Self::restart`]) or inside it, `y` its dense output there,
+    /// when the equations change from `t` on (the winch's motion changed at a tick the
+    /// step had run past). The part of the step after `t` is dropped; one evaluation.
+    pub fn restart_at<F: ODE<f64, [f64; DIM]>>(
+        &mut self,
+        ode: &F,
+        t: f64,
+        y: &[f64; DIM],
+    ) -> Result<(), StepError> {
+        let h = self.solver.h();
         self.solver.h0 = h;
         let evals = self
             .solver
             .init(ode, t, t + (2.0 * h).max(86_400.0), y)
             .map_err(|_| StepError::Solver {
                 t_s: t,
-                reason: "could not restart after wrapping the angles",
+                reason: "could not restart the integration",
             })?;
         self.evaluations += evals.function as u64;
+        self.slopes = [None, None];
         Ok(())
     }
 
@@ -181,6 +199,11 @@ impl Integrator {
     /// State at the last accepted step.
     pub fn y(&self) -> &[f64; DIM] {
         self.solver.y()
+    }
+
+    /// State at [`Self::t_prev`], the start of the last step.
+    pub fn y_prev(&self) -> &[f64; DIM] {
+        self.solver.y_prev()
     }
 
     /// Time of the step before the last one, s (start of the dense-output interval).
@@ -256,11 +279,66 @@ impl Integrator {
         Ok(landed)
     }
 
-    /// Dense output at `t` inside the last step [`Self::t_prev`, `Self::t`].
-    pub fn interpolate(&mut self, t: f64) -> [f64; DIM] {
-        let t = t.clamp(self.solver.t_prev(), self.solver.t());
-        // In bounds by the clamp; the solver only fails out of bounds.
-        self.solver.interpolate(t).unwrap_or(*self.solver.y())
+    /// Dense output at `t` inside the last step [`Self::t_prev`, `Self::t`]: Hairer's
+    /// 7th-order continuous extension of DOP853 (`contd8`).
+    ///
+    /// The crate's own `interpolate` (0.7.0) evaluates the higher-order part of that
+    /// polynomial with s and 1 − s swapped: exact at both ends and mid-step, wrong elsewhere
+    /// (measured on the 20 km default case: 1.6e-6 m in ρ and 1.3e-9 of the energy at 0.3
+    /// of a 12.8 s step, against 1e-13 at its ends). With s' = 1 − s its value at the
+    /// mirrored time is B(s') = H(s') + s²s'²·Q(s), where H is the cubic Hermite part and
+    /// Q(s) the true higher-order part, so the true contd8 is
+    /// C(s) = H(s) + s²s'²·Q(s) = B(s') + H(s) − H(s')
+    ///      = B(s') + (2s − 1)·(Δy + s s'·(2Δy − h(f₀ + f₁))),
+    /// with Δy the step's increment and f₀, f₁ the derivatives at its ends (evaluated here
+    /// once per step end, the end's reused as the next step's start).
+    pub fn interpolate<F: ODE<f64, [f64; DIM]>>(&mut self, ode: &F, t: f64) -> [f64; DIM] {
+        let (t0, t1) = (self.solver.t_prev(), self.solver.t());
+        let h = t1 - t0;
+        if h <= 0.0 {
+            return *self.solver.y();
+        }
+        let t = t.clamp(t0, t1);
+        let (y0, y1) = (*self.solver.y_prev(), *self.solver.y());
+        let f0 = self.slope(ode, 0, t0, &y0);
+        let f1 = self.slope(ode, 1, t1, &y1);
+        // In bounds (t0 + t1 − t within the step, clamped against rounding); the solver
+        // only fails out of bounds.
+        let mirrored = (t0 + t1 - t).clamp(t0, t1);
+        let mut y = self.solver.interpolate(mirrored).unwrap_or(y1);
+        let s = (t - t0) / h;
+        let ss1 = s * (1.0 - s);
+        for i in 0..DIM {
+            let dy = y1[i] - y0[i];
+            y[i] += (2.0 * s - 1.0) * (dy + ss1 * (2.0 * dy - h * (f0[i] + f1[i])));
+        }
+        y
+    }
+
+    /// The derivative at an end of the last step (`end` 0: its start `t`, `y`; 1: its
+    /// end), from the cache when it holds that time, else evaluated once.
+    fn slope<F: ODE<f64, [f64; DIM]>>(
+        &mut self,
+        ode: &F,
+        end: usize,
+        t: f64,
+        y: &[f64; DIM],
+    ) -> [f64; DIM] {
+        #[allow(clippy::float_cmp)] // the same step end, bit for bit
+        let cached = self
+            .slopes
+            .iter()
+            .flatten()
+            .find(|(at, _)| *at == t)
+            .map(|&(_, f)| f);
+        let f = cached.unwrap_or_else(|| {
+            let mut f = [0.0; DIM];
+            ode.diff(t, y, &mut f);
+            self.evaluations += 1;
+            f
+        });
+        self.slopes[end] = Some((t, f));
+        f
     }
 }
 

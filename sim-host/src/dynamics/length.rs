@@ -33,6 +33,24 @@ pub trait LengthProfile {
         let _ = t_s;
     }
 
+    /// The time the current smooth piece started by a change made to the profile (a
+    /// command, or [`Self::reached_break`] planning the next piece): a plant that has
+    /// integrated past that time with the profile as it was must go back to it. A profile
+    /// that changes this way gives at earlier times (back to the change before) the motion
+    /// that held there. `f64::NEG_INFINITY` (the default) for a profile fixed in advance.
+    fn changed_at(&self) -> f64 {
+        f64::NEG_INFINITY
+    }
+
+    /// True when [`Self::at`] past [`Self::smooth_until`] goes on with the current piece's
+    /// smooth formula until [`Self::reached_break`] is called: the break is then only where
+    /// the profile may change, and a plant may step across it and sample the step's dense
+    /// output there. False (the default): the profile has a kink there, and a step must
+    /// end on it.
+    fn extends_smoothly(&self) -> bool {
+        false
+    }
+
     /// The shortest and longest length this profile can produce, m: `(l_min, l_max)`.
     /// The plant checks them against the central body and the orbit when it is built.
     fn range_m(&self) -> (f64, f64);

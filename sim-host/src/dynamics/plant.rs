@@ -3,9 +3,21 @@
 //! A lockstep runner builds a [`Plant`] once, then every tick commands the winch
 //! ([`Plant::length_mut`] and [`crate::Winch::command`]), calls [`Plant::advance_to`] with
 //! the next tick time and reads [`Plant::state`], [`Plant::tether`],
-//! [`Plant::diagnostics`] and [`Plant::elements`]. The integration stops exactly at the
-//! requested time and at every break of the length profile (see [`crate::dynamics::length`]), so
-//! no step spans a kink of the winch motion.
+//! [`Plant::diagnostics`] and [`Plant::elements`]. How the integration meets the requested
+//! times is its [`Stepping`]:
+//! - [`Stepping::Exact`]: it stops exactly at each requested time and at every break of the
+//!   length profile (see [`crate::dynamics::length`]), so no step spans a kink of the winch
+//!   motion; a 10 Hz runner then takes at least one step per tick.
+//! - [`Stepping::Free`]: it takes the steps its error control chooses, across requested
+//!   times, and gives the state at each from the step's 7th-order dense output. A step ends
+//!   only where the motion really changes: on a kink of a prescribed profile (landed on,
+//!   as in exact stepping), and where the winch's motion changed at a sampled time (a new
+//!   command, the rate reached, the braking at a limit: [`LengthProfile::changed_at`]),
+//!   where the integration restarts from the dense-output state the runner was given. So
+//!   every state a runner reads was integrated with the length profile that really held
+//!   up to then, and a tick whose command continues the winch's piece costs no step. The
+//!   runner must command a winch at every sampled time, as the SIL runner does (between
+//!   commands the winch continues its current piece).
 //!
 //! Events: an end mass reaching the body's surface ends the run with
 //! [`AdvanceError::Surface`] at the located instant (state interpolated there), never
@@ -37,6 +49,23 @@ use crate::dynamics::integrator::{Integrator, StepError, Tolerances, reached};
 use crate::dynamics::length::{LengthProfile, LengthSample};
 use crate::dynamics::params::{Field, ParamError, Problem, ValidParams, finite, positive};
 use crate::dynamics::state::{DIM, RATE_NAMES, State, Turns};
+
+/// How the plant meets the times it is advanced to (see the module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Stepping {
+    /// Every requested time ends a step: the integration lands on it.
+    Exact,
+    /// Steps run across requested times, which are sampled from the dense output; a step
+    /// ends where the length profile's motion changes.
+    #[default]
+    Free,
+}
+
+/// Free stepping lands on the requested times until this many calls of
+/// [`Plant::advance_to`] in a row found the length profile unchanged (see
+/// `Plant::follow_profile_change`).
+pub const LAND_UNTIL_QUIET_CALLS: u32 = 8;
 
 /// Which end mass.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -156,6 +185,17 @@ pub struct Plant<L: LengthProfile> {
     y: [f64; DIM],
     /// Whole turns taken out of φ and α (`y` holds them in [0, 2π)).
     turns: Turns,
+    /// Whole turns taken out of the integrator's own state (the start of its last step);
+    /// the same as `turns` in exact stepping, while a free step's samples wrap on their own.
+    frame_turns: Turns,
+    stepping: Stepping,
+    /// Free stepping: an end mass below the surface at the end of the last step, located
+    /// at this time, later than the sample (the run ends when a sample reaches it).
+    contact_ahead: Option<(f64, EndMass)>,
+    /// Free stepping: the length profile's [`LengthProfile::changed_at`] when last looked at.
+    change_seen: f64,
+    /// Free stepping: calls of [`Self::advance_to`] in a row that found the profile as it was.
+    quiet_calls: u32,
     /// l̇ at the start, for W = W̃ + ½λ1λ2(l̇² − l̇₀²) (see [`crate::dynamics::equations`]).
     initial_rate_m_s: f64,
     limits: StepLimits,
@@ -226,6 +266,7 @@ impl<L: LengthProfile> Plant<L> {
         };
         let integrator = Integrator::new(&model, t0_s, &y, &tol)
             .map_err(|_| ParamError::new(Field::Integrator("rtol"), rtol, Problem::NotPositive))?;
+        let change_seen = length.changed_at();
         Ok(Self {
             params,
             initial_rate_m_s: tether.rate_m_s,
@@ -234,6 +275,11 @@ impl<L: LengthProfile> Plant<L> {
             time_s: t0_s,
             y,
             turns,
+            frame_turns: turns,
+            stepping: Stepping::Exact,
+            contact_ahead: None,
+            change_seen,
+            quiet_calls: LAND_UNTIL_QUIET_CALLS,
             limits: StepLimits::default(),
             most_steps_per_advance: 0,
             ended: None,
@@ -251,8 +297,22 @@ impl<L: LengthProfile> Plant<L> {
         self
     }
 
-    /// Integrates to `t_s`, stopping exactly there (and at every break of the length profile
-    /// on the way). On [`AdvanceError::Surface`] the plant holds the contact state.
+    /// The same plant advancing by `stepping` ([`Stepping::Exact`] when built).
+    #[must_use]
+    pub const fn with_stepping(mut self, stepping: Stepping) -> Self {
+        self.stepping = stepping;
+        self
+    }
+
+    /// How this plant meets the requested times.
+    pub const fn stepping(&self) -> Stepping {
+        self.stepping
+    }
+
+    /// Advances to `t_s`: in exact stepping the integration stops exactly there (and at
+    /// every break of the length profile on the way); in free stepping the state there is
+    /// the dense output of the step that covers it. On [`AdvanceError::Surface`] the plant
+    /// holds the contact state.
     pub fn advance_to(&mut self, t_s: f64) -> Result<(), AdvanceError> {
         if let Some(e) = self.ended {
             return Err(e);
@@ -262,6 +322,11 @@ impl<L: LengthProfile> Plant<L> {
                 now_s: self.time_s,
                 requested_s: t_s,
             });
+        }
+        if self.stepping == Stepping::Free {
+            return self
+                .advance_free(t_s)
+                .inspect_err(|e| self.ended = Some(*e));
         }
         let first_step = self.integrator.accepted;
         while self.time_s < t_s {
@@ -280,7 +345,9 @@ impl<L: LengthProfile> Plant<L> {
                 self.length.reached_break(stop);
             }
         }
-        Ok(())
+        // A break planned at the end changed the profile: follow it now, while the profile's
+        // motion before the change is the one the step used (a command may change it next).
+        self.follow_profile_change()
     }
 
     /// Integrates to `stop` inside one smooth piece of the length profile, as part of the
@@ -310,6 +377,7 @@ impl<L: LengthProfile> Plant<L> {
                 };
                 self.integrator.restart(&model, &y)?;
             }
+            self.frame_turns = self.turns;
             self.y = y;
             let steps = self.integrator.accepted - first_step;
             self.most_steps_per_advance = self.most_steps_per_advance.max(steps);
@@ -326,6 +394,156 @@ impl<L: LengthProfile> Plant<L> {
                 });
             }
         }
+    }
+
+    /// Free stepping to `t_s`: samples every break of the length profile on the way (landing
+    /// on a kink, sampling the dense output where the profile extends smoothly) and lets the
+    /// profile plan there, then samples `t_s`.
+    fn advance_free(&mut self, t_s: f64) -> Result<(), AdvanceError> {
+        let first_step = self.integrator.accepted;
+        while self.time_s < t_s {
+            self.follow_profile_change()?;
+            let piece_end = self.length.smooth_until(self.time_s);
+            let at_break = piece_end <= t_s;
+            let stop = if at_break { piece_end } else { t_s };
+            if reached(self.time_s, stop) {
+                self.time_s = stop;
+            } else {
+                let kink = if self.quiet_calls < LAND_UNTIL_QUIET_CALLS {
+                    stop
+                } else if self.length.extends_smoothly() {
+                    f64::INFINITY
+                } else {
+                    piece_end
+                };
+                self.sample_free(stop, kink, first_step, t_s)?;
+            }
+            if at_break {
+                self.length.reached_break(stop);
+            }
+        }
+        // A break planned at the end changed the profile: follow it now, while the profile's
+        // motion before the change is the one the step used (a command may change it next).
+        self.follow_profile_change()
+    }
+
+    /// Free stepping: follows a change of the length profile made since the last look (a
+    /// command at this tick moved the winch's motion). A step that ran past the sampled time
+    /// integrated its rest with the old motion, so it is taken again from its start, landing
+    /// on the sampled time (the profile gives the old motion before the change): the
+    /// integration goes on from a landed state, as exact stepping's, not from the dense
+    /// output (whose error, about the tolerance, would add up over the changes: 2e-8 of E
+    /// in 3 h of raise-apsides). Since a motion that changed at one tick tends to change at
+    /// the next (the braking curves, the keeping laws), steps then land on the requested
+    /// times until [`LAND_UNTIL_QUIET_CALLS`] calls in a row find the profile unchanged:
+    /// where the motion changes every tick or two, a free step would be taken twice.
+    fn follow_profile_change(&mut self) -> Result<(), AdvanceError> {
+        let changed = self.length.changed_at();
+        // Bit for bit: the profile reports the same start until it changes.
+        #[allow(clippy::float_cmp)]
+        let unchanged = changed == self.change_seen;
+        self.quiet_calls = if unchanged {
+            self.quiet_calls.saturating_add(1)
+        } else {
+            0
+        };
+        if unchanged {
+            return Ok(());
+        }
+        self.change_seen = changed;
+        if self.integrator.t() > self.time_s && changed > self.integrator.t_prev() {
+            let model = FullModel {
+                params: self.params,
+                length: &self.length,
+            };
+            let (t0, y0) = (self.integrator.t_prev(), *self.integrator.y_prev());
+            self.integrator.restart_at(&model, t0, &y0)?;
+            self.contact_ahead = None;
+            while !reached(self.integrator.t(), self.time_s) {
+                self.integrator.step_toward(
+                    &model,
+                    self.time_s,
+                    self.limits.rejections_in_a_row,
+                )?;
+            }
+            self.y = *self.integrator.y();
+            self.turns = self.frame_turns;
+            self.turns.take_from(&mut self.y);
+        }
+        Ok(())
+    }
+
+    /// Free stepping: steps (never past `kink`) until a step covers `target`, then holds the
+    /// dense output there as the plant's state, as part of the call to [`Self::advance_to`]
+    /// (`requested_s`) that started at step `first_step`.
+    fn sample_free(
+        &mut self,
+        target: f64,
+        kink: f64,
+        first_step: u64,
+        requested_s: f64,
+    ) -> Result<(), AdvanceError> {
+        while self.contact_ahead.is_none()
+            && self.integrator.t() < target
+            && !reached(self.integrator.t(), target)
+        {
+            let model = FullModel {
+                params: self.params,
+                length: &self.length,
+            };
+            // The last step's end is wrapped only now, before the next step: its dense
+            // output served the samples inside it until here.
+            let mut y = *self.integrator.y();
+            if self.frame_turns.take_from(&mut y) {
+                self.integrator.restart(&model, &y)?;
+            }
+            self.integrator
+                .step_toward(&model, kink, self.limits.rejections_in_a_row)?;
+            let t = self.integrator.t();
+            let y = *self.integrator.y();
+            if let Some((component, _)) = State::from_array(&y).first_non_finite() {
+                return Err(AdvanceError::NonFinite { t_s: t, component });
+            }
+            if let Some(mass) = self.below_surface(&y, t) {
+                self.contact_ahead = Some((self.contact_time(t), mass));
+            }
+            let steps = self.integrator.accepted - first_step;
+            self.most_steps_per_advance = self.most_steps_per_advance.max(steps);
+            if steps >= self.limits.steps_per_advance {
+                return Err(AdvanceError::TooManySteps {
+                    t_s: t,
+                    h_s: self.integrator.h(),
+                    steps,
+                    limit: self.limits.steps_per_advance,
+                    requested_s,
+                });
+            }
+        }
+        if let Some((t_hit, mass)) = self.contact_ahead.filter(|&(t_hit, _)| t_hit <= target) {
+            self.hold_dense_output(t_hit);
+            return Err(AdvanceError::Surface { t_s: t_hit, mass });
+        }
+        if reached(self.integrator.t(), target) {
+            self.y = *self.integrator.y();
+            self.turns = self.frame_turns;
+            self.turns.take_from(&mut self.y);
+            self.time_s = target;
+        } else {
+            self.hold_dense_output(target);
+        }
+        Ok(())
+    }
+
+    /// Holds the last step's dense output at `t` as the plant's state, its angles wrapped.
+    fn hold_dense_output(&mut self, t: f64) {
+        let model = FullModel {
+            params: self.params,
+            length: &self.length,
+        };
+        self.y = self.integrator.interpolate(&model, t);
+        self.turns = self.frame_turns;
+        self.turns.take_from(&mut self.y);
+        self.time_s = t;
     }
 
     /// Checks the state after the last step: finite, end masses above the surface.
@@ -358,20 +576,35 @@ impl<L: LengthProfile> Plant<L> {
     /// Bisects the dense output of the last step for the first contact; leaves the plant
     /// at the contact state and returns its time.
     fn locate_contact(&mut self, t_after: f64) -> f64 {
+        let hi = self.contact_time(t_after);
+        let model = FullModel {
+            params: self.params,
+            length: &self.length,
+        };
+        self.y = self.integrator.interpolate(&model, hi);
+        // The run ends here: no restart, but the reported angles stay in [0, 2π).
+        self.turns.take_from(&mut self.y);
+        self.time_s = hi;
+        hi
+    }
+
+    /// The first contact inside the last step (up to `t_after`, below the surface), by
+    /// bisection of its dense output to 1e-9 s.
+    fn contact_time(&mut self, t_after: f64) -> f64 {
         let (mut lo, mut hi) = (self.integrator.t_prev(), t_after);
         while hi - lo > 1e-9 {
             let mid = 0.5 * (lo + hi);
-            let y = self.integrator.interpolate(mid);
+            let model = FullModel {
+                params: self.params,
+                length: &self.length,
+            };
+            let y = self.integrator.interpolate(&model, mid);
             if self.below_surface(&y, mid).is_some() {
                 hi = mid;
             } else {
                 lo = mid;
             }
         }
-        self.y = self.integrator.interpolate(hi);
-        // The run ends here: no restart, but the reported angles stay in [0, 2π).
-        self.turns.take_from(&mut self.y);
-        self.time_s = hi;
         hi
     }
 
@@ -664,5 +897,73 @@ mod tests {
                 rejections_in_a_row: 1
             }
         );
+    }
+}
+
+#[cfg(test)]
+mod free_stepping_tests {
+    use super::*;
+    use crate::dynamics::default_case;
+    use crate::dynamics::length::ConstantLength;
+
+    /// The dense output of a free step is the integration's own accuracy: at tenths of a
+    /// 12.8 s step of the 20 km default case it agrees with a plant that lands there to
+    /// 2e-13 of the energy and 1.6e-10 rad in α (measured 1.5e-13 and 1.50e-10, about the
+    /// tolerance's 1e-10 rad). Catches the crate's own `interpolate`, which swaps s and
+    /// 1 − s in the higher-order terms (1.3e-9 of E, 6e-8 rad at 0.3 of the step), and
+    /// any lower-order interpolation.
+    #[test]
+    fn dense_output_is_as_accurate_as_a_landed_step() {
+        let params = ValidParams::earth();
+        let start = default_case::start_state(&params);
+        let plant = |stepping| {
+            Plant::new(params, ConstantLength { length_m: 20e3 }, start, 0.0, 1e-10)
+                .expect("valid plant")
+                .with_stepping(stepping)
+        };
+        let mut free = plant(Stepping::Free);
+        free.advance_to(300.0).expect("no event");
+        let (t0, t1) = (free.integrator.t_prev(), free.integrator.t());
+        assert!(t1 - t0 > 10.0, "a long step: {t0} .. {t1}");
+        let (mut worst_e, mut worst_alpha) = (0.0_f64, 0.0_f64);
+        for tenth in 1..10 {
+            let t = t0 + f64::from(tenth) / 10.0 * (t1 - t0);
+            let mut sampled = free.clone();
+            sampled.hold_dense_output(t);
+            let mut landed = plant(Stepping::Exact);
+            landed.advance_to(t).expect("no event");
+            let (a, b) = (landed.diagnostics(), sampled.diagnostics());
+            worst_e = worst_e.max(((a.energy_j_kg - b.energy_j_kg) / a.energy_j_kg).abs());
+            worst_alpha = worst_alpha.max((landed.y[4] - sampled.y[4]).abs());
+        }
+        eprintln!("E {worst_e:e}, α {worst_alpha:e}");
+        assert!(worst_e <= 2e-13, "E {worst_e:e}");
+        assert!(worst_alpha <= 1.6e-10, "α {worst_alpha:e}");
+    }
+
+    /// Free stepping samples a day of the default case (tether fixed) at every 0.1 s with
+    /// exactly the steps a single call for the whole day takes (6 615 at rtol 1e-10,
+    /// against 864 001 stopped at each tick), and the energy at every second's sample
+    /// stays within 3.1e-12 of the start (measured 2.97e-12: the free integration's own
+    /// 2e-13 an orbit over 15 orbits, the dense output adding nothing visible).
+    #[test]
+    fn a_fixed_tether_day_sampled_at_10_hz_takes_the_free_steps() {
+        let params = ValidParams::earth();
+        let start = default_case::start_state(&params);
+        let mut p = Plant::new(params, ConstantLength { length_m: 20e3 }, start, 0.0, 1e-10)
+            .expect("valid plant")
+            .with_stepping(Stepping::Free);
+        let e0 = p.diagnostics().energy_j_kg;
+        let mut worst = 0.0_f64;
+        for k in 1..=864_000_u32 {
+            p.advance_to(f64::from(k) * 0.1).expect("no event");
+            if k % 10 == 0 {
+                worst = worst.max(((p.diagnostics().energy_j_kg - e0) / e0).abs());
+            }
+        }
+        let stats = p.stats();
+        eprintln!("{stats:?}, E {worst:e}");
+        assert_eq!(stats.accepted_steps, 6_615, "{stats:?}");
+        assert!(worst <= 3.1e-12, "E {worst:e}");
     }
 }

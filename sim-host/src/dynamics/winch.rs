@@ -15,10 +15,23 @@
 //! previous tick did (it reduces to l0 + v0²/(2A) ≤ l_max), so the limits are never
 //! crossed and the length approaches a limit without overshoot.
 //!
+//! Phases: a tick whose planned acceleration equals the current piece's continues that
+//! piece (the same polynomial, kept from its first tick), so while the command holds and
+//! the winch accelerates at ±A or cruises at the commanded rate, l(t) is one quadratic
+//! over many ticks and the motion really changes only at a new command that moves the
+//! plan, when the winch reaches the commanded rate, and along the braking curves at the
+//! limits. A gap between the commanded and the actual rate below rounding (4ε·v_max, left
+//! by the tick that reaches the rate) is taken as none, so a cruise does not start a new
+//! piece every tick to chase it. [`LengthProfile::changed_at`] reports the start of the
+//! current piece, and [`LengthProfile::at`] gives the piece before it before that start: a
+//! plant that stepped freely past a change integrates up to it again with the old motion.
+//!
 //! Assumptions and limitations: the winch starts at rest inside its range; the range must
 //! be long enough to brake in (it is, whenever l_max − l_min > v_max²/A). If the runner
 //! integrates past the end of a tick without a new command, the winch plans the next tick
-//! with the same command and tick length ([`LengthProfile::reached_break`]).
+//! with the same command and tick length ([`LengthProfile::reached_break`]); past the end
+//! of a tick [`LengthProfile::at`] continues the current piece's polynomial until then
+//! ([`LengthProfile::extends_smoothly`]).
 
 use crate::dynamics::length::{LengthProfile, LengthSample};
 use crate::dynamics::params::{Field, ParamError, Problem, positive};
@@ -54,19 +67,38 @@ impl WinchLimits {
     }
 }
 
+/// One constant-acceleration piece of the reel motion: from `start_s` the length is
+/// `length_m + rate_m_s·τ + ½·accel_m_s2·τ²` (τ = t − `start_s`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Piece {
+    start_s: f64,
+    length_m: f64,
+    rate_m_s: f64,
+    accel_m_s2: f64,
+}
+
+impl Piece {
+    fn at(&self, t_s: f64) -> LengthSample {
+        let tau = t_s - self.start_s;
+        LengthSample {
+            length_m: self.length_m + self.rate_m_s * tau + 0.5 * self.accel_m_s2 * tau * tau,
+            rate_m_s: self.rate_m_s + self.accel_m_s2 * tau,
+            accel_m_s2: self.accel_m_s2,
+        }
+    }
+}
+
 /// A winch following reel-rate commands; as a [`LengthProfile`] it drives the plant.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Winch {
     limits: WinchLimits,
-    /// Start of the current constant-acceleration piece, s.
-    start_s: f64,
-    /// Length at `start_s`, m.
-    start_length_m: f64,
-    /// Rate at `start_s`, m/s.
-    start_rate_m_s: f64,
-    /// Acceleration over the piece, m/s².
-    accel_m_s2: f64,
-    /// End of the piece, s.
+    /// The current piece.
+    piece: Piece,
+    /// The piece before it, which [`LengthProfile::at`] gives before the current one's
+    /// start: a plant that stepped past a change integrates up to it again with the motion
+    /// that held there.
+    previous: Piece,
+    /// End of the current tick's plan, s.
     end_s: f64,
     /// Last commanded rate, m/s, and tick length, s (reused at an unplanned break).
     command_m_s: f64,
@@ -84,12 +116,16 @@ impl Winch {
                 Problem::OutsideRange(limits.length_min_m, limits.length_max_m),
             ));
         }
+        let rest = Piece {
+            start_s: t_s,
+            length_m,
+            rate_m_s: 0.0,
+            accel_m_s2: 0.0,
+        };
         Ok(Self {
             limits,
-            start_s: t_s,
-            start_length_m: length_m,
-            start_rate_m_s: 0.0,
-            accel_m_s2: 0.0,
+            piece: rest,
+            previous: rest,
             end_s: f64::INFINITY,
             command_m_s: 0.0,
             tick_s: f64::INFINITY,
@@ -104,28 +140,51 @@ impl Winch {
     /// Commands reel rate `rate_m_s` (clipped to ±`rate_max_m_s`; NaN means hold, 0)
     /// from `t_s` for one tick of `tick_s` seconds: plans the constant acceleration of
     /// [t_s, t_s + tick_s]. `t_s` must lie in the current piece (normally its end).
+    ///
+    /// When the planned acceleration is the current piece's, the piece goes on (its
+    /// origin is kept, its end moves to `t_s + tick_s`): the motion has not changed.
     pub fn command(&mut self, t_s: f64, rate_m_s: f64, tick_s: f64) {
         let now = self.at(t_s);
         let rate = if rate_m_s.is_nan() { 0.0 } else { rate_m_s };
         let v_max = self.limits.rate_max_m_s;
         self.command_m_s = rate.clamp(-v_max, v_max);
         self.tick_s = tick_s;
-        self.start_s = t_s;
-        self.start_length_m = now.length_m;
-        self.start_rate_m_s = now.rate_m_s;
-        self.accel_m_s2 = self.plan_accel(now.length_m, now.rate_m_s, tick_s);
         self.end_s = t_s + tick_s;
+        let accel = self.plan_accel(now.length_m, now.rate_m_s, tick_s);
+        // Exact equality on purpose: the same acceleration from a point of the piece is the
+        // same quadratic, so the piece is continued rather than restarted.
+        #[allow(clippy::float_cmp)]
+        let same_motion = accel == self.piece.accel_m_s2 && t_s >= self.piece.start_s;
+        if !same_motion {
+            self.previous = self.piece;
+            self.piece = Piece {
+                start_s: t_s,
+                length_m: now.length_m,
+                rate_m_s: now.rate_m_s,
+                accel_m_s2: accel,
+            };
+        }
     }
 
     /// The acceleration for one tick of length `dt` from (l0, v0), as the module doc says.
     fn plan_accel(&self, l0: f64, v0: f64, dt: f64) -> f64 {
         let big_a = self.limits.accel_max_m_s2;
-        let wanted = ((self.command_m_s - v0) / dt).clamp(-big_a, big_a);
+        let gap = self.command_m_s - v0;
+        let wanted = if gap.abs() <= RATE_ROUNDING * self.limits.rate_max_m_s {
+            0.0
+        } else {
+            (gap / dt).clamp(-big_a, big_a)
+        };
         let upper = max_accel_before_limit(self.limits.length_max_m - l0, v0, dt, big_a);
         let lower = -max_accel_before_limit(l0 - self.limits.length_min_m, -v0, dt, big_a);
         wanted.min(upper).max(lower).clamp(-big_a, big_a)
     }
 }
+
+/// A gap between the commanded and the actual reel rate at most this fraction of the rate
+/// limit is rounding (the tick that reaches the rate leaves ~1e-10 m/s after 10⁶ s, the
+/// next one ~1e-19 m/s), not a motion to plan.
+const RATE_ROUNDING: f64 = 4.0 * f64::EPSILON;
 
 /// Largest a such that, starting at distance `gap` below a limit with speed `v0` toward
 /// it, after `dt` at acceleration a the winch can still stop before the limit at full
@@ -151,13 +210,10 @@ fn max_accel_before_limit(gap: f64, v0: f64, dt: f64, big_a: f64) -> f64 {
 
 impl LengthProfile for Winch {
     fn at(&self, t_s: f64) -> LengthSample {
-        let tau = t_s - self.start_s;
-        LengthSample {
-            length_m: self.start_length_m
-                + self.start_rate_m_s * tau
-                + 0.5 * self.accel_m_s2 * tau * tau,
-            rate_m_s: self.start_rate_m_s + self.accel_m_s2 * tau,
-            accel_m_s2: self.accel_m_s2,
+        if t_s < self.piece.start_s {
+            self.previous.at(t_s)
+        } else {
+            self.piece.at(t_s)
         }
     }
 
@@ -171,6 +227,14 @@ impl LengthProfile for Winch {
 
     fn reached_break(&mut self, t_s: f64) {
         self.command(t_s, self.command_m_s, self.tick_s);
+    }
+
+    fn changed_at(&self) -> f64 {
+        self.piece.start_s
+    }
+
+    fn extends_smoothly(&self) -> bool {
+        true
     }
 
     fn range_m(&self) -> (f64, f64) {

@@ -51,6 +51,12 @@ pub struct Scenario {
     pub duration_s: f64,
     /// Seed of every random draw (sensor noise, dropouts, dispersions).
     pub seed: u64,
+    /// How the plant meets the controller's ticks: `free` (the default: the integrator
+    /// steps across ticks, each tick's state from its dense output, a step ending where
+    /// the winch's motion changes) or `exact` (the integration stops at every tick, the
+    /// reference free stepping is tested against). See [`crate::dynamics::plant`].
+    #[serde(default)]
+    pub stepping: crate::Stepping,
     /// Central body (Earth by default).
     #[serde(default)]
     pub body: Body,
