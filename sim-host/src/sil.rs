@@ -37,7 +37,7 @@ pub use recorder::{Row, WindowMean};
 use tether_controller::log::{Header, Record};
 use tether_controller::{Controller, Inputs, Mode, Restored, Tick, WinchCommand};
 pub use timeline::{Timeline, WinchFaults};
-pub use truth::{mean_anomaly, truth_of};
+pub use truth::{mean_anomaly, truth_of, truth_with};
 
 /// Relative tolerance of the plant's integrator in a run with exact stops.
 pub const RUN_RTOL: f64 = 1e-10;
@@ -47,7 +47,9 @@ pub const RUN_RTOL: f64 = 1e-10;
 /// tolerance asks (its steps are much shorter than the error control would take), while
 /// free steps are as accurate as the tolerance. Where a short tether spins fast (20 km at
 /// 4 rad/s in raise-apsides, whose spin energy is 30 times |E0|) free steps at 1e-10 let
-/// E − W drift 7e-8 of |E0| in 3 h against 1e-11 stopped; at this tolerance MEASURED.
+/// E − W drift 7e-8 of |E0| in 3 h against 1e-11 stopped, at 1e-12 still 6e-9; at 1e-13
+/// free and stopped runs agree to 1.4e-11 of |E0| (`sil::stepping_tests`), with 35 % of
+/// the stopped run's steps there and 6 % with the tether slow.
 pub const FREE_RUN_RTOL: f64 = 1e-13;
 
 /// Why a run could not start or stopped early.
@@ -273,6 +275,7 @@ pub fn fly_with<C: FlightComputer>(
 /// and the restart need them, and the controller's inputs.
 struct Sensed {
     diag: crate::Diagnostics,
+    elements: crate::Elements,
     tension_n: f64,
     length_m: f64,
     inputs: Inputs,
@@ -344,13 +347,20 @@ impl<'s> Lockstep<'s> {
     /// Tick k's truth and the controller's inputs from it.
     fn sense(&mut self, k: u64) -> Sensed {
         let diag = self.plant.diagnostics();
-        let truth = truth_of(&self.plant, &diag, self.scenario.tether.total_mass_kg);
+        let elements = self.plant.elements();
+        let truth = truth_with(
+            &self.plant,
+            &diag,
+            &elements,
+            self.scenario.tether.total_mass_kg,
+        );
         let mut inputs = self
             .sensors
             .measure(Tick::new(k), &truth, self.timeline.sensor_faults(k));
         inputs.telecommand = self.timeline.telecommand_due(k);
         Sensed {
             diag,
+            elements,
             tension_n: truth.tension_n,
             length_m: truth.length_m,
             inputs,
@@ -368,6 +378,7 @@ impl<'s> Lockstep<'s> {
         let t = k as f64 * self.tick_s;
         let Sensed {
             diag,
+            elements,
             tension_n,
             length_m,
             inputs,
@@ -378,8 +389,15 @@ impl<'s> Lockstep<'s> {
         for record in self.records.get(logged..).unwrap_or_default() {
             self.log.extend_from_slice(&record.encode());
         }
-        self.recorder
-            .record(k, &self.plant, diag, *tension_n, out.mode, out.command);
+        self.recorder.record(
+            k,
+            &self.plant,
+            diag,
+            elements,
+            *tension_n,
+            out.mode,
+            out.command,
+        );
         let faults = self.timeline.winch_faults(k);
         let commanded = f64::from(out.command.signed_rate_m_s());
         let rate = self.drive.rate_m_s(commanded, faults.stalled, faults.slip);

@@ -2,7 +2,7 @@
 //! (every tick of each whole orbit weighted alike, ω unwrapped) and the largest drift of
 //! the total angular momentum.
 
-use crate::{Diagnostics, LengthProfile, Plant};
+use crate::{Diagnostics, Elements, LengthProfile, Plant};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
 use tether_controller::{Mode, WinchCommand};
@@ -127,20 +127,22 @@ impl Recorder {
         }
     }
 
-    /// Records tick `k`: the plant at its start (`diag` its diagnostics, `tension_n` the
-    /// tension the sensors saw) and the controller's decision of that tick.
+    /// Records tick `k`: the plant at its start (`diag` its diagnostics, `el` its
+    /// osculating elements, `tension_n` the tension the sensors saw) and the controller's
+    /// decision of that tick.
+    #[allow(clippy::too_many_arguments)] // one tick's parts, each computed once by the runner
     pub fn record<L: LengthProfile>(
         &mut self,
         k: u64,
         plant: &Plant<L>,
         diag: &Diagnostics,
+        el: &Elements,
         tension_n: f64,
         mode: Mode,
         command: WinchCommand,
     ) {
         let t = k as f64 * self.tick_s;
         let state = plant.state();
-        let el = plant.elements();
         let step = (el.arg_perigee_rad - self.omega_unwrapped + PI).rem_euclid(TAU) - PI;
         self.omega_unwrapped += step;
         if self.window.n == 0 {

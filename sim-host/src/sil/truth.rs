@@ -2,7 +2,7 @@
 //! takes it (the orbit in elements and in inertial position and velocity).
 
 use crate::sil::sensor::Truth;
-use crate::{Diagnostics, LengthProfile, Plant};
+use crate::{Diagnostics, Elements, LengthProfile, Plant};
 
 /// Mean anomaly of true anomaly `f` at eccentricity `e` (e < 1), rad in [0, 2π).
 pub fn mean_anomaly(f: f64, e: f64) -> f64 {
@@ -18,9 +18,19 @@ pub fn truth_of<L: LengthProfile>(
     diag: &Diagnostics,
     total_mass_kg: f64,
 ) -> Truth {
+    truth_with(plant, diag, &plant.elements(), total_mass_kg)
+}
+
+/// [`truth_of`] with the plant's osculating elements `el` of this instant already at hand
+/// (the runner computes them once a tick for the sensors and the recorder).
+pub fn truth_with<L: LengthProfile>(
+    plant: &Plant<L>,
+    diag: &Diagnostics,
+    el: &Elements,
+    total_mass_kg: f64,
+) -> Truth {
     let state = plant.state();
     let tether = plant.tether();
-    let el = plant.elements();
     let (sin_phi, cos_phi) = state.phi_rad.sin_cos();
     Truth {
         alpha_rad: state.alpha_rad,
