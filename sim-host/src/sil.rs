@@ -5,9 +5,14 @@
 //! the controller's step ([`FlightComputer`](crate::sil::FlightComputer): in process, or on a target) → log records → injected winch faults →
 //! `Winch::command` plans the reel motion over [t_k, t_k+1] → `Plant::advance_to(t_k+1)`.
 //!
-//! The plant integrates with exact stops at every tick, so the controller sees the state
-//! at its own tick time, and nothing depends on threads, wall time or machine load: the
-//! same scenario and seed give bit-identical outputs.
+//! The controller sees the plant's state at its own tick time. By the scenario's
+//! `stepping` ([`crate::Stepping`]) the plant either stops exactly at every tick
+//! (`exact`, at [`RUN_RTOL`]) or steps freely across ticks and gives each tick's state
+//! from its dense output, a step ending where the winch's motion changes (`free`, the
+//! default, at [`FREE_RUN_RTOL`]; see [`crate::dynamics::plant`]). Both give the
+//! controller the same inputs to within the sensors' quanta and the same decisions at
+//! every tick of every built-in (`stepping_tests`). Nothing depends on threads, wall time
+//! or machine load: the same scenario and seed give bit-identical outputs.
 
 use crate::dynamics::winch::Drive;
 use crate::outcome::{self, ModeSpan, Outcome};
