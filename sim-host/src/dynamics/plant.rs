@@ -966,4 +966,50 @@ mod free_stepping_tests {
         assert_eq!(stats.accepted_steps, 6_615, "{stats:?}");
         assert!(worst <= 3.1e-12, "E {worst:e}");
     }
+
+    /// An orbit whose perigee is 100 km under the surface, sampled at 10 Hz: free stepping
+    /// ends with `Surface` at the contact exact stops find (to 1e-6 s; both bisect a step's
+    /// dense output to 1e-9 s), in the call whose interval holds it, with the plant at the
+    /// contact state, though the step that found it ran past that call's time; later
+    /// calls return the same event. Catches a contact found beyond the sampled time ending
+    /// the run early, or never.
+    #[test]
+    fn free_stepping_finds_the_surface_where_exact_stops_do() {
+        let params = ValidParams::earth();
+        let mu = params.mu_m3_s2();
+        let apogee = params.body_radius_m() + 450e3;
+        let perigee = params.body_radius_m() - 100e3;
+        let a = 0.5 * (apogee + perigee);
+        let h = (mu * a * (1.0 - ((apogee - perigee) / (apogee + perigee)).powi(2))).sqrt();
+        let start = State {
+            rho_m: apogee,
+            rho_dot_m_s: 0.0,
+            phi_rad: 0.0,
+            phi_dot_rad_s: h / (apogee * apogee),
+            alpha_rad: 0.0,
+            alpha_dot_rad_s: 0.01,
+        };
+        let contact = |stepping| {
+            let mut p = Plant::new(params, ConstantLength { length_m: 20e3 }, start, 0.0, 1e-10)
+                .expect("valid start")
+                .with_stepping(stepping);
+            for k in 1..=60_000_u32 {
+                let t = f64::from(k) * 0.1;
+                if let Err(err) = p.advance_to(t) {
+                    let AdvanceError::Surface { t_s, .. } = err else {
+                        panic!("{err}");
+                    };
+                    assert!(t_s > t - 0.1 && t_s <= t, "{t_s} in the call to {t}");
+                    assert!((p.time_s() - t_s).abs() < 1e-12);
+                    let lowest = p.diagnostics().r1_m.min(p.diagnostics().r2_m);
+                    assert!((lowest - params.body_radius_m()).abs() < 1.0, "{lowest}");
+                    assert_eq!(p.advance_to(t + 1.0), Err(err));
+                    return t_s;
+                }
+            }
+            panic!("no contact");
+        };
+        let (exact, free) = (contact(Stepping::Exact), contact(Stepping::Free));
+        assert!((exact - free).abs() < 1e-6, "exact {exact}, free {free}");
+    }
 }
