@@ -46,7 +46,9 @@ impl Faults {
     pub const STALE_ALPHA: u16 = 1 << 0;
     /// No winch encoder reading within `length_timeout_ticks`.
     pub const STALE_LENGTH: u16 = 1 << 1;
-    /// No usable orbit within `orbit_timeout_ticks`.
+    /// No orbit data within `orbit_timeout_ticks`: no usable orbit, and no update of that
+    /// age being converted (while the first one is, the laws are refused for want of an
+    /// orbit, but nothing is stale).
     pub const STALE_ORBIT: u16 = 1 << 2;
     /// A NaN or ∞ arrived in an input this tick.
     pub const NON_FINITE: u16 = 1 << 3;
@@ -81,6 +83,9 @@ impl Faults {
 
     /// The first entry of [`FAULT_PRIORITY`] whose bit is set.
     pub fn first_effect(self) -> Option<Effect> {
+        if self.0 & (OVER_LIMIT_BITS | STOP_BITS) == 0 {
+            return None;
+        }
         FAULT_PRIORITY
             .iter()
             .find(|(bit, _)| self.contains(*bit))
@@ -89,6 +94,9 @@ impl Faults {
 
     /// The highest-priority over-limit condition among these faults.
     pub fn over_limit(self) -> Option<Limit> {
+        if self.0 & OVER_LIMIT_BITS == 0 {
+            return None;
+        }
         FAULT_PRIORITY
             .iter()
             .find_map(|&(bit, effect)| match effect {
@@ -97,6 +105,29 @@ impl Faults {
             })
     }
 }
+
+/// The bits of [`FAULT_PRIORITY`] whose effect is an over-limit (`true`) or a stop
+/// (`false`): with none of them set a search of the table finds nothing, so the searches
+/// below return at once in the common tick without a fault (the same answers, fewer
+/// instructions).
+const fn priority_bits(table: &[(u16, Effect)], over_limit: bool) -> u16 {
+    match table {
+        [] => 0,
+        [(bit, effect), rest @ ..] => {
+            let own = if matches!(effect, Effect::OverLimit(_)) == over_limit {
+                *bit
+            } else {
+                0
+            };
+            own | priority_bits(rest, over_limit)
+        }
+    }
+}
+
+/// The over-limit bits of [`FAULT_PRIORITY`].
+const OVER_LIMIT_BITS: u16 = priority_bits(&FAULT_PRIORITY, true);
+/// The stop bits of [`FAULT_PRIORITY`].
+const STOP_BITS: u16 = priority_bits(&FAULT_PRIORITY, false);
 
 /// What a fault condition does to the mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -135,12 +166,16 @@ pub fn stopping_fault(
     spin: Freshness,
     averaging: bool,
 ) -> Option<StopReason> {
-    let generic = FAULT_PRIORITY
-        .iter()
-        .find_map(|&(bit, effect)| match effect {
-            Effect::Stop(r) if faults.contains(bit) => Some(r),
-            Effect::Stop(_) | Effect::OverLimit(_) => None,
-        });
+    let generic = if faults.0 & STOP_BITS == 0 {
+        None
+    } else {
+        FAULT_PRIORITY
+            .iter()
+            .find_map(|&(bit, effect)| match effect {
+                Effect::Stop(r) if faults.contains(bit) => Some(r),
+                Effect::Stop(_) | Effect::OverLimit(_) => None,
+            })
+    };
     let settling = (maneuver.uses_spin_estimate() && spin == Freshness::Settling)
         .then_some(StopReason::NotConverged);
     let slow = (maneuver.is_orbit_law() && !averaging).then_some(StopReason::SpinTooSlow);
@@ -203,6 +238,9 @@ pub struct SafetyInputs<'a> {
     pub tether: TetherEstimate,
     /// Orbit now, if a fresh one exists.
     pub orbit: Option<OrbitState>,
+    /// Whether an orbit update younger than `orbit_timeout_ticks` is being converted
+    /// (`kepler/staged.rs`): without a usable orbit, the orbit data is still not stale.
+    pub orbit_arriving: bool,
     /// Whether the winch monitor finds the winch off plan (`winch_monitor.rs`).
     pub winch_off_plan: bool,
     /// The longest length the active orbit law commands, m (l_max when none is
@@ -220,7 +258,7 @@ pub fn check(s: &SafetyInputs<'_>, cfg: &ValidConfig) -> Faults {
     if s.tether.freshness == Freshness::Stale {
         bits |= Faults::STALE_LENGTH;
     }
-    if s.orbit.is_none() {
+    if s.orbit.is_none() && !s.orbit_arriving {
         bits |= Faults::STALE_ORBIT;
     }
     if any_non_finite(s.inputs) {
@@ -253,6 +291,43 @@ mod tests {
     use crate::kepler::fixture::orbit_7000_km;
     use crate::time::Tick;
 
+    /// The searches of the priority table with their early return agree with the plain
+    /// search on every 16-bit fault word: the masks hold exactly the table's bits of
+    /// each kind. Catches a bit left out of a mask (that fault would then be ignored).
+    #[test]
+    fn priority_searches_match_the_table_on_every_fault_word() {
+        assert_eq!(
+            OVER_LIMIT_BITS,
+            Faults::TENSION | Faults::SPIN_RATE | Faults::WINCH_TRACKING
+        );
+        for word in 0..=u16::MAX {
+            let f = Faults(word);
+            let first = FAULT_PRIORITY
+                .iter()
+                .find(|(bit, _)| f.contains(*bit))
+                .map(|&(_, e)| e);
+            assert_eq!(f.first_effect(), first, "{word:#06x}");
+            let limit = first.and_then(|_| {
+                FAULT_PRIORITY.iter().find_map(|&(bit, e)| match e {
+                    Effect::OverLimit(l) if f.contains(bit) => Some(l),
+                    Effect::OverLimit(_) | Effect::Stop(_) => None,
+                })
+            });
+            assert_eq!(f.over_limit(), limit, "{word:#06x}");
+            let stop = FAULT_PRIORITY.iter().find_map(|&(bit, e)| match e {
+                Effect::Stop(r) if f.contains(bit) => Some(r),
+                Effect::Stop(_) | Effect::OverLimit(_) => None,
+            });
+            let got = stopping_fault(
+                &Maneuver::ReelTo { length_m: 1.0 },
+                f,
+                Freshness::Fresh,
+                true,
+            );
+            assert_eq!(got, stop, "{word:#06x}");
+        }
+    }
+
     fn fresh(rate: f32, length: f32) -> (SpinEstimate, TetherEstimate) {
         (
             SpinEstimate {
@@ -279,8 +354,9 @@ mod tests {
             spin,
             tether,
             orbit: Some(orbit_7000_km()),
-            winch_off_plan: false,
+            orbit_arriving: false,
             longest_length_m: 10_000.0,
+            winch_off_plan: false,
         };
         assert_eq!(check(&ok, &cfg), Faults(0));
         let off_plan = SafetyInputs {
@@ -364,6 +440,13 @@ mod tests {
             check(&stale, &cfg),
             Faults(Faults::STALE_ORBIT | Faults::SPIN_TOO_SLOW)
         );
+        // An update being converted is orbit data: not stale, though the averaging
+        // condition has no orbit to hold on.
+        let arriving = SafetyInputs {
+            orbit_arriving: true,
+            ..stale
+        };
+        assert_eq!(check(&arriving, &cfg), Faults(Faults::SPIN_TOO_SLOW));
         let stale_spin = SpinEstimate {
             freshness: Freshness::Stale,
             ..spin
@@ -397,6 +480,7 @@ mod tests {
             },
             tether,
             orbit: Some(orbit_7000_km()),
+            orbit_arriving: false,
             winch_off_plan: false,
             longest_length_m: 10_000.0,
         };
