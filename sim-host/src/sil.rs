@@ -5,15 +5,20 @@
 //! the controller's step ([`FlightComputer`](crate::sil::FlightComputer): in process, or on a target) → log records → injected winch faults →
 //! `Winch::command` plans the reel motion over [t_k, t_k+1] → `Plant::advance_to(t_k+1)`.
 //!
-//! The plant integrates with exact stops at every tick, so the controller sees the state
-//! at its own tick time, and nothing depends on threads, wall time or machine load: the
-//! same scenario and seed give bit-identical outputs.
+//! The controller sees the plant's state at its own tick time. By the scenario's
+//! `stepping` ([`crate::Stepping`]) the plant either stops exactly at every tick
+//! (`exact`, at [`RUN_RTOL`]) or steps freely across ticks and gives each tick's state
+//! from its dense output, a step ending where the winch's motion changes (`free`, the
+//! default, at [`FREE_RUN_RTOL`]; see [`crate::dynamics::plant`]). Both give the
+//! controller the same inputs to within the sensors' quanta and the same decisions at
+//! every tick of every built-in (`stepping_tests`). Nothing depends on threads, wall time
+//! or machine load: the same scenario and seed give bit-identical outputs.
 
 use crate::dynamics::winch::Drive;
 use crate::outcome::{self, ModeSpan, Outcome};
 use crate::scenario::{Scenario, controller_config, initial_state, plant_params};
 use crate::sil::sensor::Sensors;
-use crate::{AdvanceError, Plant, Winch, WinchLimits};
+use crate::{AdvanceError, Plant, Stepping, Winch, WinchLimits};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Processor in the loop: the SIL runner with the controller on QEMU behind the link.
@@ -24,6 +29,9 @@ mod recorder;
 pub mod reset;
 /// Sensor model: noisy, late, dropping α; quantized encoder; uplinked orbit elements.
 pub mod sensor;
+/// Free stepping against exact stops, every built-in.
+#[cfg(test)]
+mod stepping_tests;
 /// Telecommands and fault windows on the tick clock.
 mod timeline;
 /// The plant's truth as the sensors see it.
@@ -34,10 +42,20 @@ pub use recorder::{Row, WindowMean};
 use tether_controller::log::{Header, Record};
 use tether_controller::{Controller, Inputs, Mode, Restored, Tick, WinchCommand};
 pub use timeline::{Timeline, WinchFaults};
-pub use truth::{mean_anomaly, truth_of};
+pub use truth::{mean_anomaly, truth_of, truth_with};
 
-/// Relative tolerance of the plant's integrator in a run.
+/// Relative tolerance of the plant's integrator in a run with exact stops.
 pub const RUN_RTOL: f64 = 1e-10;
+
+/// Relative tolerance of the plant's integrator in a run with free stepping. Tighter than
+/// [`RUN_RTOL`]: stopped at every 0.1 s tick the integration is far more accurate than its
+/// tolerance asks (its steps are much shorter than the error control would take), while
+/// free steps are as accurate as the tolerance. Where a short tether spins fast (20 km at
+/// 4 rad/s in raise-apsides, whose spin energy is 30 times |E0|) free steps at 1e-10 let
+/// E − W drift 7e-8 of |E0| in 3 h against 1e-11 stopped, at 1e-12 still 6e-9; at 1e-13
+/// free and stopped runs agree to 1.4e-11 of |E0| (`sil::stepping_tests`), with 35 % of
+/// the stopped run's steps there and 6 % with the tether slow.
+pub const FREE_RUN_RTOL: f64 = 1e-13;
 
 /// Why a run could not start or stopped early.
 #[derive(Debug, thiserror::Error)]
@@ -258,6 +276,16 @@ pub fn fly_with<C: FlightComputer>(
     Ok(run.finish(ended))
 }
 
+/// What the runner sensed at one tick: the plant's diagnostics and truth as the recorder
+/// and the restart need them, and the controller's inputs.
+struct Sensed {
+    diag: crate::Diagnostics,
+    elements: crate::Elements,
+    tension_n: f64,
+    length_m: f64,
+    inputs: Inputs,
+}
+
 /// Everything a lockstep run carries from tick to tick: the plant and the models around
 /// the controller, the recorder and the controller's log.
 struct Lockstep<'s> {
@@ -317,15 +345,51 @@ impl<'s> Lockstep<'s> {
         k: u64,
         computer: &mut C,
     ) -> Result<Option<Outcome>, RunError> {
-        let t = k as f64 * self.tick_s;
+        let sensed = self.sense(k);
+        self.act(k, &sensed, computer)
+    }
+
+    /// Tick k's truth and the controller's inputs from it.
+    fn sense(&mut self, k: u64) -> Sensed {
         let diag = self.plant.diagnostics();
-        let truth = truth_of(&self.plant, &diag, self.scenario.tether.total_mass_kg);
+        let elements = self.plant.elements();
+        let truth = truth_with(
+            &self.plant,
+            &diag,
+            &elements,
+            self.scenario.tether.total_mass_kg,
+        );
         let mut inputs = self
             .sensors
             .measure(Tick::new(k), &truth, self.timeline.sensor_faults(k));
         inputs.telecommand = self.timeline.telecommand_due(k);
+        Sensed {
+            diag,
+            elements,
+            tension_n: truth.tension_n,
+            length_m: truth.length_m,
+            inputs,
+        }
+    }
+
+    /// The rest of tick k from what was `sensed`: the controller, its records, the
+    /// recorder, the winch and the plant to t_k+1.
+    fn act<C: FlightComputer>(
+        &mut self,
+        k: u64,
+        sensed: &Sensed,
+        computer: &mut C,
+    ) -> Result<Option<Outcome>, RunError> {
+        let t = k as f64 * self.tick_s;
+        let Sensed {
+            diag,
+            elements,
+            tension_n,
+            length_m,
+            inputs,
+        } = sensed;
         let logged = self.records.len();
-        let out = self.decide(k, t, &inputs, truth.length_m as f32, computer)?;
+        let out = self.decide(k, t, inputs, *length_m as f32, computer)?;
         self.expected_efficiency = out.expected_efficiency.or(self.expected_efficiency);
         for record in self.records.get(logged..).unwrap_or_default() {
             self.log.extend_from_slice(&record.encode());
@@ -333,8 +397,9 @@ impl<'s> Lockstep<'s> {
         self.recorder.record(
             k,
             &self.plant,
-            &diag,
-            truth.tension_n,
+            diag,
+            elements,
+            *tension_n,
             out.mode,
             out.command,
         );
@@ -421,7 +486,7 @@ impl<'s> Lockstep<'s> {
 }
 
 /// The plant a scenario flies: its parameters, its winch at the initial length, its
-/// initial state, at the runner's tolerance.
+/// initial state, at the runner's tolerance, with the scenario's stepping.
 ///
 /// # Errors
 /// [`RunError::Plant`] when the plant refuses the scenario.
@@ -438,8 +503,12 @@ pub fn plant_of(s: &Scenario) -> Result<Plant<Winch>, RunError> {
         winch,
         initial_state(s),
         0.0,
-        RUN_RTOL,
-    )?)
+        match s.stepping {
+            Stepping::Exact => RUN_RTOL,
+            Stepping::Free => FREE_RUN_RTOL,
+        },
+    )?
+    .with_stepping(s.stepping))
 }
 
 /// The outcome of a plant that stopped advancing during the tick that started at `t_s`.
