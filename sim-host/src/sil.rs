@@ -7,9 +7,9 @@
 //!
 //! The controller sees the plant's state at its own tick time. By the scenario's
 //! `stepping` ([`crate::Stepping`]) the plant either stops exactly at every tick
-//! (`exact`, at [`RUN_RTOL`]) or steps freely across ticks and gives each tick's state
+//! (`exact`, at [`RUN_RTOL`](crate::sil::RUN_RTOL)) or steps freely across ticks and gives each tick's state
 //! from its dense output, a step ending where the winch's motion changes (`free`, the
-//! default, at [`FREE_RUN_RTOL`]; see [`crate::dynamics::plant`]). Both give the
+//! default, at [`FREE_RUN_RTOL`](crate::sil::FREE_RUN_RTOL); see [`crate::dynamics::plant`]). Both give the
 //! controller the same inputs to within the sensors' quanta and the same decisions at
 //! every tick of every built-in (`stepping_tests`). Nothing depends on threads, wall time
 //! or machine load: the same scenario and seed give bit-identical outputs.

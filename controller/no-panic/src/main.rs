@@ -34,7 +34,7 @@ fn main() -> ! {
         if let Ok((header, records)) = RecordReader::new(black_box(&bytes)) {
             black_box(header);
             for record in records {
-                black_box(record);
+                let _ = black_box(record);
             }
         }
         tick = tick.wrapping_add(1);
