@@ -185,7 +185,11 @@ pub fn stopping_fault(
 /// The averaging condition of the orbit laws (Section III: |α̇| ≫ |ḟ|) for a law whose
 /// longest commanded length is `longest_m`, the tether now at `length_m`: the spin
 /// estimate is fresh, an orbit is known and α̇·(l/L_max)² ≥ `averaging_ratio_min`·ḟ_max
-/// (module doc). False on any NaN.
+/// (module doc). False on any NaN. Not inlined: it has three callers (the safety check,
+/// the laws' admission and the averaging snapshot), and inlining it into them put the `controller/no-panic` text
+/// 8 bytes over its 24 KiB budget (24 584 B); out of line it is 24 552 B, for a call a
+/// tick.
+#[inline(never)]
 pub fn spin_fast_enough(
     spin: SpinEstimate,
     length_m: f32,
