@@ -187,8 +187,8 @@ pub fn stopping_fault(
 /// estimate is fresh, an orbit is known and α̇·(l/L_max)² ≥ `averaging_ratio_min`·ḟ_max
 /// (module doc). False on any NaN. Not inlined: it has three callers (the safety check,
 /// the laws' admission and the averaging snapshot), and inlining it into them put the `controller/no-panic` text
-/// 8 bytes over its 24 KiB budget (24 584 B); out of line it is 24 552 B, for a call a
-/// tick.
+/// 8 bytes over its 24 KiB budget (24 584 B); out of line it is 24 552 B, for 17
+/// instructions on the Table 2 maximum (2 966 → 2 983 of 3 000).
 #[inline(never)]
 pub fn spin_fast_enough(
     spin: SpinEstimate,
