@@ -149,7 +149,8 @@ fn toward_limit(
 /// `tether_max_m`, the longest length there is, it is how far the limiter lets the
 /// margin's stopping curve ask for more than a·Δt of deceleration toward either limit
 /// before calling it an override, so a rate step toward a limit may exceed a·Δt by up
-/// to this much (2.4 mm/s at 10 km and 0.1 s; the steps measured are far smaller).
+/// to this much (24 mm/s at 10 km and 0.1 s; the steps measured are far smaller:
+/// 0.033 mm/s over a·Δt on the 297.5 km test).
 pub fn rate_rounding_m_s(limit_m: f32, dt: f32) -> f32 {
     2.0 * f32::EPSILON * limit_m.abs() / dt
 }
