@@ -42,7 +42,7 @@ pub use recorder::{Row, WindowMean};
 use tether_controller::log::{Header, Record};
 use tether_controller::{Controller, Inputs, Mode, Restored, Tick, WinchCommand};
 pub use timeline::{Timeline, WinchFaults};
-pub use truth::{mean_anomaly, truth_of, truth_with};
+pub use truth::{mean_anomaly, orbit_truth_of, truth_of};
 
 /// Relative tolerance of the plant's integrator in a run with exact stops.
 pub const RUN_RTOL: f64 = 1e-10;
@@ -353,15 +353,14 @@ impl<'s> Lockstep<'s> {
     fn sense(&mut self, k: u64) -> Sensed {
         let diag = self.plant.diagnostics();
         let elements = self.plant.elements();
-        let truth = truth_with(
-            &self.plant,
-            &diag,
-            &elements,
-            self.scenario.tether.total_mass_kg,
+        let truth = truth_of(&self.plant, &diag, self.scenario.tether.total_mass_kg);
+        let plant = &self.plant;
+        let mut inputs = self.sensors.measure(
+            Tick::new(k),
+            &truth,
+            || orbit_truth_of(plant, &elements),
+            self.timeline.sensor_faults(k),
         );
-        let mut inputs = self
-            .sensors
-            .measure(Tick::new(k), &truth, self.timeline.sensor_faults(k));
         inputs.telecommand = self.timeline.telecommand_due(k);
         Sensed {
             diag,

@@ -103,6 +103,9 @@ pub struct Winch {
     /// Last commanded rate, m/s, and tick length, s (reused at an unplanned break).
     command_m_s: f64,
     tick_s: f64,
+    /// Where the last plan was made, s: a command there with the same rate and tick
+    /// length plans the same motion, so it is not planned again.
+    planned_at_s: f64,
 }
 
 impl Winch {
@@ -129,6 +132,7 @@ impl Winch {
             end_s: f64::INFINITY,
             command_m_s: 0.0,
             tick_s: f64::INFINITY,
+            planned_at_s: f64::NEG_INFINITY,
         })
     }
 
@@ -143,12 +147,27 @@ impl Winch {
     ///
     /// When the planned acceleration is the current piece's, the piece goes on (its
     /// origin is kept, its end moves to `t_s + tick_s`): the motion has not changed.
+    ///
+    /// A command at the time of the last plan with the same rate and tick length (the
+    /// runner's command at a tick end where [`LengthProfile::reached_break`] has just
+    /// planned with the last command) changes nothing and is not planned again: the plan
+    /// would start from the same l0 and v0 to the bit (the piece's value at its own start,
+    /// or the same point of a continued piece) and give the same acceleration.
     pub fn command(&mut self, t_s: f64, rate_m_s: f64, tick_s: f64) {
-        let now = self.at(t_s);
         let rate = if rate_m_s.is_nan() { 0.0 } else { rate_m_s };
         let v_max = self.limits.rate_max_m_s;
-        self.command_m_s = rate.clamp(-v_max, v_max);
+        let command_m_s = rate.clamp(-v_max, v_max);
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        if same(t_s, self.planned_at_s)
+            && same(command_m_s, self.command_m_s)
+            && same(tick_s, self.tick_s)
+        {
+            return;
+        }
+        let now = self.at(t_s);
+        self.command_m_s = command_m_s;
         self.tick_s = tick_s;
+        self.planned_at_s = t_s;
         self.end_s = t_s + tick_s;
         let accel = self.plan_accel(now.length_m, now.rate_m_s, tick_s);
         // Exact equality on purpose: the same acceleration from a point of the piece is the
@@ -345,6 +364,31 @@ mod tests {
         assert!((before.length_m - after.length_m).abs() < 1e-12);
         assert!((before.rate_m_s - after.rate_m_s).abs() < 1e-12);
         assert!((w.smooth_until(0.1) - 0.2).abs() < 1e-12);
+    }
+
+    /// The runner's command at a tick end where the plant's break has just planned with
+    /// the last command: the same rate leaves the winch as it is, bit for bit (the plan is
+    /// not made again), a new rate or tick length replans from there. Catches a skipped
+    /// plan that ignores a changed command.
+    #[test]
+    #[allow(clippy::float_cmp)] // bit for bit on purpose
+    fn a_repeated_command_keeps_the_plan_and_a_new_one_replans() {
+        let mut w = Winch::new(limits(), 5e3, 0.0).unwrap();
+        w.command(0.0, 3.0, 0.1);
+        w.reached_break(0.1);
+        let planned = w.clone();
+        w.command(0.1, 3.0, 0.1);
+        assert_eq!(w, planned);
+        let mut fresh = planned.clone();
+        fresh.planned_at_s = f64::NEG_INFINITY;
+        fresh.command(0.1, 3.0, 0.1);
+        assert_eq!(fresh.at(0.15), w.at(0.15));
+        assert_eq!(fresh.changed_at(), w.changed_at());
+        w.command(0.1, -3.0, 0.1);
+        assert_eq!(w.at(0.2).accel_m_s2, -limits().accel_max_m_s2);
+        let mut longer = planned;
+        longer.command(0.1, 3.0, 0.2);
+        assert!((longer.smooth_until(0.1) - 0.3).abs() < 1e-12);
     }
 
     #[test]

@@ -25,7 +25,7 @@ use tether_controller::{
     Elements as UplinkElements, Inputs, OrbitUpdate, Reading, StateFix, TetherReading,
 };
 
-/// The truth a sensor sees at one tick.
+/// The truth a sensor sees at every tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Truth {
     /// Tether azimuth α, rad.
@@ -36,6 +36,12 @@ pub struct Truth {
     pub length_rate_m_s: f64,
     /// Tension, N.
     pub tension_n: f64,
+}
+
+/// The orbit's truth an uplink is made from: only computed at the ticks an uplink goes out
+/// (its mean anomaly and position cost more than the rest of a tick's truth).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrbitTruth {
     /// Osculating semi-major axis, m.
     pub a_m: f64,
     /// Osculating eccentricity.
@@ -147,8 +153,15 @@ impl Sensors {
         })
     }
 
-    /// The controller's inputs at tick `now` (telecommands are added by the runner).
-    pub fn measure(&mut self, now: Tick, truth: &Truth, faults: SensorFaults) -> Inputs {
+    /// The controller's inputs at tick `now` (telecommands are added by the runner);
+    /// `orbit_truth` is called only when an orbit uplink goes out at this tick.
+    pub fn measure(
+        &mut self,
+        now: Tick,
+        truth: &Truth,
+        orbit_truth: impl FnOnce() -> OrbitTruth,
+        faults: SensorFaults,
+    ) -> Inputs {
         // Fixed draw order every tick, whether or not a value is used: the stream, and so
         // the run, does not depend on which faults are active.
         let draws = Draws {
@@ -171,7 +184,7 @@ impl Sensors {
                 value: tension as f32,
                 age_ticks: 0,
             }),
-            orbit: self.orbit(now, truth, faults, &draws),
+            orbit: self.orbit(now, orbit_truth, faults, &draws),
             telecommand: None,
         }
     }
@@ -206,22 +219,22 @@ impl Sensors {
     fn orbit(
         &self,
         now: Tick,
-        truth: &Truth,
+        orbit_truth: impl FnOnce() -> OrbitTruth,
         faults: SensorFaults,
         draws: &Draws,
     ) -> Option<OrbitUpdate> {
         let due = now.count() == 0
             || (self.uplink_every_ticks > 0 && now.count().is_multiple_of(self.uplink_every_ticks));
         let e = draws.fix_error;
-        (due && !faults.orbit_lost).then(|| match self.settings.orbit_source {
-            OrbitSource::Elements => OrbitUpdate::Elements(UplinkElements {
+        (due && !faults.orbit_lost).then(|| match (self.settings.orbit_source, orbit_truth()) {
+            (OrbitSource::Elements, truth) => OrbitUpdate::Elements(UplinkElements {
                 semi_major_axis_m: truth.a_m + draws.a_error_m,
                 eccentricity: truth.e,
                 argument_of_perigee_rad: truth.omega_rad,
                 mean_anomaly_rad: truth.mean_anomaly_rad + draws.m_error_m / truth.a_m,
                 epoch: now,
             }),
-            OrbitSource::Fix => OrbitUpdate::Fix(StateFix {
+            (OrbitSource::Fix, truth) => OrbitUpdate::Fix(StateFix {
                 position_m: [truth.position_m[0] + e[0], truth.position_m[1] + e[1]],
                 velocity_m_s: [truth.velocity_m_s[0] + e[2], truth.velocity_m_s[1] + e[3]],
                 epoch: now,
@@ -258,6 +271,11 @@ mod tests {
             length_m: 20_000.004,
             length_rate_m_s: 1.5,
             tension_n: 100.0,
+        }
+    }
+
+    fn orbit() -> OrbitTruth {
+        OrbitTruth {
             a_m: 7.0e6,
             e: 0.02,
             omega_rad: 0.1,
@@ -277,14 +295,14 @@ mod tests {
             ..SensorSettings::default()
         };
         let mut s = Sensors::new(settings, 1, 0.1).unwrap();
-        let first = s.measure(Tick::new(0), &truth(0.0), SensorFaults::default());
+        let first = s.measure(Tick::new(0), &truth(0.0), orbit, SensorFaults::default());
         assert!(first.alpha_rad.is_none() && first.orbit.is_some());
         assert!(
-            s.measure(Tick::new(1), &truth(0.1), SensorFaults::default())
+            s.measure(Tick::new(1), &truth(0.1), orbit, SensorFaults::default())
                 .alpha_rad
                 .is_none()
         );
-        let third = s.measure(Tick::new(2), &truth(0.2), SensorFaults::default());
+        let third = s.measure(Tick::new(2), &truth(0.2), orbit, SensorFaults::default());
         let alpha = third.alpha_rad.unwrap();
         assert_eq!((alpha.value, alpha.age_ticks), (0.0, 2));
         assert!((third.tether.unwrap().value.length_m - 20_000.0).abs() < 1e-3);
@@ -303,6 +321,7 @@ mod tests {
             Sensors::new(settings, seed, 0.1).unwrap().measure(
                 Tick::new(0),
                 &truth(1.0),
+                orbit,
                 SensorFaults::default(),
             )
         };
@@ -315,8 +334,38 @@ mod tests {
             ..SensorFaults::default()
         };
         let mut s = Sensors::new(settings, 3, 0.1).unwrap();
-        let m = s.measure(Tick::new(0), &truth(1.0), faults);
+        let m = s.measure(Tick::new(0), &truth(1.0), orbit, faults);
         assert!(m.alpha_rad.is_none() && m.orbit.is_none());
         assert!((m.tension_n.unwrap().value - 5e5).abs() < 1.0);
+    }
+
+    /// The orbit's truth is computed at the uplink ticks only (the first and every
+    /// `orbit_update_period_s`), and not while the orbit is lost; the uplinks carry it.
+    /// Catches a runner's lazy truth that is asked for at the wrong ticks or not at all.
+    #[test]
+    fn orbit_truth_only_at_uplinks() {
+        let settings = SensorSettings {
+            orbit_update_period_s: 0.3,
+            ..SensorSettings::default()
+        };
+        let mut s = Sensors::new(settings, 5, 0.1).unwrap();
+        let mut asked = Vec::new();
+        for k in 0..7 {
+            let faults = SensorFaults {
+                orbit_lost: k == 6,
+                ..SensorFaults::default()
+            };
+            let inputs = s.measure(
+                Tick::new(k),
+                &truth(0.0),
+                || {
+                    asked.push(k);
+                    orbit()
+                },
+                faults,
+            );
+            assert_eq!(inputs.orbit.is_some(), k == 0 || k == 3, "tick {k}");
+        }
+        assert_eq!(asked, [0, 3]);
     }
 }
