@@ -209,7 +209,18 @@ const RATE_ROUNDING: f64 = 4.0 * f64::EPSILON;
 /// it, after `dt` at acceleration a the winch can still stop before the limit at full
 /// braking `big_a`: largest root of (dt²/2A) a² + (dt²/2 + v0 dt/A) a
 /// + (v0 dt + v0²/2A − gap) = 0.
+///
+/// Far from the limit the root is not computed: when the quadratic is negative at a = 2A
+/// (with a relative margin of 1e-9 over its rounding) the largest root lies above 2A, so
+/// the computed root lies above A and every caller's clamp to [−A, A] gives what it would
+/// with the root; +∞ stands for it. That spares the square root and three divisions in
+/// the ticks that are not braking at a limit, and plans the same acceleration to the bit.
 fn max_accel_before_limit(gap: f64, v0: f64, dt: f64, big_a: f64) -> f64 {
+    // The quadratic at 2A is 3A dt² + 3 v0 dt + v0²/2A − gap; |v0| makes it an upper bound.
+    let at_twice_a = 3.0 * big_a * dt * dt + 3.0 * v0.abs() * dt + v0 * v0 / (2.0 * big_a);
+    if gap > at_twice_a * (1.0 + 1e-9) + 1e-9 {
+        return f64::INFINITY;
+    }
     let qa = dt * dt / (2.0 * big_a);
     let qb = dt * dt / 2.0 + v0 * dt / big_a;
     let qc = v0 * dt + v0 * v0 / (2.0 * big_a) - gap;
@@ -364,6 +375,48 @@ mod tests {
         assert!((before.length_m - after.length_m).abs() < 1e-12);
         assert!((before.rate_m_s - after.rate_m_s).abs() < 1e-12);
         assert!((w.smooth_until(0.1) - 0.2).abs() < 1e-12);
+    }
+
+    /// The limit's acceleration bound with its far-from-the-limit shortcut clamps to
+    /// [−A, A] exactly as the root of the quadratic does, bit for bit, over distances
+    /// from 0 to 200 km and speeds of ±400 m/s at A = 2 m/s² and 0.1 s (the Table 3
+    /// winch), braking curves included. Catches a shortcut taken where the root is below A
+    /// (a margin too small, a term dropped).
+    #[test]
+    #[allow(clippy::float_cmp)] // bit for bit on purpose
+    fn the_far_shortcut_clamps_as_the_root_does() {
+        let (dt, big_a) = (0.1, 2.0);
+        let root = |gap: f64, v0: f64| {
+            let qa = dt * dt / (2.0 * big_a);
+            let qb = dt * dt / 2.0 + v0 * dt / big_a;
+            let qc = v0 * dt + v0 * v0 / (2.0 * big_a) - gap;
+            let disc = qb * qb - 4.0 * qa * qc;
+            if disc < 0.0 {
+                -big_a
+            } else if qb >= 0.0 {
+                2.0 * (-qc) / (qb + disc.sqrt())
+            } else {
+                (-qb + disc.sqrt()) / (2.0 * qa)
+            }
+        };
+        let mut shortcuts = 0;
+        for i in 0..=400 {
+            let v0 = -400.0 + 2.0 * f64::from(i);
+            for j in 0..=2000 {
+                // Distances dense near the braking distance v0²/2A, then out to 200 km.
+                let stop = v0 * v0 / (2.0 * big_a);
+                let gap =
+                    (stop * (0.98 + 0.02 * f64::from(j) / 1000.0) + f64::from(j) * 1e-3).min(2e5);
+                let got = max_accel_before_limit(gap, v0, dt, big_a);
+                shortcuts += usize::from(got == f64::INFINITY);
+                assert_eq!(
+                    got.clamp(-big_a, big_a),
+                    root(gap, v0).clamp(-big_a, big_a),
+                    "gap {gap} v0 {v0}"
+                );
+            }
+        }
+        assert!(shortcuts > 100_000, "{shortcuts}");
     }
 
     /// The runner's command at a tick end where the plant's break has just planned with
