@@ -203,9 +203,20 @@ fn add_turns(wrapped: f64, turns: i64) -> f64 {
     n.mul_add(core::f64::consts::TAU, wrapped) + n * TAU_LO
 }
 
+/// `angle_rad.rem_euclid(2π)`, the same bits, without the remainder's division where the
+/// angle already lies in [0, 2π) (there the remainder is exact: the angle itself, −0.0
+/// included). Most angles a run wraps are there already.
+pub fn rem_tau(angle_rad: f64) -> f64 {
+    if (0.0..core::f64::consts::TAU).contains(&angle_rad) {
+        angle_rad
+    } else {
+        angle_rad.rem_euclid(core::f64::consts::TAU)
+    }
+}
+
 /// Wraps an angle to [0, 2π).
 pub fn wrap_angle(angle_rad: f64) -> f64 {
-    let w = angle_rad.rem_euclid(core::f64::consts::TAU);
+    let w = rem_tau(angle_rad);
     // rem_euclid can round up to exactly 2π for tiny negative inputs.
     if w >= core::f64::consts::TAU { 0.0 } else { w }
 }
@@ -214,6 +225,30 @@ pub fn wrap_angle(angle_rad: f64) -> f64 {
 mod tests {
     use super::*;
     use core::f64::consts::TAU;
+
+    /// `rem_tau` is `rem_euclid(2π)` bit for bit, inside [0, 2π) (both ends and −0.0),
+    /// outside it and for NaN. Catches a shortcut that changes a bit (e.g. taken up to and
+    /// including 2π, which rem_euclid maps to 0).
+    #[test]
+    fn rem_tau_is_rem_euclid() {
+        let below_tau = f64::from_bits(TAU.to_bits() - 1);
+        for a in [
+            0.0,
+            -0.0,
+            1e-300,
+            1.0,
+            below_tau,
+            TAU,
+            -1e-18,
+            -7.0,
+            7.0,
+            1e6,
+            -1e6,
+            f64::NAN,
+        ] {
+            assert_eq!(rem_tau(a).to_bits(), a.rem_euclid(TAU).to_bits(), "{a}");
+        }
+    }
 
     #[test]
     fn wrap_angle_lands_in_range() {

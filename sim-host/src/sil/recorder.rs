@@ -2,9 +2,10 @@
 //! (every tick of each whole orbit weighted alike, ω unwrapped) and the largest drift of
 //! the total angular momentum.
 
+use crate::dynamics::state::rem_tau;
 use crate::{Diagnostics, Elements, LengthProfile, Plant};
 use serde::{Deserialize, Serialize};
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::PI;
 use tether_controller::{Mode, WinchCommand};
 
 /// One row of `timeseries.csv`: truth, osculating elements, diagnostics and the command.
@@ -143,7 +144,7 @@ impl Recorder {
     ) {
         let t = k as f64 * self.tick_s;
         let state = plant.state();
-        let step = (el.arg_perigee_rad - self.omega_unwrapped + PI).rem_euclid(TAU) - PI;
+        let step = rem_tau(el.arg_perigee_rad - self.omega_unwrapped + PI) - PI;
         self.omega_unwrapped += step;
         if self.window.n == 0 {
             self.window.start_s = t;
@@ -166,8 +167,8 @@ impl Recorder {
             self.rows.push(Row {
                 t_s: t,
                 rho_m: state.rho_m,
-                phi_rad: state.phi_rad.rem_euclid(TAU),
-                alpha_rad: state.alpha_rad.rem_euclid(TAU),
+                phi_rad: rem_tau(state.phi_rad),
+                alpha_rad: rem_tau(state.alpha_rad),
                 spin_rate_rad_s: state.spin_rate_rad_s(),
                 length_m: tether.length_m,
                 length_rate_m_s: tether.rate_m_s,
