@@ -18,6 +18,7 @@ use crate::output::ulog;
 use crate::scenario::{self, Scenario};
 use crate::sil::{self, Flight, Row, RunOptions};
 use std::io::Write;
+use tether_controller::log::Header;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -620,7 +621,9 @@ pub fn write_outputs(dir: &Path, run: RunData<'_>, summary: &Summary) -> Result<
     if let Some(f) = flight {
         write(&dir.join("commands.log"), &f.log)?;
         write_csv(&dir.join("timeseries.csv"), &f.rows)?;
-        let log = Log::parse(&f.log).map_err(|error| logbook::LogError::Header {
+        // The header from the bytes; the records are the run's own, those the bytes encode
+        // (decoding them again would hold a second copy of every record).
+        let header = Header::decode(&f.log).map_err(|error| logbook::LogError::Header {
             path: "commands.log".into(),
             error,
         })?;
@@ -629,7 +632,7 @@ pub fn write_outputs(dir: &Path, run: RunData<'_>, summary: &Summary) -> Result<
             scenario: &s.name,
             outcome: &outcome,
         };
-        let bytes = ulog::encode(about, &log.header, &log.records, &f.rows, f.tick_s);
+        let bytes = ulog::encode(about, &header, &f.records, &f.rows, f.tick_s);
         write(&dir.join("run.ulg"), bytes)?;
     }
     if let Some(p) = prediction {
