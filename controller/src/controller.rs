@@ -140,8 +140,30 @@ fn target_is_finite(m: &Maneuver) -> bool {
 
 impl Controller {
     /// A controller in [`Mode::Idle`] with the tether believed at `initial_length_m`
-    /// until the encoder reports.
+    /// until the encoder reports. A target that keeps its controller in a static builds
+    /// it there with [`Controller::configure`] instead.
     pub fn new(cfg: ValidConfig, initial_length_m: f32) -> Self {
+        Self::built(cfg, initial_length_m)
+    }
+
+    /// [`Controller::new`] into `slot`, built there: a controller returned by value
+    /// passes through the caller's frame, 4 KB of a target's 2 KiB stack
+    /// (BENCHMARKS.md, firmware stack). Returns the controller in its slot.
+    #[inline(never)]
+    pub fn configure<'a>(
+        slot: &'a mut Option<Self>,
+        cfg: &ValidConfig,
+        initial_length_m: f32,
+    ) -> &'a mut Self {
+        slot.insert(Self::built(*cfg, initial_length_m))
+    }
+
+    /// The body of [`Controller::new`], always inlined so that a caller writing it
+    /// into a place ([`Controller::configure`], [`Controller::restore`]) builds it
+    /// there (`new` itself is inlined or not as the optimiser chooses: forcing it
+    /// grew the flight text by 64 bytes).
+    #[inline(always)]
+    fn built(cfg: ValidConfig, initial_length_m: f32) -> Self {
         let c = cfg.config();
         Self {
             tidal: TidalModel::new(c.lambda1, cfg.mu_f32()),

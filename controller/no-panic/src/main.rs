@@ -22,7 +22,8 @@ fn main() -> ! {
         }
     };
     let config = *cfg.config();
-    let mut controller = Controller::new(cfg, black_box(7_000.0));
+    let mut slot = None;
+    let controller = Controller::configure(&mut slot, &cfg, black_box(7_000.0));
     let mut tick = black_box(0u64);
     let mut bytes = [0u8; HEADER_LEN + 8 * RECORD_LEN];
     loop {

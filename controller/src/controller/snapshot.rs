@@ -49,15 +49,16 @@
 //! records (`log` layout, each with its own CRC); CRC-32 of everything before it.
 
 use crate::config::{Config, Field, SafeReaction, ValidConfig};
-use crate::estimator::SpinTracker;
+use crate::estimator::{SpinTracker, TetherTracker};
 use crate::fmt::info;
 use crate::kepler::{ECCENTRICITY_MAX, Orbit};
-use crate::log::{CRC32, DecodeError, LOG_CAPACITY, RECORD_LEN, Reason, Record};
+use crate::log::{CRC32, CommandLog, DecodeError, LOG_CAPACITY, RECORD_LEN, Reason, Record};
 use crate::maneuver::Maneuver;
 use crate::mode::{Mode, ModeKind, StopReason};
 use crate::output::WinchCommand;
 use crate::safety::Faults;
 use crate::time::Tick;
+use crate::winch::WinchLimiter;
 
 use super::Controller;
 
@@ -268,8 +269,10 @@ impl Reader<'_> {
     }
 }
 
-/// Everything a snapshot holds, decoded and checked.
-struct Saved {
+/// Everything a snapshot holds but its log records, decoded and checked: the records
+/// are decoded straight into the restoring controller's ring (a second 3 KB ring here
+/// would pass through the stack of a target's restore: BENCHMARKS.md, firmware stack).
+struct Saved<'a> {
     config_crc: u32,
     saved_at: Tick,
     mode: Mode,
@@ -279,7 +282,10 @@ struct Saved {
     tether: (f32, f32, Option<Tick>),
     spin: SpinTracker,
     orbit: Option<(Orbit, Tick)>,
-    log: crate::log::CommandLog,
+    next_sequence: u32,
+    dropped: u32,
+    /// The records, `RECORD_LEN` bytes each (their count checked against the length).
+    records: &'a [u8],
 }
 
 fn orbit_from(r: &mut Reader<'_>) -> Result<Option<(Orbit, Tick)>, DecodeError> {
@@ -311,7 +317,7 @@ fn orbit_from(r: &mut Reader<'_>) -> Result<Option<(Orbit, Tick)>, DecodeError> 
     }
 }
 
-fn decode(bytes: &[u8]) -> Result<Saved, DecodeError> {
+fn decode(bytes: &[u8]) -> Result<Saved<'_>, DecodeError> {
     let t = DecodeError::Truncated;
     let mut r = Reader { bytes, at: 0 };
     if r.array::<4>().ok_or(t)? != MAGIC {
@@ -346,18 +352,11 @@ fn decode(bytes: &[u8]) -> Result<Saved, DecodeError> {
         last_seen: r.tick()?,
     };
     let orbit = orbit_from(&mut r)?;
-    let mut log = crate::log::CommandLog::new();
-    log.next_sequence = r.u32().ok_or(t)?;
-    log.dropped = r.u32().ok_or(t)?;
+    let next_sequence = r.u32().ok_or(t)?;
+    let dropped = r.u32().ok_or(t)?;
     let count = usize::from(r.u8().ok_or(t)?);
     if count > LOG_CAPACITY || r.at + count * RECORD_LEN != body.len() {
         return Err(DecodeError::BadField);
-    }
-    for _ in 0..count {
-        let record = Record::decode(r.array::<RECORD_LEN>().ok_or(t)?.as_slice())?;
-        log.ring
-            .push_back(record)
-            .map_err(|_| DecodeError::BadField)?;
     }
     Ok(Saved {
         config_crc,
@@ -369,8 +368,29 @@ fn decode(bytes: &[u8]) -> Result<Saved, DecodeError> {
         tether,
         spin,
         orbit,
-        log,
+        next_sequence,
+        dropped,
+        records: body.get(r.at..).ok_or(t)?,
     })
+}
+
+/// Decodes `saved`'s records into `log`, which is empty, with its counters; on a record
+/// that does not decode, `log` is left empty and the error returned.
+fn log_into(log: &mut CommandLog, saved: &Saved<'_>) -> Result<(), DecodeError> {
+    for bytes in saved.records.chunks_exact(RECORD_LEN) {
+        let pushed = Record::decode(bytes).and_then(|record| {
+            log.ring
+                .push_back(record)
+                .map_err(|_| DecodeError::BadField)
+        });
+        if let Err(e) = pushed {
+            log.ring.clear();
+            return Err(e);
+        }
+    }
+    log.next_sequence = saved.next_sequence;
+    log.dropped = saved.dropped;
+    Ok(())
 }
 
 /// The α tracker brought over `ticks` ticks of coasting (no measurement, no length
@@ -460,56 +480,75 @@ impl Controller {
         }
     }
 
-    /// The controller after a reset, from the snapshot `bytes` (as [`Controller::save`]
-    /// wrote them, or anything else) for a first step at tick `now`; `length_m` is the
-    /// tether length to assume when the snapshot is unreadable (as for
+    /// The controller after a reset, put into `slot`, from the snapshot `bytes` (as
+    /// [`Controller::save`] wrote them, or anything else) for a first step at tick `now`;
+    /// `length_m` is the tether length to assume when the snapshot is unreadable (as for
     /// [`Controller::new`]). Never fails: a snapshot that cannot be resumed from gives a
     /// controller that holds, with the reason logged (module doc).
-    pub fn restore(cfg: ValidConfig, bytes: &[u8], now: Tick, length_m: f32) -> (Self, Restored) {
-        let saved = match decode(bytes) {
+    ///
+    /// Into a slot, not returned: the controller (4 KB) is built where it will live,
+    /// and its log is decoded into its own ring, so a target's restore passes no copy of
+    /// either through its stack (BENCHMARKS.md, firmware stack).
+    pub fn restore(
+        slot: &mut Option<Self>,
+        cfg: &ValidConfig,
+        bytes: &[u8],
+        now: Tick,
+        length_m: f32,
+    ) -> Restored {
+        slot.insert(Self::built(*cfg, length_m)).resume(bytes, now)
+    }
+
+    /// Restores this controller, as [`Controller::new`] built it, from `bytes` (see
+    /// [`Controller::restore`]); unreadable bytes leave it as built, in hold.
+    fn resume(&mut self, bytes: &[u8], now: Tick) -> Restored {
+        let decoded = decode(bytes).and_then(|saved| {
+            log_into(&mut self.log, &saved)?;
+            Ok(saved)
+        });
+        let saved = match decoded {
             Ok(s) => s,
             Err(e) => {
-                let mut c = Self::new(cfg, length_m);
-                c.mode = Mode::Hold;
-                c.held(now, StopReason::DamagedSnapshot);
-                return (c, Restored::Damaged(e));
+                self.mode = Mode::Hold;
+                self.held(now, StopReason::DamagedSnapshot);
+                return Restored::Damaged(e);
             }
         };
-        let mut c = Self::new(cfg, saved.winch_length_m);
-        c.log = saved.log;
-        if saved.config_crc != config_crc(c.cfg.config()) {
-            c.mode = held_mode(saved.mode);
-            c.held(now, StopReason::StaleSnapshot);
-            return (c, Restored::Stale(Staleness::OtherConfig));
+        self.tether = TetherTracker::new(saved.winch_length_m);
+        self.winch = WinchLimiter::new(saved.winch_length_m, &self.cfg);
+        if saved.config_crc != config_crc(self.cfg.config()) {
+            self.mode = held_mode(saved.mode);
+            self.held(now, StopReason::StaleSnapshot);
+            return Restored::Stale(Staleness::OtherConfig);
         }
         let (length, rate, last_seen) = saved.tether;
-        c.tether.length_m = length;
-        c.tether.rate_m_s = rate;
-        c.tether.last_seen = last_seen;
-        c.spin = saved.spin;
-        c.orbit = saved.orbit;
-        c.faults = saved.faults;
-        c.mode = saved.mode;
-        let timeout = u64::from(c.cfg.config().alpha_timeout_ticks);
+        self.tether.length_m = length;
+        self.tether.rate_m_s = rate;
+        self.tether.last_seen = last_seen;
+        self.spin = saved.spin;
+        self.orbit = saved.orbit;
+        self.faults = saved.faults;
+        self.mode = saved.mode;
+        let timeout = u64::from(self.cfg.config().alpha_timeout_ticks);
         let outcome = match now.since(saved.saved_at) {
             None => Restored::Stale(Staleness::ClockBack),
             Some(age) if age >= timeout => Restored::Stale(Staleness::TooOld { age_ticks: age }),
             Some(age) => Restored::Resumed { age_ticks: age },
         };
         if let Some(age) = now.since(saved.saved_at) {
-            c.braked(saved.winch_rate_m_s, age.saturating_sub(1));
+            self.braked(saved.winch_rate_m_s, age.saturating_sub(1));
         }
         match outcome {
             Restored::Resumed { age_ticks } => {
-                coast(&mut c.spin, age_ticks.saturating_sub(1), &c.cfg);
+                coast(&mut self.spin, age_ticks.saturating_sub(1), &self.cfg);
                 info!("restored: resumed after {} ticks", age_ticks);
             }
             Restored::Stale(_) | Restored::Damaged(_) => {
-                c.mode = held_mode(saved.mode);
-                c.held(now, StopReason::StaleSnapshot);
+                self.mode = held_mode(saved.mode);
+                self.held(now, StopReason::StaleSnapshot);
             }
         }
-        (c, outcome)
+        outcome
     }
 
     /// The limiter's rate after `ticks` of braking from `rate_m_s` at the acceleration

@@ -193,7 +193,8 @@ pub struct Kept {
 
 impl Kept {
     /// The store over all of the kept RAM, as the reset left it; `None` when the range is
-    /// not whole pages (it is).
+    /// not whole pages (it is). Always inlined, as `SnapshotStore::new`.
+    #[inline(always)]
     pub fn new(flash: KeptFlash) -> Option<Self> {
         let store = SnapshotStore::new(flash, 0..KEPT_FLASH_LEN as u32).ok()?;
         Some(Self { store })
@@ -224,14 +225,12 @@ impl Keeper for Kept {
     #[inline(never)]
     fn restore(
         &mut self,
-        config: ValidConfig,
+        config: &ValidConfig,
         now: Tick,
         length_m: f32,
         slot: &mut Option<Controller>,
     ) -> Restored {
-        let (controller, restored) = block_on(self.store.restore(config, now, length_m));
-        *slot = Some(controller);
-        restored
+        Controller::restore(slot, config, block_on(self.store.load()), now, length_m)
     }
 
     fn cut_power_after(&mut self, bytes: u32) {

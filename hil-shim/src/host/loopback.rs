@@ -71,14 +71,12 @@ impl Keeper for RamKeeper {
 
     fn restore(
         &mut self,
-        config: ValidConfig,
+        config: &ValidConfig,
         now: Tick,
         length_m: f32,
         slot: &mut Option<Controller>,
     ) -> Restored {
-        let (controller, restored) = block_on(self.store.restore(config, now, length_m));
-        *slot = Some(controller);
-        restored
+        Controller::restore(slot, config, block_on(self.store.load()), now, length_m)
     }
 
     fn cut_power_after(&mut self, bytes: u32) {

@@ -45,11 +45,11 @@ pub trait Keeper {
 
     /// The controller after a reset, for a first step at `now`, put into `slot`: restored
     /// from what was kept (`Controller::restore`; the tether at `length_m` when nothing
-    /// readable was). Into a slot, not returned: a 3 KB controller returned by value is
+    /// readable was). Into a slot, not returned: a 4 KB controller returned by value is
     /// copied through every frame on the way (the stack figures in BENCHMARKS.md).
     fn restore(
         &mut self,
-        config: ValidConfig,
+        config: &ValidConfig,
         now: Tick,
         length_m: f32,
         slot: &mut Option<Controller>,
@@ -73,14 +73,12 @@ impl Keeper for Forgetful {
 
     fn restore(
         &mut self,
-        config: ValidConfig,
+        config: &ValidConfig,
         now: Tick,
         length_m: f32,
         slot: &mut Option<Controller>,
     ) -> Restored {
-        let (controller, restored) = Controller::restore(config, &[], now, length_m);
-        *slot = Some(controller);
-        restored
+        Controller::restore(slot, config, &[], now, length_m)
     }
 
     fn cut_power_after(&mut self, _: u32) {}

@@ -333,9 +333,9 @@ impl Served {
         };
     }
 
-    /// Validates `configure`; when valid, a fresh controller replaces any previous one.
-    /// Never inlined: the new `Controller` (3 KB) passes through this frame, which
-    /// would otherwise sit in `serve`'s on every sensor message.
+    /// Validates `configure`; when valid, a fresh controller replaces any previous one,
+    /// built in its slot (`Controller::configure`). Never inlined: what validating
+    /// takes stays out of `serve`'s frame on every sensor message.
     #[inline(never)]
     fn configure(&mut self, configure: &ConfigureMessage) -> ConfiguredMessage {
         let length = configure.initial_length_m;
@@ -350,7 +350,7 @@ impl Served {
             })
         } else {
             configure.config.validate().map(|valid| {
-                self.controller = Some(Controller::new(valid, length));
+                Controller::configure(&mut self.controller, &valid, length);
             })
         };
         self.configured(outcome)
@@ -379,9 +379,14 @@ impl Served {
         restore: &RestoreMessage,
         keeper: &mut K,
     ) -> Result<Restored, ConfiguredMessage> {
-        let valid = check_length(restore.length_m, "length_m")
-            .and_then(|()| restore.config.validate())
-            .map_err(|error| self.configured(Err(error)))?;
+        // Borrowed from the result, not moved out of it: each move of the configuration
+        // is a copy in this frame.
+        let checked =
+            check_length(restore.length_m, "length_m").and_then(|()| restore.config.validate());
+        let valid = match &checked {
+            Ok(valid) => valid,
+            Err(error) => return Err(self.configured(Err(*error))),
+        };
         let restored = keeper.restore(valid, restore.tick, restore.length_m, &mut self.controller);
         self.restores = self.restores.saturating_add(1);
         self.last_restore = Some(restored);

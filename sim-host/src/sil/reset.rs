@@ -8,7 +8,7 @@
 //! that save after a chosen number of bytes: the tick's records and decisions are lost
 //! with it (an engage accepted in that tick is neither flown nor reported, and the
 //! ground sends it again). While the computer is off the runner stops the reel; at
-//! power-on the computer restores from the flash (`SnapshotStore::restore`), which
+//! power-on the computer restores from the flash (`SnapshotStore::load`, `Controller::restore`), which
 //! resumes, or holds with its reason logged, and sends the restored ring: the ground
 //! drops records it already has by their sequence number (a damaged snapshot starts a
 //! new log, numbered from 0, whose records all go down).
@@ -115,8 +115,12 @@ impl FlightComputer for OnBoard {
         records: &mut Vec<Record>,
     ) -> Result<Option<Restored>, Self::Error> {
         self.flash_mut().power_on();
-        let (controller, restored) = block_on(self.store.restore(self.config, now, length_m));
-        self.controller = controller;
+        let mut slot = None;
+        let bytes = block_on(self.store.load());
+        let restored = Controller::restore(&mut slot, &self.config, bytes, now, length_m);
+        if let Some(controller) = slot {
+            self.controller = controller;
+        }
         self.send(records, matches!(restored, Restored::Damaged(_)));
         Ok(Some(restored))
     }

@@ -19,22 +19,28 @@ fn main() -> ! {
             core::hint::spin_loop();
         }
     };
-    let mut controller = Controller::new(cfg, black_box(7_000.0));
+    let mut slot = Some(Controller::new(cfg, black_box(7_000.0)));
     let mut bytes = [0u8; SNAPSHOT_MAX_LEN];
     let mut tick = black_box(0u64);
     loop {
-        let inputs: Inputs = black_box(Inputs::default());
-        black_box(controller.step(Tick::new(tick), &inputs));
-        if let Ok(n) = controller.save(Tick::new(tick), &mut bytes) {
-            let at = black_box(n);
-            if let Some(b) = bytes.get_mut(at % SNAPSHOT_MAX_LEN) {
-                *b ^= black_box(0u8);
+        if let Some(controller) = slot.as_mut() {
+            let inputs: Inputs = black_box(Inputs::default());
+            black_box(controller.step(Tick::new(tick), &inputs));
+            if let Ok(n) = controller.save(Tick::new(tick), &mut bytes) {
+                let at = black_box(n);
+                if let Some(b) = bytes.get_mut(at % SNAPSHOT_MAX_LEN) {
+                    *b ^= black_box(0u8);
+                }
             }
         }
-        let (restored, outcome) =
-            Controller::restore(cfg, black_box(&bytes), Tick::new(tick), black_box(7_000.0));
+        let outcome = Controller::restore(
+            &mut slot,
+            &cfg,
+            black_box(&bytes),
+            Tick::new(tick),
+            black_box(7_000.0),
+        );
         black_box(outcome);
-        controller = restored;
         tick = tick.wrapping_add(1);
     }
 }

@@ -32,8 +32,7 @@ use embedded_storage_async::nor_flash::{
 use sequential_storage::cache::{Cache, Uncached};
 use sequential_storage::map::{MapConfig, MapConfigError, MapStorage};
 
-use super::{Restored, SNAPSHOT_MAX_LEN, SaveError};
-use crate::config::ValidConfig;
+use super::{SNAPSHOT_MAX_LEN, SaveError};
 use crate::controller::Controller;
 use crate::time::Tick;
 
@@ -88,6 +87,10 @@ impl<S: NorFlash> SnapshotStore<S> {
     ///
     /// # Errors
     /// [`MapConfigError`] when the range is not aligned or too small.
+    ///
+    /// Always inlined, so that a caller putting the store into its place builds it
+    /// there: returned, its 7 KB of buffers pass through the caller's frame.
+    #[inline(always)]
     pub fn new(flash: S, range: Range<u32>) -> Result<Self, MapConfigError> {
         let config = MapConfig::try_new(range)?;
         Ok(Self {
@@ -116,20 +119,18 @@ impl<S: NorFlash> SnapshotStore<S> {
             .map_err(StoreError::Flash)
     }
 
-    /// The controller after a reset ([`Controller::restore`]) from the stored snapshot;
-    /// none stored, or a flash that cannot be read, is a damaged snapshot
-    /// ([`Restored::Damaged`] with `Truncated`).
-    pub async fn restore(
-        &mut self,
-        cfg: ValidConfig,
-        now: Tick,
-        length_m: f32,
-    ) -> (Controller, Restored) {
-        let bytes = match self.map.fetch_item::<&[u8]>(&mut self.buffer, &KEY).await {
+    /// The stored snapshot's bytes, for [`Controller::restore`] after a reset; empty
+    /// when none is stored or the flash cannot be read (a damaged snapshot,
+    /// [`Restored::Damaged`](super::Restored::Damaged) with `Truncated`).
+    ///
+    /// The bytes and not the restored controller: restoring after this future has
+    /// completed keeps the future's frame and the restore's off the stack at the same
+    /// time (on a target, 936 and 736 bytes: BENCHMARKS.md, firmware stack).
+    pub async fn load(&mut self) -> &[u8] {
+        match self.map.fetch_item::<&[u8]>(&mut self.buffer, &KEY).await {
             Ok(Some(bytes)) => bytes,
             Ok(None) | Err(_) => &[],
-        };
-        Controller::restore(cfg, bytes, now, length_m)
+        }
     }
 
     /// The flash (to cut its power, or read it).

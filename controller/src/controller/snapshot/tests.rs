@@ -8,6 +8,13 @@ use crate::log::CommandLog;
 use proptest::prelude::*;
 use std::vec::Vec;
 
+/// [`Controller::restore`] into an empty slot: the controller and what it found.
+fn restore(cfg: ValidConfig, bytes: &[u8], now: Tick, length_m: f32) -> (Controller, Restored) {
+    let mut slot = None;
+    let restored = Controller::restore(&mut slot, &cfg, bytes, now, length_m);
+    (slot.expect("restore fills the slot"), restored)
+}
+
 /// A plant around the controller: a 7000 km orbit (e = 0.01) uplinked at tick 0, a spin
 /// of 0.5 rad/s measured every tick, a winch that follows the commands with an encoder
 /// reading the true length, a tension of 100 N.
@@ -131,7 +138,7 @@ fn maneuver_reset_resumes_and_finishes() {
     let bytes = saved(&ctl, plant.tick - 1);
     let before: Vec<Record> = ctl.log.ring.iter().copied().collect();
     plant.brake(5, 2.0);
-    let (mut back, restored) = Controller::restore(cfg(), &bytes, Tick::new(plant.tick), 1.0);
+    let (mut back, restored) = restore(cfg(), &bytes, Tick::new(plant.tick), 1.0);
     assert_eq!(restored, Restored::Resumed { age_ticks: 6 });
     assert_eq!(back.mode(), ctl.mode());
     let mut log = records(&mut back.log);
@@ -202,7 +209,7 @@ fn resumed_spin_law() {
         .rate_rad_s;
     let bytes = saved(&ctl, plant.tick - 1);
     plant.brake(4, 100.0);
-    let (mut back, restored) = Controller::restore(cfg(), &bytes, Tick::new(plant.tick), 1.0);
+    let (mut back, restored) = restore(cfg(), &bytes, Tick::new(plant.tick), 1.0);
     assert_eq!(restored, Restored::Resumed { age_ticks: 5 });
     let out = plant.step(&mut back, None);
     assert_eq!(out.mode, ctl.mode());
@@ -229,7 +236,7 @@ fn stale_snapshot_holds_with_reason() {
         (s + 20, Staleness::TooOld { age_ticks: 20 }),
         (s - 1, Staleness::ClockBack),
     ] {
-        let (mut back, restored) = Controller::restore(cfg(), &bytes, Tick::new(now), 1.0);
+        let (mut back, restored) = restore(cfg(), &bytes, Tick::new(now), 1.0);
         assert_eq!(restored, Restored::Stale(staleness));
         assert_eq!(back.mode(), Mode::Hold);
         let log = records(&mut back.log);
@@ -240,7 +247,7 @@ fn stale_snapshot_holds_with_reason() {
         assert_eq!(last.sequence, before.last().unwrap().sequence + 1);
         assert!(last.true_anomaly_rad.is_finite());
     }
-    let (_, fresh) = Controller::restore(cfg(), &bytes, Tick::new(s + 19), 1.0);
+    let (_, fresh) = restore(cfg(), &bytes, Tick::new(s + 19), 1.0);
     assert_eq!(fresh, Restored::Resumed { age_ticks: 19 });
 }
 
@@ -254,7 +261,7 @@ fn other_config_and_safe_mode() {
         tether_max_m: 12_000.0,
         ..Config::default()
     };
-    let (back, restored) = Controller::restore(
+    let (back, restored) = restore(
         other.validate().unwrap(),
         &bytes,
         Tick::new(plant.tick),
@@ -268,7 +275,7 @@ fn other_config_and_safe_mode() {
     let mut safe = ctl.clone();
     safe.mode = Mode::Safe;
     let bytes = saved(&safe, plant.tick - 1);
-    let (back, _) = Controller::restore(cfg(), &bytes, Tick::new(plant.tick + 100), 1.0);
+    let (back, _) = restore(cfg(), &bytes, Tick::new(plant.tick + 100), 1.0);
     assert_eq!(back.mode(), Mode::Safe);
 }
 
@@ -282,7 +289,7 @@ fn damaged_snapshot_holds_with_reason() {
     let bytes = saved(&ctl, plant.tick - 1);
     let now = Tick::new(plant.tick);
     let check = |b: &[u8]| {
-        let (mut back, restored) = Controller::restore(cfg(), b, now, 6_500.0);
+        let (mut back, restored) = restore(cfg(), b, now, 6_500.0);
         assert!(matches!(restored, Restored::Damaged(_)), "{restored:?}");
         assert_eq!(back.mode(), Mode::Hold);
         assert_eq!(back.winch.length_m(), 6_500.0);
@@ -373,7 +380,7 @@ proptest! {
         }
         let s = plant.tick - 1;
         let bytes = saved(&ctl, s);
-        let (back, restored) = Controller::restore(cfg(), &bytes, Tick::new(s), 1.0);
+        let (back, restored) = restore(cfg(), &bytes, Tick::new(s), 1.0);
         prop_assert_eq!(restored, Restored::Resumed { age_ticks: 0 });
         prop_assert_eq!(saved(&back, s), bytes);
         prop_assert_eq!(back.mode(), ctl.mode());
@@ -404,7 +411,7 @@ fn update_in_conversion_at_save_is_dropped() {
     plant.step(&mut ctl, None);
     let bytes = saved(&ctl, plant.tick - 1);
     let mut other = Plant { ..plant };
-    let (mut back, restored) = Controller::restore(cfg(), &bytes, Tick::new(plant.tick), 1.0);
+    let (mut back, restored) = restore(cfg(), &bytes, Tick::new(plant.tick), 1.0);
     assert_eq!(restored, Restored::Resumed { age_ticks: 1 });
     records(&mut back.log);
     records(&mut ctl.log);

@@ -535,7 +535,7 @@ impl Keeper for Counting {
 
     fn restore(
         &mut self,
-        config: tether_controller::ValidConfig,
+        config: &tether_controller::ValidConfig,
         now: Tick,
         length_m: f32,
         slot: &mut Option<Controller>,

@@ -1,6 +1,8 @@
 //! The store over a flash whose power is cut at every byte of a save.
 
 use super::*;
+use crate::config::ValidConfig;
+use crate::controller::Restored;
 use crate::config::Config;
 use crate::input::{Inputs, Reading, Telecommand, TetherReading};
 use crate::mode::Mode;
@@ -50,10 +52,18 @@ fn bytes_of(ctl: &Controller, now: u64) -> Vec<u8> {
     b[..n].to_vec()
 }
 
+/// What `s` restores for a first step at tick `now` (the tether at 1 m when nothing is
+/// readable): the controller and what it found.
+fn restore(s: &mut SnapshotStore<Flash>, now: u64) -> (Controller, Restored) {
+    let mut slot = None;
+    let restored = Controller::restore(&mut slot, &cfg(), block_on(s.load()), Tick::new(now), 1.0);
+    (slot.expect("restore fills the slot"), restored)
+}
+
 /// The snapshot a store restores for tick `now`, as bytes (saved again at `now`).
 fn restored_bytes(flash: Flash, now: u64) -> (Vec<u8>, Restored) {
     let mut s = store(flash);
-    let (ctl, restored) = block_on(s.restore(cfg(), Tick::new(now), 1.0));
+    let (ctl, restored) = restore(&mut s, now);
     (bytes_of(&ctl, now), restored)
 }
 
@@ -110,7 +120,7 @@ fn a_cut_save_leaves_the_previous_snapshot() {
             flash.power_on();
             let mut s = store(flash);
             let now = earlier as u64;
-            let (back, restored) = block_on(s.restore(cfg(), Tick::new(now), 1.0));
+            let (back, restored) = restore(&mut s, now);
             let ok = match restored {
                 Restored::Resumed { age_ticks: 1 } => {
                     bytes_of(&back, now - 1) == snapshots[earlier - 1]
@@ -148,7 +158,7 @@ fn safe_mode_survives_a_stored_reset() {
     let mut s = store(Flash::new());
     block_on(s.save(&ctl, Tick::new(10))).unwrap();
     let mut s = store(s.into_flash());
-    let (back, restored) = block_on(s.restore(cfg(), Tick::new(500), 1.0));
+    let (back, restored) = restore(&mut s, 500);
     assert_eq!(back.mode(), Mode::Safe);
     assert!(matches!(restored, Restored::Stale(_)));
 }
