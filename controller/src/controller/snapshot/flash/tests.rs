@@ -1,9 +1,9 @@
 //! The store over a flash whose power is cut at every byte of a save.
 
 use super::*;
+use crate::config::Config;
 use crate::config::ValidConfig;
 use crate::controller::Restored;
-use crate::config::Config;
 use crate::input::{Inputs, Reading, Telecommand, TetherReading};
 use crate::mode::Mode;
 use std::boxed::Box;
