@@ -321,6 +321,27 @@ fn damaged_snapshot_holds_with_reason() {
     );
 }
 
+/// A snapshot checksummed as its writer would, whose last log record does not decode
+/// (its sync word broken), is damaged, and none of its records reach the new log: the
+/// records are decoded straight into the controller's ring, so a restore that kept the
+/// ones before the bad one, or the saved sequence counter, would mix two logs.
+#[test]
+fn snapshot_with_a_bad_record_starts_a_new_log() {
+    let (ctl, plant) = mid_maneuver(100);
+    assert!(ctl.log.len() >= 2, "{} records", ctl.log.len());
+    let mut b = saved(&ctl, plant.tick - 1);
+    let n = b.len() - 4;
+    b[n - RECORD_LEN] ^= 0xff;
+    let crc = CRC32.checksum(&b[..n]).to_le_bytes();
+    b[n..].copy_from_slice(&crc);
+    let (mut back, restored) = restore(cfg(), &b, Tick::new(plant.tick), 6_500.0);
+    assert_eq!(restored, Restored::Damaged(DecodeError::BadSync));
+    let log = records(&mut back.log);
+    assert_eq!(log.len(), 1);
+    assert_eq!(log[0].reason, Reason::Stop(StopReason::DamagedSnapshot));
+    assert_eq!(log[0].sequence, 0);
+}
+
 /// The largest snapshot (a full log ring) fits [`SNAPSHOT_MAX_LEN`] exactly, and a
 /// shorter buffer is refused with the size needed.
 #[test]
