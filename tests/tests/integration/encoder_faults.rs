@@ -8,6 +8,8 @@
 //! planted: a command 2.5 m past what the winch can stop from; measured with the
 //! limiter as it is: at most 1e-4 m).
 
+use tether_controller::StopReason;
+use tether_controller::log::Reason;
 use tether_sim::outcome::Outcome;
 use tether_sim::scenario::{self, FaultKind, TimedFault};
 use tether_sim::sil::{Flight, RunOptions, fly};
@@ -78,8 +80,11 @@ fn stop_reason(f: &Flight) -> Option<String> {
     }
 }
 
-/// 30 s of encoder silence (300 ticks against a 10-tick timeout): the law stops on
-/// StaleLength within the timeout of the silence's start, and the winch stays inside.
+/// 30 s of encoder silence from tick F = 12 000 (300 ticks against a 10-tick timeout):
+/// the last reading arrives at F − 1 with age 0, so the length is fresh while its age is
+/// below T = `length_timeout_ticks` and the law stops on StaleLength at exactly tick
+/// F − 1 + T (not one tick earlier: `<` against `<=` in the age test), with the winch
+/// inside its limits.
 #[test]
 fn encoder_silence_stops_the_law_inside_the_limits() {
     let f = fly_with_fault(FaultKind::EncoderDropout, 1_200.0, 30.0, 0.0);
@@ -90,10 +95,18 @@ fn encoder_silence_stops_the_law_inside_the_limits() {
         "{}",
         f.outcome
     );
-    let Outcome::LawStopped { t_s, .. } = f.outcome else {
-        unreachable!()
-    };
-    assert!((1_200.0..=1_201.1).contains(&t_s), "stopped at {t_s} s");
+    let timeout = u64::from(
+        scenario::builtin("realistic-winch")
+            .expect("built-in")
+            .controller
+            .length_timeout_ticks,
+    );
+    let stale = f
+        .records
+        .iter()
+        .find(|r| r.reason == Reason::Stop(StopReason::StaleLength))
+        .map(|r| r.tick.count());
+    assert_eq!(stale, Some(12_000 - 1 + timeout));
 }
 
 /// A NaN reading stops the law at once (NonFinite) and never starts motion.

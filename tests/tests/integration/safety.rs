@@ -44,6 +44,16 @@ fn first(flight: &Flight, reason: Reason) -> Option<f64> {
         .map(|r| r.tick.count() as f64 * flight.tick_s)
 }
 
+/// The tick of the first record with `reason` at or after tick `from`.
+fn first_tick_after(flight: &Flight, reason: Reason, from: u64) -> Option<u64> {
+    flight
+        .records
+        .iter()
+        .map(|r| (r.tick.count(), r.reason))
+        .find(|&(tick, r)| r == reason && tick >= from)
+        .map(|(tick, _)| tick)
+}
+
 /// After a stop the mode is hold and the commanded reel speed falls monotonically to zero
 /// (the winch cannot stop faster than its acceleration limit), then stays there.
 fn assert_holds_after(f: &Flight, s: &Scenario, from_s: f64, until_s: f64) {
@@ -68,42 +78,47 @@ fn assert_holds_after(f: &Flight, s: &Scenario, from_s: f64, until_s: f64) {
     }
 }
 
-/// α lost for 300 s in the middle of a transition: the controller notices within its 2 s
-/// timeout, logs `Stop(StaleAlpha)` and holds the length for the rest of the dropout.
+/// α lost for 300 s from tick F = 28 000 (2 800 s), in the middle of a transition. The
+/// last reading arrives at tick F − 1 with age L (`alpha_latency_ticks`, taken at
+/// F − 1 − L) and no random dropout before it (probability set to 0), so the estimate is
+/// fresh while its age is below T = `alpha_timeout_ticks`: `Stop(StaleAlpha)` is logged
+/// at exactly tick F − 1 − L + T, not one tick earlier (`<` against `<=` in the age test)
+/// nor later, and the length is held for the rest of the dropout.
 #[test]
 fn raise_stale_alpha_holds_the_tether() {
     let mut s = raise(3_600.0);
+    s.sensors.alpha_dropout_probability = 0.0;
     s.faults
         .push(fault(FaultKind::AlphaDropout, 2_800.0, 300.0, 0.0));
     let f = flown(&s);
-    let at = f
-        .records
-        .iter()
-        .filter(|r| r.reason == Reason::Stop(StopReason::StaleAlpha))
-        .map(|r| r.tick.count() as f64 * f.tick_s)
-        .find(|t| *t > 2_000.0)
-        .expect("stale α logged");
-    assert!(
-        (2_800.0..=2_803.0).contains(&at),
-        "stale α logged at {at} s"
+    let from = (2_800.0 / f.tick_s).round() as u64;
+    let taken = from - 1 - u64::from(s.sensors.alpha_latency_ticks);
+    let stale = first_tick_after(&f, Reason::Stop(StopReason::StaleAlpha), from);
+    assert_eq!(
+        stale,
+        Some(taken + u64::from(s.controller.alpha_timeout_ticks))
     );
+    let at = stale.expect("stale α logged") as f64 * f.tick_s;
     assert_holds_after(&f, &s, at, 3_100.0);
 }
 
-/// No orbit update for longer than the 600 s timeout: `Stop(StaleOrbit)` is logged when
-/// the timeout runs out and the tether is held.
+/// No orbit update after the one at tick 0 (the loss starts at 1 s, before the next
+/// uplink): the orbit's age counts from its arrival, so `Stop(StaleOrbit)` is logged at
+/// exactly tick `orbit_timeout_ticks` (6 000, 600 s), not one tick earlier or later, and
+/// the tether is held.
 #[test]
 fn raise_stale_orbit_holds_the_tether() {
     let mut s = raise(1_800.0);
     s.controller.orbit_timeout_ticks = 6_000;
     s.faults.push(fault(FaultKind::OrbitLoss, 1.0, 0.0, 0.0));
     let f = flown(&s);
-    let at = first(&f, Reason::Stop(StopReason::StaleOrbit)).expect("stale orbit logged");
     assert!(
-        (599.0..=602.0).contains(&at),
-        "stale orbit logged at {at} s"
+        s.sensors.orbit_update_period_s == 0.0 || s.sensors.orbit_update_period_s > 1.0,
+        "an uplink falls before the loss"
     );
-    assert_holds_after(&f, &s, at, s.duration_s);
+    let stale = first_tick_after(&f, Reason::Stop(StopReason::StaleOrbit), 0);
+    assert_eq!(stale, Some(6_000));
+    assert_holds_after(&f, &s, 600.0, s.duration_s);
 }
 
 /// A tension reading above the limit sends the controller to safe mode on that tick, logged
