@@ -445,6 +445,59 @@ proptest! {
         }
     }
 
+    /// Frames whose header and payload are damaged and whose CRC is then recomputed, as
+    /// a faulty transmitter would send them: the CRC check passes, so what follows it
+    /// runs (version, kind, direction, body decoding, sequence), which random bytes never
+    /// reach (a 32-bit CRC passes by chance once in 2³²). None panics; each is rejected
+    /// for its content, never as `Crc`, `Framing` or `Truncated`, or accepted with the
+    /// sequence its header carries; a good frame sent after it with a sequence
+    /// well ahead is accepted. Catches a decoding path that trusts a checksummed frame.
+    #[test]
+    fn checksummed_damaged_frames_are_judged_on_content(
+        flips in proptest::collection::vec((any::<usize>(), 1_u8..=255), 1..4),
+        resize in prop_oneof![3 => Just(0_isize), 1 => -8_isize..8],
+    ) {
+        let mut out = [0_u8; ENCODED_LEN_MAX];
+        let len = encode_frame(&fixture::sensor(3), 3, &mut out).unwrap();
+        let mut raw = out[1..len - 1].to_vec();
+        let raw_len = cobs::decode_in_place(&mut raw).unwrap();
+        raw.truncate(raw_len - CRC_LEN);
+        let body_len = raw.len().saturating_add_signed(resize).max(HEADER_LEN);
+        raw.resize(body_len, 0x5a);
+        for (at, mask) in &flips {
+            let at = at % raw.len();
+            raw[at] ^= mask;
+        }
+        raw.extend_from_slice(&[0; CRC_LEN]);
+        Frame::new_unchecked(&mut raw[..]).fill_crc();
+        let mut stuffed = vec![0_u8; cobs::max_encoding_length(raw.len()) + 2];
+        let n = cobs::encode(&raw, &mut stuffed[1..]);
+        stuffed.truncate(n + 2);
+        let version = raw[0];
+        let sequence = u32::from_le_bytes(raw[2..6].try_into().unwrap());
+        let good = 1_u32 << 30;
+        let good_len = encode_frame(&fixture::sensor(u64::from(good)), good, &mut out).unwrap();
+        stuffed.extend_from_slice(&out[..good_len]);
+        let mut rx = target();
+        let verdicts = feed(&mut rx, &stuffed);
+        prop_assert_eq!(verdicts.len(), 2);
+        match &verdicts[0] {
+            Ok(received) => {
+                prop_assert_eq!(version, VERSION);
+                prop_assert_eq!(received.sequence, sequence);
+            }
+            Err(e) => prop_assert!(
+                !matches!(e, ReceiveError::Crc | ReceiveError::Framing | ReceiveError::Truncated),
+                "{:?}", e
+            ),
+        }
+        if verdicts[0].as_ref().is_ok_and(|r| r.sequence.wrapping_sub(good) < 1 << 31) {
+            prop_assert!(verdicts[1].is_err());
+        } else {
+            prop_assert!(verdicts[1].is_ok(), "{:?}", verdicts[1]);
+        }
+    }
+
     /// Good frames with garbage, cuts and bit flips in between: every accepted message is
     /// one that was sent, in sending order, and every intact frame after a gap is accepted.
     #[test]
