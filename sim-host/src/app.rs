@@ -1024,6 +1024,72 @@ mod tests {
         assert_eq!(sample_period_s(&s, Some(2.5)), 2.5);
     }
 
+    /// The README's table of outcomes is the code's: every outcome the product has is a
+    /// row, named by its `kind`, with the exit code it gives, and every row is one of
+    /// them; the sentence after the table names the other codes with their values.
+    /// Catches a new outcome missing from the table, or a code changed on one side only.
+    #[test]
+    fn readme_outcome_table_is_the_code() {
+        let readme = include_str!("../../README.md");
+        let table = readme
+            .split("### Outcomes and exit codes")
+            .nth(1)
+            .and_then(|rest| rest.split("\n\n").find(|p| p.starts_with("| outcome")))
+            .expect("the outcome table");
+        let rows: Vec<(String, u8)> = table
+            .lines()
+            .skip(2)
+            .map(|line| {
+                let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+                let kind = cells[1].trim_matches('`').to_owned();
+                (kind, cells[3].parse().expect("an exit code"))
+            })
+            .collect();
+        let prose = readme.split_whitespace().collect::<Vec<_>>().join(" ");
+        let (text, t_s) = (String::new, 1.0);
+        let outcomes = [
+            Outcome::Nominal,
+            Outcome::LawRefused {
+                maneuver: text(),
+                reason: text(),
+                t_s,
+            },
+            Outcome::LawStopped {
+                maneuver: text(),
+                reason: text(),
+                t_s,
+            },
+            Outcome::SafeMode {
+                reason: text(),
+                t_s,
+            },
+            Outcome::SurfaceReached { mass: text(), t_s },
+            Outcome::PlantStopped {
+                reason: text(),
+                t_s,
+            },
+            Outcome::AveragedStopped {
+                reason: text(),
+                t_s,
+            },
+            Outcome::Interrupted { t_s },
+        ];
+        let code: Vec<(String, u8)> = outcomes
+            .iter()
+            .map(|o| (o.kind().to_owned(), Finished::of(o).exit_code()))
+            .collect();
+        assert_eq!(rows, code);
+        for (value, words) in [
+            (exit_code::USAGE, "a usage error"),
+            (exit_code::INVALID_INPUT, "invalid input"),
+            (exit_code::IO, "an I/O failure"),
+            (exit_code::INTERNAL, "an internal error"),
+        ] {
+            let words = format!("{value} {words}");
+            assert!(prose.contains(&words), "{words}");
+        }
+    }
+
     /// A failure's exit code says what kind of failure it is: the input, the file
     /// system, or the product itself.
     #[test]
