@@ -51,8 +51,11 @@ use tether_controller::{Config, Restored, Tick};
 /// Why an exchange with the target failed.
 #[derive(Debug)]
 pub enum HostError {
-    /// The byte stream failed or timed out.
+    /// The byte stream failed.
     Io(io::Error),
+    /// No byte of the answer came within the stream's read timeout (the firmware stuck,
+    /// or QEMU starved of CPU on a loaded machine).
+    Silent,
     /// The sensor message could not be encoded.
     Encode(EncodeError),
     /// A frame from the target was rejected.
@@ -87,6 +90,11 @@ impl std::fmt::Display for HostError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Self::Io(error) => write!(f, "link I/O: {error}"),
+            Self::Silent => write!(
+                f,
+                "no answer from the target within the link's read timeout (the firmware \
+                 stuck, or QEMU starved of CPU)"
+            ),
             Self::Encode(error) => write!(f, "encoding the sensor message: {error}"),
             Self::BadAnswer(error) => write!(f, "answer from the target rejected: {error}"),
             Self::WrongTick { sent, answered } => write!(
@@ -299,7 +307,13 @@ impl<S: Read + Write> HostLink<S> {
     fn answer(&mut self) -> Result<Message, HostError> {
         let mut byte = [0_u8; 1];
         loop {
-            self.stream.read_exact(&mut byte)?;
+            // A read timeout is `WouldBlock` on Unix and `TimedOut` on Windows.
+            self.stream
+                .read_exact(&mut byte)
+                .map_err(|e| match e.kind() {
+                    io::ErrorKind::WouldBlock | io::ErrorKind::TimedOut => HostError::Silent,
+                    _ => HostError::Io(e),
+                })?;
             match self.rx.push(byte[0]) {
                 Some(Ok(Received { message, .. })) => return Ok(message),
                 None => {}

@@ -116,6 +116,33 @@ fn silent_target_is_an_io_error() {
     assert!(matches!(error, HostError::Io(ref e) if e.kind() == io::ErrorKind::UnexpectedEof));
 }
 
+/// A read that times out (`WouldBlock` from a socket's read timeout on Unix, `TimedOut`
+/// on Windows) is reported as a target that did not answer, not as "Resource
+/// temporarily unavailable (os error 11)", which a loaded machine's slow QEMU gave.
+#[test]
+fn read_timeout_is_a_silent_target() {
+    struct Slow(io::ErrorKind);
+    impl Read for Slow {
+        fn read(&mut self, _: &mut [u8]) -> io::Result<usize> {
+            Err(self.0.into())
+        }
+    }
+    impl Write for Slow {
+        fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
+            Ok(bytes.len())
+        }
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+    for kind in [io::ErrorKind::WouldBlock, io::ErrorKind::TimedOut] {
+        let mut link = HostLink::new(Slow(kind));
+        let error = link.exchange(Tick::new(0), &inputs(0)).unwrap_err();
+        assert!(matches!(error, HostError::Silent), "{kind:?}: {error:?}");
+        assert!(error.to_string().starts_with("no answer from the target"));
+    }
+}
+
 /// A configuration the target's `Config::validate` refuses comes back as the named field
 /// and problem; the target stays unconfigured and answers sensor messages with `Hold`
 /// (counted, and reported by the next accepted configuration).
