@@ -18,10 +18,10 @@ use crate::output::ulog;
 use crate::scenario::{self, Scenario};
 use crate::sil::{self, Flight, Row, RunOptions};
 use std::io::Write;
-use tether_controller::log::Header;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
+use tether_controller::log::Header;
 
 /// Process exit codes of `tether-sim` (the README and `--help` list them).
 pub mod exit_code {
