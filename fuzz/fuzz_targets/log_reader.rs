@@ -3,15 +3,15 @@
 //! The first byte picks the mode: the rest as it is, or (bit 0 set, to get past the
 //! CRCs) with the harness writing the right CRC into the header and into every whole
 //! record slot after it, and (bit 1 set) the sync word at the start of each slot first.
-//! Checked, beyond "no panic" of `Header::decode`, `RecordReader`, `Log::parse`,
-//! `inspect`, `inspect_json`, `export_csv` and `diff`:
+//! Checked, beyond "no panic" of `Header::decode`, `RecordReader`, `Log::parse`, the
+//! chunked `Stream`, `inspect`, `inspect_json`, `csv_row` and `diff`:
 //! - a decoded header encodes back to the first `HEADER_LEN` bytes;
 //! - the reader's items cover the bytes after the header exactly once, in order: a
 //!   record encodes back to the `RECORD_LEN` bytes where it was read; a damaged span
 //!   starts where the previous item ended, is not empty, and ends at the end of the
 //!   bytes or where the next record is read; `Truncated` only for a span that reaches
 //!   the end with fewer than `RECORD_LEN` bytes at its start;
-//! - `Log::parse` keeps the same records and damage;
+//! - `Log::parse` and `Stream` (in chunks of 53 bytes) keep the same records and damage;
 //! - the CSV has one row per record below its header row; a log does not differ from
 //!   itself (`diff`, `compare`).
 #![no_main]
@@ -20,7 +20,10 @@ use libfuzzer_sys::fuzz_target;
 use tether_controller::log::{
     DecodeError, HEADER_LEN, Header, RECORD_LEN, RecordReader, SYNC, checksum,
 };
-use tether_sim::logbook::{Log, compare, diff, export_csv, inspect, inspect_json};
+use std::io::Cursor;
+use tether_sim::logbook::{
+    CSV_HEADER, Log, Stream, compare, csv_row, diff, inspect, inspect_json, inspect_stream,
+};
 
 /// Writes the sync word (if `sync`) and the CRC of the header and of every whole record
 /// slot after it.
@@ -104,14 +107,25 @@ fuzz_target!(|input: &[u8]| {
     assert_eq!(log.records.len(), records.len());
     assert_eq!(log.damage, damage);
     assert_eq!(log.header.encode(), header.encode());
-    let _ = inspect(&log);
-    let _ = inspect_json(&log);
-    let csv = export_csv(&log);
+    let stream = || Stream::new(Cursor::new(data), "log".to_owned(), 53).expect("the header decoded");
+    let mut csv = CSV_HEADER.to_owned();
+    let mut streamed = Vec::new();
+    let (i, details) = inspect_stream(stream(), |r| {
+        streamed.push(*r);
+        csv_row(&mut csv, r, header.tick_period_us);
+    })
+    .expect("bytes in memory read");
+    assert_eq!(streamed, log.records, "the stream keeps the records of the parse");
+    assert_eq!(details.damage, log.damage, "the stream keeps the damage of the parse");
+    let _ = inspect(&i);
+    let _ = inspect_json(&i);
     assert_eq!(
         csv.lines().count(),
         records.len() + 1,
         "one CSV row per record"
     );
-    assert_eq!(diff(&log, &log, false), None, "a log differs from itself");
-    assert!(compare(&log, &log).identical);
+    let side = || (Cursor::new(data), "log".to_owned());
+    let c = compare(side(), side(), false, 53).expect("bytes in memory read");
+    assert_eq!(diff(&c), None, "a log differs from itself");
+    assert!(c.identical);
 });

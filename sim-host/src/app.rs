@@ -668,54 +668,88 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<(), AppError> {
     writer.flush().map_err(io(path))
 }
 
+/// Bytes of output `log export` gathers before writing them out.
+const OUT_BATCH: usize = 1 << 16;
+
 /// `tether-sim log ...`: `-q` prints errors and the verdict line only, `-v` adds every
 /// decision, gap, transition and damaged span (`inspect`), every differing field
 /// (`diff`), and what was read and written (`export`, `plot`, on stderr).
 fn log(cmd: &LogCommand, verbosity: Verbosity) -> Result<Finished, AppError> {
     match cmd {
         LogCommand::Inspect { file, json } => {
-            let log = Log::read(file)?;
+            // In bounded memory: one pass; `-v`'s decisions found as the records pass.
+            let mut decisions = Vec::new();
+            let stream = logbook::Stream::open(file, logbook::CHUNK)?;
+            let mut events =
+                events::EventFinder::new(f64::from(stream.header().tick_period_us) * 1e-6);
+            let verbose = verbosity == Verbosity::Verbose && !*json;
+            let (i, details) = logbook::inspect_stream(stream, |r| {
+                if verbose {
+                    decisions.extend(events.push(r));
+                }
+            })?;
             let text = match verbosity {
-                _ if *json => logbook::inspect_json(&log),
-                Verbosity::Quiet => format!("{}: {}\n", file.display(), logbook::verdict(&log)),
-                Verbosity::Normal => logbook::inspect(&log),
+                _ if *json => logbook::inspect_json(&i),
+                Verbosity::Quiet => format!("{}: {}\n", file.display(), logbook::verdict(&i)),
+                Verbosity::Normal => logbook::inspect(&i),
                 Verbosity::Verbose => {
-                    logbook::inspect(&log)
-                        + &logbook::details(&log)
-                        + &events::listing(&log.records, log.tick_s())
+                    logbook::inspect(&i)
+                        + &logbook::details(&details)
+                        + &events::listing_of(i.records, &decisions)
                 }
             };
             emit(&text)?;
         }
         LogCommand::Export { file, ulog, .. } => {
-            let log = Log::read(file)?;
-            if *ulog {
-                let name = file.display().to_string();
+            // In bounded memory: the records written out a batch at a time as they are read.
+            let stream = logbook::Stream::open(file, logbook::CHUNK)?;
+            let header = *stream.header();
+            let tick_s = f64::from(header.tick_period_us) * 1e-6;
+            let name = file.display().to_string();
+            let mut encoder = ulog.then(|| {
                 let about = ulog::About {
                     scenario: &name,
                     outcome: "command log only (no run outcome)",
                 };
-                emit_bytes(&ulog::encode(
-                    about,
-                    &log.header,
-                    &log.records,
-                    &[],
-                    log.tick_s(),
-                ))?;
-            } else {
-                emit(&logbook::export_csv(&log))?;
+                ulog::Encoder::new(about, &header, tick_s)
+            });
+            let mut csv = String::new();
+            if encoder.is_none() {
+                csv.push_str(logbook::CSV_HEADER);
+            }
+            let mut written = Ok(());
+            let (i, details) = logbook::inspect_stream(stream, |r| {
+                if let Some(e) = encoder.as_mut() {
+                    e.record(r);
+                } else {
+                    logbook::csv_row(&mut csv, r, header.tick_period_us);
+                }
+                if written.is_ok()
+                    && csv.len() + encoder.as_ref().map_or(0, |e| e.pending()) >= OUT_BATCH
+                {
+                    written = match encoder.as_mut() {
+                        Some(e) => emit_bytes(&e.take()),
+                        None => emit(&std::mem::take(&mut csv)),
+                    };
+                }
+            })?;
+            written?;
+            match encoder {
+                Some(e) => emit_bytes(&e.finish())?,
+                None => emit(&csv)?,
             }
             say(
                 verbosity,
                 &format!(
                     "exported {} records of {} ({})",
-                    log.records.len(),
+                    i.records,
                     file.display(),
-                    logbook::verdict(&log)
+                    logbook::verdict(&i)
                 ),
             );
-            if let Some(damaged) = log.damaged(file) {
-                return Err(damaged.into());
+            if !details.damage.is_empty() {
+                let damage = details.damage;
+                return Err(logbook::LogError::Damaged { path: name, damage }.into());
             }
         }
         LogCommand::Plot { file, out } => {
@@ -744,19 +778,18 @@ fn log(cmd: &LogCommand, verbosity: Verbosity) -> Result<Finished, AppError> {
             }
         }
         LogCommand::Diff { a, b, json } => {
-            let (a, b) = (Log::read(a)?, Log::read(b)?);
-            let differ = !logbook::compare(&a, &b).identical;
+            let all = *json || verbosity == Verbosity::Verbose;
+            let c = logbook::compare_files(a, b, all)?;
             if *json {
-                emit(&logbook::diff_json(&a, &b))?;
+                emit(&logbook::diff_json(&c))?;
             } else {
-                let all = verbosity == Verbosity::Verbose;
-                let text = logbook::diff(&a, &b, all).unwrap_or_else(|| "identical".to_owned());
+                let text = logbook::diff(&c).unwrap_or_else(|| "identical".to_owned());
                 match verbosity {
                     Verbosity::Quiet => emit(&format!("{}\n", text.lines().next().unwrap_or("")))?,
                     Verbosity::Normal | Verbosity::Verbose => emit(&format!("{text}\n"))?,
                 }
             }
-            if differ {
+            if !c.identical {
                 return Ok(Finished::NotNominal);
             }
         }

@@ -10,9 +10,9 @@
 mod commands;
 /// `diff`: two logs compared byte for byte.
 mod diff;
-/// `export`: every record as CSV.
+/// `export`: a record as a CSV row.
 mod export;
-/// Sequence gaps and ticks that go back.
+/// How a sequence gap reads.
 mod gaps;
 /// `inspect`: the log's header, counts, extremes and decisions as text.
 mod inspect;
@@ -25,14 +25,21 @@ mod read;
 /// The transitions of the bang-bang laws and their switching-phase errors.
 mod switching;
 
-pub use commands::{commanded_rates, rate_extremes, ticks_covered};
-pub use diff::{Change, Comparison, FieldDifference, RecordDifference, compare, diff, diff_json};
-pub use export::export_csv;
-pub use gaps::{Gap, gaps, tick_steps_back};
-pub use inspect::{Inspection, details, inspect, inspect_json, inspection, verdict};
+pub use commands::{RateExtremes, commanded_rates, ticks_covered};
+pub use diff::{
+    Change, Comparison, FieldDifference, RecordDifference, compare, compare_files, diff, diff_json,
+};
+pub use export::{CSV_HEADER, csv_row};
+pub use gaps::Gap;
+pub use inspect::{
+    Details, Inspection, Inspector, details, inspect, inspect_json, inspect_stream, inspection,
+    verdict,
+};
 pub use names::{fault_names, mode_name, reason_name, seconds};
-pub use read::{Log, LogError, Streamed, describe_damage};
+pub use read::{CHUNK, Item, Log, LogError, Stream, Streamed, describe_damage};
 pub use switching::{Switch, SwitchFinder, switches};
 
+#[cfg(test)]
+mod corpus;
 #[cfg(test)]
 mod tests;

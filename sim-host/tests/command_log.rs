@@ -171,7 +171,7 @@ fn no_fault_at_boot_and_the_averaging_condition_is_no_fault() {
                 log.records.len() - 1,
                 "{name}: all but the boot record"
             );
-            assert!(logbook::inspect(&log).contains(&format!(
+            assert!(logbook::inspect(&inspection).contains(&format!(
                 "spin-too-slow in {slow} of {} records",
                 log.records.len()
             )));

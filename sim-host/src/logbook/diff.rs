@@ -1,8 +1,9 @@
-use super::Log;
 use super::layout::{Field, header_fields, record_fields, value};
-use super::{mode_name, reason_name, seconds};
+use super::{CHUNK, Item, LogError, Stream, mode_name, reason_name, seconds};
 use serde::Serialize;
-use std::collections::VecDeque;
+use std::collections::BTreeMap;
+use std::io::{BufReader, Read, Seek, SeekFrom};
+use std::path::Path;
 use tether_controller::log::{Damage, HEADER_LEN, RECORD_LEN, Record};
 
 /// Record differences listed in full by default; the rest are counted (`-v` lists all).
@@ -141,180 +142,384 @@ fn before(x: u32, y: u32) -> bool {
     x != y && y.wrapping_sub(x) < 1 << 31
 }
 
-/// The bytes of record `i` of `log`.
-fn record_bytes(log: &Log, i: usize) -> &[u8] {
-    let at = log.offsets[i];
-    log.bytes.get(at..at + RECORD_LEN).unwrap_or(&[])
+/// Bytes read at a time where the diff reads spans back.
+const PIECE: usize = 64 * 1024;
+
+/// One log being compared: its bytes (read back where the damaged spans are) and name.
+struct Side<R> {
+    source: R,
+    name: String,
 }
 
-/// The bytes of a damaged span.
-fn span_bytes<'l>(log: &'l Log, d: &Damage) -> &'l [u8] {
-    log.bytes.get(d.start..d.end).unwrap_or(&[])
+impl<R: Read + Seek> Side<R> {
+    fn io(&self) -> impl Fn(std::io::Error) -> LogError + '_ {
+        |source| LogError::Io {
+            path: self.name.clone(),
+            source,
+        }
+    }
+
+    /// Reads up to `buf.len()` bytes from `at` (fewer only at the end).
+    fn read_at(&mut self, at: usize, buf: &mut [u8]) -> Result<usize, LogError> {
+        self.source
+            .seek(SeekFrom::Start(at as u64))
+            .map_err(self.io())?;
+        let mut n = 0;
+        while n < buf.len() {
+            match self.source.read(&mut buf[n..]) {
+                Ok(0) => break,
+                Ok(k) => n += k,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(e) => return Err((self.io())(e)),
+            }
+        }
+        Ok(n)
+    }
+
+    /// The FNV-1a digest of the bytes of `d` (equal spans have equal digests; equal
+    /// digests are checked byte for byte by [`same_bytes`]).
+    fn digest(&mut self, d: &Damage) -> Result<u64, LogError> {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut buf = vec![0u8; PIECE.min(d.end - d.start)];
+        let mut at = d.start;
+        while at < d.end {
+            let want = (d.end - at).min(buf.len());
+            let n = self.read_at(at, &mut buf[..want])?;
+            for &b in &buf[..n] {
+                h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+            }
+            if n < want {
+                break;
+            }
+            at += n;
+        }
+        Ok(h)
+    }
+
+    /// The bytes of `d`, a span of one record's length.
+    fn record_bytes(&mut self, d: &Damage) -> Result<Vec<u8>, LogError> {
+        let mut buf = vec![0u8; d.end - d.start];
+        let n = self.read_at(d.start, &mut buf)?;
+        buf.truncate(n);
+        Ok(buf)
+    }
 }
 
-/// The records aligned by sequence number: merged in the order of the logs, a record
-/// whose sequence the other log reaches later is only in its own log.
-fn align_records(a: &Log, b: &Log, out: &mut Vec<RecordDifference>) -> usize {
-    let (mut i, mut j, mut same) = (0, 0, 0);
-    let period = a.header.tick_period_us;
-    let only = |log: &Log, k: usize, change| {
-        let r = &log.records[k];
-        let at = Some(log.offsets[k]);
-        let in_a = change == Change::OnlyInA;
+/// Whether span `x` of `a` holds the bytes of span `y` of `b`.
+fn same_bytes<R: Read + Seek>(
+    a: &mut Side<R>,
+    x: &Damage,
+    b: &mut Side<R>,
+    y: &Damage,
+) -> Result<bool, LogError> {
+    if x.end - x.start != y.end - y.start {
+        return Ok(false);
+    }
+    let (mut p, mut q) = (vec![0u8; PIECE], vec![0u8; PIECE]);
+    let mut done = 0;
+    while done < x.end - x.start {
+        let want = (x.end - x.start - done).min(PIECE);
+        let n = a.read_at(x.start + done, &mut p[..want])?;
+        let m = b.read_at(y.start + done, &mut q[..want])?;
+        if n != m || p[..n] != q[..m] {
+            return Ok(false);
+        }
+        if n < want {
+            break;
+        }
+        done += n;
+    }
+    Ok(true)
+}
+
+/// Whether two logs are identical byte for byte.
+fn identical<R: Read + Seek>(a: &mut Side<R>, b: &mut Side<R>) -> Result<bool, LogError> {
+    let (mut p, mut q) = (vec![0u8; PIECE], vec![0u8; PIECE]);
+    let mut at = 0;
+    loop {
+        let n = a.read_at(at, &mut p)?;
+        let m = b.read_at(at, &mut q)?;
+        if n != m || p[..n] != q[..m] {
+            return Ok(false);
+        }
+        if n < PIECE {
+            return Ok(true);
+        }
+        at += n;
+    }
+}
+
+/// The bytes of damaged spans of one record's length, by offset.
+type SpanBytes = BTreeMap<usize, Vec<u8>>;
+
+/// A damaged span and the digest of its bytes.
+type Spans = Vec<(Damage, u64)>;
+
+/// The damaged spans of `mine` without a byte-identical span (in order) in `theirs`,
+/// and the bytes of each of those spans of one record's length, by offset.
+fn unmatched<R: Read + Seek>(
+    mine: &Spans,
+    me: &mut Side<R>,
+    theirs: &Spans,
+    them: &mut Side<R>,
+) -> Result<(Vec<Damage>, SpanBytes), LogError> {
+    let mut left: Vec<&(Damage, u64)> = theirs.iter().collect();
+    let (mut out, mut records) = (Vec::new(), BTreeMap::new());
+    'spans: for (d, digest) in mine {
+        for k in 0..left.len() {
+            let (t, their_digest) = left[k];
+            if their_digest == digest && same_bytes(me, d, them, t)? {
+                left.remove(k);
+                continue 'spans;
+            }
+        }
+        if d.end - d.start == RECORD_LEN {
+            records.insert(d.start, me.record_bytes(d)?);
+        }
+        out.push(*d);
+    }
+    Ok((out, records))
+}
+
+/// The next valid record of a stream: its offset, the record and its bytes.
+fn next_record<R: Read>(
+    stream: &mut Stream<R>,
+) -> Result<Option<(usize, Record, [u8; RECORD_LEN])>, LogError> {
+    while let Some(item) = stream.next_item()? {
+        if let Item::Record { at, record, bytes } = item {
+            return Ok(Some((at, record, bytes)));
+        }
+    }
+    Ok(None)
+}
+
+/// The record differences kept: the first `shown` in the order of the logs (by the
+/// first offset either log has, then in the order they were found), and the count of
+/// each kind.
+struct Listing {
+    shown: usize,
+    found: u64,
+    kept: BTreeMap<(Option<usize>, u64), RecordDifference>,
+    counts: [usize; 5],
+}
+
+impl Listing {
+    fn add(&mut self, r: RecordDifference) {
+        self.counts[r.change as usize] += 1;
+        self.kept.insert((r.a_offset.or(r.b_offset), self.found), r);
+        self.found += 1;
+        if self.kept.len() > self.shown {
+            self.kept.pop_last();
+        }
+    }
+
+    fn count(&self, c: Change) -> usize {
+        self.counts[c as usize]
+    }
+}
+
+/// A damaged span as the diff names it.
+fn span_text(d: &Damage) -> String {
+    format!("bytes {}..{} ({})", d.start, d.end, d.error)
+}
+
+/// Compares two logs, read in chunks of `chunk` bytes: the header field by field, the
+/// records by sequence number (a record only in one log is named once, not as a shift
+/// of every later one), the damaged spans by their bytes; the first 20 record
+/// differences listed, or every one when `all`. Memory is flat in the logs' length:
+/// what grows is the damaged spans' list and the differences listed.
+///
+/// # Errors
+/// [`LogError`] when a log cannot be read or its header is damaged.
+pub fn compare<R: Read + Seek>(
+    (a, a_name): (R, String),
+    (b, b_name): (R, String),
+    all: bool,
+    chunk: usize,
+) -> Result<Comparison, LogError> {
+    let mut a = Side {
+        source: a,
+        name: a_name,
+    };
+    let mut b = Side {
+        source: b,
+        name: b_name,
+    };
+    let sa = Stream::new(&mut a.source, a.name.clone(), chunk)?;
+    let (a_period, a_head) = (sa.header().tick_period_us, sa.header_bytes().to_vec());
+    let (a_spans, a_records, a_bytes) = {
+        let read = sa.for_each(|_| {})?;
+        (read.damage, read.records, read.file_bytes)
+    };
+    let sb = Stream::new(&mut b.source, b.name.clone(), chunk)?;
+    let (b_period, b_head) = (sb.header().tick_period_us, sb.header_bytes().to_vec());
+    let (b_spans, b_records, b_bytes) = {
+        let read = sb.for_each(|_| {})?;
+        (read.damage, read.records, read.file_bytes)
+    };
+    let digests = |side: &mut Side<R>, spans: Vec<Damage>| -> Result<Spans, LogError> {
+        spans
+            .into_iter()
+            .map(|d| Ok((d, side.digest(&d)?)))
+            .collect()
+    };
+    let (a_spans, b_spans) = (digests(&mut a, a_spans)?, digests(&mut b, b_spans)?);
+    let (a_damaged, mut a_damaged_records) = unmatched(&a_spans, &mut a, &b_spans, &mut b)?;
+    let (b_damaged, mut b_damaged_records) = unmatched(&b_spans, &mut b, &a_spans, &mut a)?;
+    let identical = identical(&mut a, &mut b)?;
+    let header = compare_fields(Some(&a_head), Some(&b_head), &header_fields());
+
+    let mut listing = Listing {
+        shown: if all { usize::MAX } else { SHOWN },
+        found: 0,
+        kept: BTreeMap::new(),
+        counts: [0; 5],
+    };
+    a.source.seek(SeekFrom::Start(0)).map_err(a.io())?;
+    b.source.seek(SeekFrom::Start(0)).map_err(b.io())?;
+    let mut sa = Stream::new(&mut a.source, a.name.clone(), chunk)?;
+    let mut sb = Stream::new(&mut b.source, b.name.clone(), chunk)?;
+    let (mut x, mut y) = (next_record(&mut sa)?, next_record(&mut sb)?);
+    let mut records_same = 0;
+    // A record only in one log, or (a damaged span of the other log at its offset, not
+    // matched by bytes) that span compared field by field with it.
+    let only = |at: usize, r: &Record, bytes: &[u8], in_a: bool, damaged: Option<Vec<u8>>| {
+        let (period, holder) = if in_a {
+            (a_period, "a")
+        } else {
+            (b_period, "b")
+        };
+        let what = describe(r, period);
+        let Some(theirs) = damaged else {
+            return RecordDifference {
+                change: if in_a {
+                    Change::OnlyInA
+                } else {
+                    Change::OnlyInB
+                },
+                sequence: Some(r.sequence),
+                a_offset: in_a.then_some(at),
+                b_offset: (!in_a).then_some(at),
+                what,
+                fields: Vec::new(),
+            };
+        };
+        let (spans, other_change) = if in_a {
+            (&b_damaged, Change::DamagedInB)
+        } else {
+            (&a_damaged, Change::DamagedInA)
+        };
+        let span = spans.iter().find(|d| d.start == at).copied();
+        let text = span.map_or_else(String::new, |d| span_text(&d));
+        let fields = if in_a {
+            compare_fields(Some(bytes), Some(&theirs), &record_fields())
+        } else {
+            compare_fields(Some(&theirs), Some(bytes), &record_fields())
+        };
         RecordDifference {
-            change,
+            change: other_change,
             sequence: Some(r.sequence),
-            a_offset: at.filter(|_| in_a),
-            b_offset: at.filter(|_| !in_a),
-            what: describe(r, log.header.tick_period_us),
-            fields: Vec::new(),
+            a_offset: Some(at),
+            b_offset: Some(at),
+            what: format!("{text}; {holder} has {what}"),
+            fields,
         }
     };
-    while i < a.records.len() || j < b.records.len() {
-        let (x, y) = (a.records.get(i), b.records.get(j));
-        match (x, y) {
-            (Some(x), Some(y)) if x.sequence == y.sequence => {
-                let (bx, by) = (record_bytes(a, i), record_bytes(b, j));
-                if bx == by {
-                    same += 1;
+    loop {
+        match (&x, &y) {
+            (Some((i, p, bp)), Some((j, q, bq))) if p.sequence == q.sequence => {
+                if bp == bq {
+                    records_same += 1;
                 } else {
-                    out.push(RecordDifference {
+                    listing.add(RecordDifference {
                         change: Change::Changed,
-                        sequence: Some(x.sequence),
-                        a_offset: Some(a.offsets[i]),
-                        b_offset: Some(b.offsets[j]),
-                        what: describe(x, period),
-                        fields: compare_fields(Some(bx), Some(by), &record_fields()),
+                        sequence: Some(p.sequence),
+                        a_offset: Some(*i),
+                        b_offset: Some(*j),
+                        what: describe(p, a_period),
+                        fields: compare_fields(Some(bp), Some(bq), &record_fields()),
                     });
                 }
-                (i, j) = (i + 1, j + 1);
+                (x, y) = (next_record(&mut sa)?, next_record(&mut sb)?);
             }
-            (Some(x), Some(y)) if before(x.sequence, y.sequence) => {
-                out.push(only(a, i, Change::OnlyInA));
-                i += 1;
+            (Some((i, p, bp)), Some((_, q, _))) if before(p.sequence, q.sequence) => {
+                listing.add(only(*i, p, bp, true, b_damaged_records.remove(i)));
+                x = next_record(&mut sa)?;
             }
-            (Some(_), None) => {
-                out.push(only(a, i, Change::OnlyInA));
-                i += 1;
+            (Some((i, p, bp)), None) => {
+                listing.add(only(*i, p, bp, true, b_damaged_records.remove(i)));
+                x = next_record(&mut sa)?;
             }
-            (_, Some(_)) => {
-                out.push(only(b, j, Change::OnlyInB));
-                j += 1;
+            (_, Some((j, q, bq))) => {
+                listing.add(only(*j, q, bq, false, a_damaged_records.remove(j)));
+                y = next_record(&mut sb)?;
             }
             (None, None) => break,
         }
     }
-    same
-}
-
-/// The damaged spans of `log` without a byte-identical span (in order) in `other`; a
-/// span of one record's length is compared field by field with the record `other` has
-/// only there (same offset), so a flipped bit reads as the field it changed.
-fn damage_differences(
-    log: &Log,
-    other: &Log,
-    in_a: bool,
-    records: &mut [RecordDifference],
-) -> Vec<RecordDifference> {
-    let mut theirs: VecDeque<&[u8]> = other.damage.iter().map(|d| span_bytes(other, d)).collect();
-    let mut out = Vec::new();
-    for d in &log.damage {
-        let bytes = span_bytes(log, d);
-        if let Some(k) = theirs.iter().position(|t| *t == bytes) {
-            theirs.remove(k);
-            continue;
-        }
-        let what = format!("bytes {}..{} ({})", d.start, d.end, d.error);
-        let (change, counterpart) = if in_a {
-            (Change::DamagedInA, Change::OnlyInB)
-        } else {
-            (Change::DamagedInB, Change::OnlyInA)
-        };
-        // The record the other log has in this span's place, if it is only there.
-        let paired = (d.end - d.start == RECORD_LEN)
-            .then(|| {
-                records.iter_mut().find(|r| {
-                    r.change == counterpart
-                        && (if in_a { r.b_offset } else { r.a_offset }) == Some(d.start)
-                })
-            })
-            .flatten();
-        let Some(record) = paired else {
-            out.push(RecordDifference {
-                change,
-                sequence: None,
-                a_offset: in_a.then_some(d.start),
-                b_offset: (!in_a).then_some(d.start),
-                what,
-                fields: Vec::new(),
-            });
-            continue;
-        };
-        let theirs = other.bytes.get(d.start..d.end);
-        let fields = if in_a {
-            compare_fields(Some(bytes), theirs, &record_fields())
-        } else {
-            compare_fields(theirs, Some(bytes), &record_fields())
-        };
-        record.change = change;
-        record.what = format!(
-            "{what}; {} has {}",
-            if in_a { "b" } else { "a" },
-            record.what
-        );
-        if in_a {
-            record.a_offset = Some(d.start);
-        } else {
-            record.b_offset = Some(d.start);
-        }
-        record.fields = fields;
+    // The spans no record of the other log was paired with, a's then b's.
+    let paired = |d: &Damage, left: &SpanBytes| {
+        d.end - d.start == RECORD_LEN && !left.contains_key(&d.start)
+    };
+    for (d, in_a) in a_damaged
+        .iter()
+        .filter(|d| !paired(d, &a_damaged_records))
+        .map(|d| (d, true))
+        .chain(
+            b_damaged
+                .iter()
+                .filter(|d| !paired(d, &b_damaged_records))
+                .map(|d| (d, false)),
+        )
+    {
+        listing.add(RecordDifference {
+            change: if in_a {
+                Change::DamagedInA
+            } else {
+                Change::DamagedInB
+            },
+            sequence: None,
+            a_offset: in_a.then_some(d.start),
+            b_offset: (!in_a).then_some(d.start),
+            what: span_text(d),
+            fields: Vec::new(),
+        });
     }
-    out
-}
-
-/// Compares two logs: the header field by field, the records by sequence number (a
-/// record only in one log is named once, not as a shift of every later one), the
-/// damaged spans by their bytes.
-pub fn compare(a: &Log, b: &Log) -> Comparison {
-    compare_listing(a, b, SHOWN)
-}
-
-/// [`compare`], listing the first `shown` record differences.
-fn compare_listing(a: &Log, b: &Log, shown: usize) -> Comparison {
-    let header = compare_fields(
-        a.bytes.get(..HEADER_LEN),
-        b.bytes.get(..HEADER_LEN),
-        &header_fields(),
-    );
-    let mut records = Vec::new();
-    let records_same = align_records(a, b, &mut records);
-    let mut damaged = damage_differences(a, b, true, &mut records);
-    damaged.extend(damage_differences(b, a, false, &mut records));
-    records.extend(damaged);
-    let count = |c: Change| records.iter().filter(|r| r.change == c).count();
-    let (changed, only_in_a, only_in_b) = (
-        count(Change::Changed),
-        count(Change::OnlyInA),
-        count(Change::OnlyInB),
-    );
-    let damaged = count(Change::DamagedInA) + count(Change::DamagedInB);
-    // In the order of the logs: by the first offset either log has.
-    records.sort_by_key(|r| r.a_offset.or(r.b_offset));
-    records.truncate(shown);
-    Comparison {
-        identical: a.bytes == b.bytes,
-        a_bytes: a.bytes.len(),
-        b_bytes: b.bytes.len(),
-        a_records: a.records.len(),
-        b_records: b.records.len(),
+    Ok(Comparison {
+        identical,
+        a_bytes,
+        b_bytes,
+        a_records,
+        b_records,
         header,
         records_same,
-        changed,
-        only_in_a,
-        only_in_b,
-        damaged,
-        records,
-    }
+        changed: listing.count(Change::Changed),
+        only_in_a: listing.count(Change::OnlyInA),
+        only_in_b: listing.count(Change::OnlyInB),
+        damaged: listing.count(Change::DamagedInA) + listing.count(Change::DamagedInB),
+        records: listing.kept.into_values().collect(),
+    })
+}
+
+/// [`compare`] of two log files, read in chunks of 1 MiB.
+///
+/// # Errors
+/// [`LogError`] when a file cannot be read or its header is damaged (a's first).
+pub fn compare_files(a: &Path, b: &Path, all: bool) -> Result<Comparison, LogError> {
+    let open = |path: &Path| -> Result<(BufReader<std::fs::File>, String), LogError> {
+        let name = path.display().to_string();
+        let io = |source| LogError::Io {
+            path: name.clone(),
+            source,
+        };
+        let mut file = BufReader::new(std::fs::File::open(path).map_err(io)?);
+        Stream::new(&mut file, name.clone(), HEADER_LEN)?;
+        file.rewind().map_err(io)?;
+        Ok((file, name))
+    };
+    let a = open(a)?;
+    let b = open(b)?;
+    compare(a, b, all, CHUNK)
 }
 
 /// Where a record difference is, as text: `byte 228`, `byte 436 in a, 488 in b`.
@@ -327,10 +532,9 @@ fn place(r: &RecordDifference) -> String {
     }
 }
 
-/// The differences between two logs as text (the first 20 records, or every one when
-/// `all`); `None` when they are identical byte for byte.
-pub fn diff(a: &Log, b: &Log, all: bool) -> Option<String> {
-    let c = compare_listing(a, b, if all { usize::MAX } else { SHOWN });
+/// The differences between two logs as text (the record differences `c` lists); `None`
+/// when they are identical byte for byte.
+pub fn diff(c: &Comparison) -> Option<String> {
     if c.identical {
         return None;
     }
@@ -379,7 +583,7 @@ pub fn diff(a: &Log, b: &Log, all: bool) -> Option<String> {
     Some(s.trim_end().to_owned())
 }
 
-/// The comparison as JSON (every record difference).
-pub fn diff_json(a: &Log, b: &Log) -> String {
-    serde_json::to_string_pretty(&compare_listing(a, b, usize::MAX)).unwrap_or_default() + "\n"
+/// The comparison as JSON.
+pub fn diff_json(c: &Comparison) -> String {
+    serde_json::to_string_pretty(c).unwrap_or_default() + "\n"
 }

@@ -1,11 +1,12 @@
 use super::{
-    Gap, Log, fault_names, gaps, mode_name, rate_extremes, reason_name, seconds, switches,
-    tick_steps_back,
+    Gap, Log, LogError, RateExtremes, Stream, Switch, SwitchFinder, fault_names, mode_name,
+    reason_name, seconds,
 };
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use tether_controller::log::{FORMAT_VERSION, Header, RECORD_LEN, Reason, Record};
+use tether_controller::Tick;
+use tether_controller::log::{Damage, FORMAT_VERSION, Header, RECORD_LEN, Reason, Record};
 use tether_controller::{Faults, StopReason};
 
 /// What `log inspect` reports, as text ([`inspect`]) or JSON ([`inspect_json`]). `f32`
@@ -148,67 +149,175 @@ pub struct Switching {
     pub worst_error_rad: f64,
 }
 
-/// The report of a log.
+/// The report of a log in memory.
 pub fn inspection(log: &Log) -> Inspection {
-    let h = log.header;
-    let (by_command, by_mode, by_reason) = counts(&log.records);
-    Inspection {
-        format_version: FORMAT_VERSION,
-        record_len: RECORD_LEN,
-        build: String::from_utf8_lossy(&h.build_id)
-            .trim_end_matches('\0')
-            .to_owned(),
-        header: HeaderFields::of(&h),
-        file_bytes: log.bytes.len(),
-        records: log.records.len(),
-        damage: log
-            .damage
-            .iter()
-            .map(|d| DamageSpan {
-                start: d.start,
-                end: d.end,
-                error: d.error.to_string(),
-            })
-            .collect(),
-        dropped_before: h.dropped_before,
-        span: span(log),
-        gaps: gap_counts(&log.records),
-        by_command,
-        by_mode,
-        by_reason,
-        rate_m_s: rate_extremes(&log.records, &log.header),
-        length_m: extremes(log.records.iter().map(|r| r.length_m)),
-        faults_seen: fault_names(Faults(
-            log.records.iter().fold(0, |f, r| f | r.faults.0) & !Faults::SPIN_TOO_SLOW,
-        )),
-        spin_too_slow_records: log
-            .records
-            .iter()
-            .filter(|r| r.faults.contains(Faults::SPIN_TOO_SLOW))
-            .count(),
-        stale_alpha_stops: log
-            .records
-            .iter()
-            .filter(|r| matches!(r.reason, Reason::Stop(StopReason::StaleAlpha)))
-            .count(),
-        switching: switching(&log.records),
+    let mut inspector = Inspector::new(&log.header);
+    for r in &log.records {
+        inspector.push(r);
+    }
+    inspector.finish(log.bytes.len(), &log.damage).0
+}
+
+/// What `-v` adds to the report ([`details`]): every damaged span, sequence gap and
+/// switching transition.
+#[derive(Debug, Clone)]
+pub struct Details {
+    /// The damaged spans.
+    pub damage: Vec<Damage>,
+    /// Sequence gaps: (sequence expected, sequence found) wherever records were lost, or
+    /// repeated or out of order.
+    pub gaps: Vec<(u32, u32)>,
+    /// The transitions of the bang-bang laws.
+    pub switches: Vec<Switch>,
+    /// Tick period, µs.
+    pub tick_period_us: u32,
+}
+
+/// The report of a log whose records are pushed one at a time, in file order (a log
+/// read in bounded memory): counts, extremes and the last record are kept, and the
+/// sequence gaps and transitions (what `-v` lists).
+#[derive(Debug, Clone)]
+pub struct Inspector {
+    header: Header,
+    records: usize,
+    ticks: Option<(Tick, Tick)>,
+    previous: Option<(Tick, u32)>,
+    tick_steps_back: usize,
+    gaps: Vec<(u32, u32)>,
+    by_command: Counts,
+    by_mode: Counts,
+    by_reason: Counts,
+    rates: RateExtremes,
+    length_m: Option<(f32, f32)>,
+    faults: u16,
+    spin_too_slow: usize,
+    stale_alpha: usize,
+    switches: SwitchFinder,
+}
+
+impl Inspector {
+    /// The report of a log of `header`, before its first record.
+    pub fn new(header: &Header) -> Self {
+        Self {
+            header: *header,
+            records: 0,
+            ticks: None,
+            previous: None,
+            tick_steps_back: 0,
+            gaps: Vec::new(),
+            by_command: Counts::new(),
+            by_mode: Counts::new(),
+            by_reason: Counts::new(),
+            rates: RateExtremes::new(header),
+            length_m: None,
+            faults: 0,
+            spin_too_slow: 0,
+            stale_alpha: 0,
+            switches: SwitchFinder::default(),
+        }
+    }
+
+    /// Takes the next record of the log.
+    pub fn push(&mut self, r: &Record) {
+        self.records += 1;
+        self.ticks = Some(self.ticks.map_or((r.tick, r.tick), |(lo, hi)| {
+            (lo.min(r.tick), hi.max(r.tick))
+        }));
+        if let Some((tick, sequence)) = self.previous {
+            self.tick_steps_back += usize::from(r.tick < tick);
+            if r.sequence != sequence.wrapping_add(1) {
+                self.gaps.push((sequence.wrapping_add(1), r.sequence));
+            }
+        }
+        self.previous = Some((r.tick, r.sequence));
+        *self
+            .by_command
+            .entry(r.command.name().to_owned())
+            .or_default() += 1;
+        *self
+            .by_mode
+            .entry(mode_name(r.mode_code).to_owned())
+            .or_default() += 1;
+        *self.by_reason.entry(reason_name(&r.reason)).or_default() += 1;
+        self.rates.push(r);
+        let l = r.length_m;
+        self.length_m = Some(
+            self.length_m
+                .map_or((l, l), |(lo, hi)| (lo.min(l), hi.max(l))),
+        );
+        self.faults |= r.faults.0;
+        self.spin_too_slow += usize::from(r.faults.contains(Faults::SPIN_TOO_SLOW));
+        self.stale_alpha += usize::from(matches!(r.reason, Reason::Stop(StopReason::StaleAlpha)));
+        self.switches.push(r);
+    }
+
+    /// The report and its details, for a file of `file_bytes` with `damage`.
+    pub fn finish(self, file_bytes: usize, damage: &[Damage]) -> (Inspection, Details) {
+        let h = self.header;
+        let switches = self.switches.finish();
+        let inspection = Inspection {
+            format_version: FORMAT_VERSION,
+            record_len: RECORD_LEN,
+            build: String::from_utf8_lossy(&h.build_id)
+                .trim_end_matches('\0')
+                .to_owned(),
+            header: HeaderFields::of(&h),
+            file_bytes,
+            records: self.records,
+            damage: damage
+                .iter()
+                .map(|d| DamageSpan {
+                    start: d.start,
+                    end: d.end,
+                    error: d.error.to_string(),
+                })
+                .collect(),
+            dropped_before: h.dropped_before,
+            span: self.ticks.map(|(first, last)| Span {
+                first_tick: first.count(),
+                last_tick: last.count(),
+                duration_s: seconds(last.saturating_since(first), h.tick_period_us),
+                tick_steps_back: self.tick_steps_back,
+            }),
+            gaps: gap_counts(&self.gaps),
+            by_command: self.by_command,
+            by_mode: self.by_mode,
+            by_reason: self.by_reason,
+            rate_m_s: self.rates.finish(),
+            length_m: self.length_m,
+            faults_seen: fault_names(Faults(self.faults & !Faults::SPIN_TOO_SLOW)),
+            spin_too_slow_records: self.spin_too_slow,
+            stale_alpha_stops: self.stale_alpha,
+            switching: switching(&switches),
+        };
+        let details = Details {
+            damage: damage.to_vec(),
+            gaps: self.gaps,
+            switches,
+            tick_period_us: h.tick_period_us,
+        };
+        (inspection, details)
     }
 }
 
-fn span(log: &Log) -> Option<Span> {
-    let first = log.records.iter().map(|r| r.tick).min()?;
-    let last = log.records.iter().map(|r| r.tick).max()?;
-    let ticks = last.saturating_since(first);
-    Some(Span {
-        first_tick: first.count(),
-        last_tick: last.count(),
-        duration_s: seconds(ticks, log.header.tick_period_us),
-        tick_steps_back: tick_steps_back(&log.records),
-    })
+/// [`Inspector`] over a log read in chunks of `chunk` bytes, and each record handed to
+/// `each` as well.
+///
+/// # Errors
+/// [`LogError::Io`] when the bytes cannot be read.
+pub fn inspect_stream<R: std::io::Read>(
+    stream: Stream<R>,
+    mut each: impl FnMut(&Record),
+) -> Result<(Inspection, Details), LogError> {
+    let mut inspector = Inspector::new(stream.header());
+    let read = stream.for_each(|r| {
+        inspector.push(r);
+        each(r);
+    })?;
+    Ok(inspector.finish(read.file_bytes, &read.damage))
 }
 
-fn gap_counts(records: &[Record]) -> Gaps {
-    let all = gaps(records);
+fn gap_counts(all: &[(u32, u32)]) -> Gaps {
     let (lost, back) = all
         .iter()
         .map(|&g| Gap::of(g))
@@ -225,21 +334,8 @@ fn gap_counts(records: &[Record]) -> Gaps {
 
 type Counts = BTreeMap<String, u64>;
 
-fn counts(records: &[Record]) -> (Counts, Counts, Counts) {
-    let (mut command, mut mode, mut reason) = (Counts::new(), Counts::new(), Counts::new());
-    for r in records {
-        *command.entry(r.command.name().to_owned()).or_default() += 1;
-        *mode.entry(mode_name(r.mode_code).to_owned()).or_default() += 1;
-        *reason.entry(reason_name(&r.reason)).or_default() += 1;
-    }
-    (command, mode, reason)
-}
-
-fn switching(records: &[Record]) -> Option<Switching> {
-    let errors: Vec<f64> = switches(records)
-        .iter()
-        .map(|s| s.error_rad.abs())
-        .collect();
+fn switching(switches: &[Switch]) -> Option<Switching> {
+    let errors: Vec<f64> = switches.iter().map(|s| s.error_rad.abs()).collect();
     (!errors.is_empty()).then(|| Switching {
         transitions: errors.len(),
         mean_error_rad: errors.iter().sum::<f64>() / errors.len() as f64,
@@ -247,22 +343,14 @@ fn switching(records: &[Record]) -> Option<Switching> {
     })
 }
 
-fn extremes(values: impl Iterator<Item = f32>) -> Option<(f32, f32)> {
-    values.fold(None, |acc, v| match acc {
-        None => Some((v, v)),
-        Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
-    })
-}
-
 /// The `log inspect` report as JSON.
-pub fn inspect_json(log: &Log) -> String {
-    serde_json::to_string_pretty(&inspection(log)).unwrap_or_default() + "\n"
+pub fn inspect_json(i: &Inspection) -> String {
+    serde_json::to_string_pretty(i).unwrap_or_default() + "\n"
 }
 
 /// The `log inspect` verdict in one line (what `-q` prints): whether the log is complete,
 /// its records and span, records lost and the faults seen.
-pub fn verdict(log: &Log) -> String {
-    let i = inspection(log);
+pub fn verdict(i: &Inspection) -> String {
     let state = if i.damage.is_empty() {
         "complete".to_owned()
     } else {
@@ -284,18 +372,18 @@ pub fn verdict(log: &Log) -> String {
 
 /// What `-v` adds to the report: every damaged span, every sequence gap and every
 /// switching transition with its error.
-pub fn details(log: &Log) -> String {
+pub fn details(details: &Details) -> String {
     let mut s = String::new();
-    if !log.damage.is_empty() {
+    if !details.damage.is_empty() {
         let _ = writeln!(s, "damaged spans");
-        for d in &log.damage {
+        for d in &details.damage {
             let _ = writeln!(s, "  bytes {}..{}  {}", d.start, d.end, d.error);
         }
     }
-    let all = gaps(&log.records);
+    let all = &details.gaps;
     if !all.is_empty() {
         let _ = writeln!(s, "sequence gaps (expected → found)");
-        for &(expected, found) in &all {
+        for &(expected, found) in all {
             let what = match Gap::of((expected, found)) {
                 Gap::Lost(n) => format!("{n} records lost"),
                 Gap::Back => "step back".to_owned(),
@@ -303,14 +391,14 @@ pub fn details(log: &Log) -> String {
             let _ = writeln!(s, "  {expected:>10} → {found:<10}  {what}");
         }
     }
-    let sw = switches(&log.records);
+    let sw = &details.switches;
     if !sw.is_empty() {
         let _ = writeln!(s, "transitions (start, mode, midpoint phase, error)");
-        for t in &sw {
+        for t in sw {
             let _ = writeln!(
                 s,
                 "  t = {:>12} s  {:<16} {} {:>8.4} rad  error {:>8.4} rad",
-                seconds(t.start_tick, log.header.tick_period_us),
+                seconds(t.start_tick, details.tick_period_us),
                 mode_name(t.mode_code),
                 t.phase,
                 t.mid_rad,
@@ -322,11 +410,10 @@ pub fn details(log: &Log) -> String {
 }
 
 /// The `log inspect` report as text.
-pub fn inspect(log: &Log) -> String {
-    let i = inspection(log);
+pub fn inspect(i: &Inspection) -> String {
     let mut s = String::new();
-    header_lines(&mut s, &i);
-    file_lines(&mut s, &i);
+    header_lines(&mut s, i);
+    file_lines(&mut s, i);
     let counts = [
         ("by command", &i.by_command),
         ("by mode", &i.by_mode),
@@ -338,7 +425,7 @@ pub fn inspect(log: &Log) -> String {
             let _ = writeln!(s, "  {n:>8}  {k}");
         }
     }
-    value_lines(&mut s, &i);
+    value_lines(&mut s, i);
     s
 }
 

@@ -2,15 +2,13 @@ use tether_controller::log::{
     Damage, DecodeError, HEADER_LEN, Header, RECORD_LEN, Record, RecordReader,
 };
 
-/// A log read into memory: every valid record, and every damaged span by byte range.
+/// A log in memory (a run's own log, before it is written): every valid record, and every damaged span by byte range.
 #[derive(Debug, Clone)]
 pub struct Log {
     /// The header.
     pub header: Header,
     /// The valid records, in file order.
     pub records: Vec<Record>,
-    /// The byte offset of each record in the file (parallel to `records`).
-    pub offsets: Vec<usize>,
     /// The damaged spans, in file order: bytes that hold no valid record (a record that
     /// failed its sync word, CRC or a field check, up to the next valid record; a file
     /// that ends inside a record).
@@ -78,56 +76,24 @@ impl Log {
     /// The header's decode error (a damaged record is not an error here).
     pub fn parse(bytes: &[u8]) -> Result<Self, DecodeError> {
         let (header, reader) = RecordReader::new(bytes)?;
-        let (mut records, mut offsets, mut damage) = (Vec::new(), Vec::new(), Vec::new());
-        // The reader takes a valid record at the current offset and moves on by its
-        // length, or skips a damaged span to its end.
-        let mut at = HEADER_LEN;
+        let (mut records, mut damage) = (Vec::new(), Vec::new());
         for item in reader {
             match item {
-                Ok(record) => {
-                    records.push(record);
-                    offsets.push(at);
-                    at += RECORD_LEN;
-                }
-                Err(span) => {
-                    at = span.end;
-                    damage.push(span);
-                }
+                Ok(record) => records.push(record),
+                Err(span) => damage.push(span),
             }
         }
         Ok(Self {
             header,
             records,
-            offsets,
             damage,
             bytes: bytes.to_vec(),
         })
     }
 
-    /// Reads and decodes a log file.
-    ///
-    /// # Errors
-    /// [`LogError`] when the file cannot be read or its header is damaged.
-    pub fn read(path: &std::path::Path) -> Result<Self, LogError> {
-        let name = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|source| LogError::Io {
-            path: name.clone(),
-            source,
-        })?;
-        Self::parse(&bytes).map_err(|error| LogError::Header { path: name, error })
-    }
-
     /// Whether every byte after the header belongs to a valid record.
     pub fn is_complete(&self) -> bool {
         self.damage.is_empty()
-    }
-
-    /// [`LogError::Damaged`] for this log read from `path`, if it has damage.
-    pub fn damaged(&self, path: &std::path::Path) -> Option<LogError> {
-        (!self.is_complete()).then(|| LogError::Damaged {
-            path: path.display().to_string(),
-            damage: self.damage.clone(),
-        })
     }
 
     /// Tick period, s.
@@ -136,11 +102,12 @@ impl Log {
     }
 }
 
-/// Bytes read from the file at a time by [`Log::for_each`].
-const CHUNK: usize = 1 << 20;
+/// Bytes read from a file at a time by [`Stream`]'s users (`log inspect`, `export`,
+/// `plot`, `diff`).
+pub const CHUNK: usize = 1 << 20;
 
-/// What [`Log::for_each`] read: the header, the count of valid records and every
-/// damaged span (adjacent pieces joined), as [`Log::parse`] finds them.
+/// What a [`Stream`] read: the header, the count of valid records and every damaged
+/// span, as [`Log::parse`] finds them.
 #[derive(Debug, Clone)]
 pub struct Streamed {
     /// The header.
@@ -153,19 +120,233 @@ pub struct Streamed {
     pub file_bytes: usize,
 }
 
-/// Adds a damaged span, joined to the last one when it continues it.
-fn push_damage(damage: &mut Vec<Damage>, d: Damage) {
-    match damage.last_mut() {
-        Some(last) if last.end == d.start => last.end = d.end,
-        _ => damage.push(d),
+/// One item of a log read by a [`Stream`], in file order.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Item {
+    /// A valid record.
+    Record {
+        /// Its byte offset in the file.
+        at: usize,
+        /// The record.
+        record: Record,
+        /// Its bytes as written.
+        bytes: [u8; RECORD_LEN],
+    },
+    /// A damaged span (adjacent pieces joined: the spans of [`Log::parse`]).
+    Damage(Damage),
+}
+
+/// A log read a chunk at a time: memory is flat in the log's length. The items are
+/// those of [`Log::parse`]: a damaged span the chunk's end cuts is carried into the
+/// next chunk and joined.
+#[derive(Debug)]
+pub struct Stream<R> {
+    source: R,
+    name: String,
+    header: Header,
+    /// The header's bytes, then the file's bytes from offset `base` on not yet taken.
+    buf: Vec<u8>,
+    base: usize,
+    chunk: Vec<u8>,
+    /// Items of the last chunk not yet handed out.
+    ready: std::collections::VecDeque<Item>,
+    /// A damaged span that the next bytes may continue.
+    open: Option<Damage>,
+    file_bytes: usize,
+    at_end: bool,
+}
+
+impl Stream<std::io::BufReader<std::fs::File>> {
+    /// Opens a log file to read it `chunk` bytes at a time.
+    ///
+    /// # Errors
+    /// [`LogError`] when the file cannot be read or its header is damaged.
+    pub fn open(path: &std::path::Path, chunk: usize) -> Result<Self, LogError> {
+        let name = path.display().to_string();
+        let file = std::fs::File::open(path).map_err(|source| LogError::Io {
+            path: name.clone(),
+            source,
+        })?;
+        Self::new(std::io::BufReader::new(file), name, chunk)
+    }
+}
+
+impl<R: std::io::Read> Stream<R> {
+    /// Reads the header of the log in `source` (named `name` in errors), to read its
+    /// records `chunk` bytes at a time.
+    ///
+    /// # Errors
+    /// [`LogError`] when the bytes cannot be read or the header is damaged.
+    pub fn new(mut source: R, name: String, chunk: usize) -> Result<Self, LogError> {
+        use std::io::Read;
+        let mut head = Vec::with_capacity(HEADER_LEN);
+        (&mut source)
+            .take(HEADER_LEN as u64)
+            .read_to_end(&mut head)
+            .map_err(|source| LogError::Io {
+                path: name.clone(),
+                source,
+            })?;
+        let header = Header::decode(&head).map_err(|error| LogError::Header {
+            path: name.clone(),
+            error,
+        })?;
+        Ok(Self {
+            source,
+            name,
+            header,
+            file_bytes: head.len(),
+            buf: head,
+            base: HEADER_LEN,
+            chunk: vec![0u8; chunk.max(1)],
+            ready: std::collections::VecDeque::new(),
+            open: None,
+            at_end: false,
+        })
+    }
+
+    /// The header.
+    pub fn header(&self) -> &Header {
+        &self.header
+    }
+
+    /// The header's bytes.
+    pub fn header_bytes(&self) -> &[u8] {
+        self.buf.get(..HEADER_LEN).unwrap_or_default()
+    }
+
+    /// Bytes read so far (the file's length once [`Stream::next_item`] gave `None`).
+    pub fn file_bytes(&self) -> usize {
+        self.file_bytes
+    }
+
+    /// The next item, `None` at the end of the bytes.
+    ///
+    /// # Errors
+    /// [`LogError::Io`] when the bytes cannot be read.
+    pub fn next_item(&mut self) -> Result<Option<Item>, LogError> {
+        while self.ready.is_empty() && !self.at_end {
+            self.fill()?;
+        }
+        Ok(self.ready.pop_front())
+    }
+
+    /// Adds a damaged span: joined to the open one when it continues it.
+    fn damage(&mut self, d: Damage) {
+        match &mut self.open {
+            Some(open) if open.end == d.start => open.end = d.end,
+            _ => {
+                if let Some(done) = self.open.replace(d) {
+                    self.ready.push_back(Item::Damage(done));
+                }
+            }
+        }
+    }
+
+    /// Reads one chunk and queues the items it completes.
+    fn fill(&mut self) -> Result<(), LogError> {
+        let n = self
+            .source
+            .read(&mut self.chunk)
+            .map_err(|source| LogError::Io {
+                path: self.name.clone(),
+                source,
+            })?;
+        self.file_bytes += n;
+        self.buf.extend_from_slice(&self.chunk[..n]);
+        self.at_end = n == 0;
+        let buf = std::mem::take(&mut self.buf);
+        let (_, reader) = RecordReader::new(&buf).map_err(|error| LogError::Header {
+            path: self.name.clone(),
+            error,
+        })?;
+        // Bytes of `buf` taken: the records and spans the reader is sure of.
+        let mut taken = HEADER_LEN;
+        let base = self.base;
+        let file_offset = |rel: usize| base + rel - HEADER_LEN;
+        for item in reader {
+            match item {
+                Ok(record) => {
+                    if let Some(done) = self.open.take() {
+                        self.ready.push_back(Item::Damage(done));
+                    }
+                    let mut bytes = [0u8; RECORD_LEN];
+                    bytes.copy_from_slice(
+                        buf.get(taken..taken + RECORD_LEN)
+                            .unwrap_or(&[0; RECORD_LEN]),
+                    );
+                    self.ready.push_back(Item::Record {
+                        at: file_offset(taken),
+                        record,
+                        bytes,
+                    });
+                    taken += RECORD_LEN;
+                }
+                // Cut by the chunk's end: no valid record starts before the last
+                // record length of the buffer; the rest waits for more bytes.
+                Err(d) if d.end == buf.len() && !self.at_end => {
+                    let split = d.start.max(buf.len() + 1 - RECORD_LEN);
+                    if split > d.start {
+                        self.damage(Damage {
+                            start: file_offset(d.start),
+                            end: file_offset(split),
+                            error: d.error,
+                        });
+                    }
+                    taken = split;
+                    break;
+                }
+                Err(d) => {
+                    self.damage(Damage {
+                        start: file_offset(d.start),
+                        end: file_offset(d.end),
+                        error: d.error,
+                    });
+                    taken = d.end;
+                }
+            }
+        }
+        self.buf = buf;
+        if self.at_end {
+            if let Some(done) = self.open.take() {
+                self.ready.push_back(Item::Damage(done));
+            }
+        } else {
+            self.base = file_offset(taken);
+            self.buf.drain(HEADER_LEN..taken);
+        }
+        Ok(())
+    }
+
+    /// Reads every item, calling `each` with every valid record in file order.
+    ///
+    /// # Errors
+    /// [`LogError::Io`] when the bytes cannot be read.
+    pub fn for_each(mut self, mut each: impl FnMut(&Record)) -> Result<Streamed, LogError> {
+        let mut out = Streamed {
+            header: self.header,
+            records: 0,
+            damage: Vec::new(),
+            file_bytes: 0,
+        };
+        while let Some(item) = self.next_item()? {
+            match item {
+                Item::Record { record, .. } => {
+                    each(&record);
+                    out.records += 1;
+                }
+                Item::Damage(d) => out.damage.push(d),
+            }
+        }
+        out.file_bytes = self.file_bytes;
+        Ok(out)
     }
 }
 
 impl Log {
     /// Reads a log file in chunks of 1 MiB, calling `each` with every valid record in
-    /// file order: memory is flat in the log's length (`Log::read` holds every record
-    /// and the file's bytes). The records and damaged spans are those of [`Log::parse`]:
-    /// a damaged span the chunk's end cuts is carried into the next chunk.
+    /// file order: memory is flat in the log's length. The records and damaged spans
+    /// are those of [`Log::parse`].
     ///
     /// # Errors
     /// [`LogError`] when the file cannot be read or its header is damaged.
@@ -173,91 +354,7 @@ impl Log {
         path: &std::path::Path,
         each: impl FnMut(&Record),
     ) -> Result<Streamed, LogError> {
-        Self::for_each_in_chunks(path, CHUNK, each)
-    }
-
-    /// [`Log::for_each`] reading `chunk` bytes at a time.
-    pub(super) fn for_each_in_chunks(
-        path: &std::path::Path,
-        chunk: usize,
-        mut each: impl FnMut(&Record),
-    ) -> Result<Streamed, LogError> {
-        use std::io::Read;
-        let name = path.display().to_string();
-        let io = |source| LogError::Io {
-            path: name.clone(),
-            source,
-        };
-        let mut file = std::fs::File::open(path).map_err(io)?;
-        let mut head = Vec::with_capacity(HEADER_LEN);
-        (&mut file)
-            .take(HEADER_LEN as u64)
-            .read_to_end(&mut head)
-            .map_err(io)?;
-        let header = Header::decode(&head).map_err(|error| LogError::Header {
-            path: name.clone(),
-            error,
-        })?;
-        let mut out = Streamed {
-            header,
-            records: 0,
-            damage: Vec::new(),
-            file_bytes: head.len(),
-        };
-        // `buf` is the header followed by the file's bytes from offset `base` on.
-        let (mut buf, mut base) = (head, HEADER_LEN);
-        let mut chunk = vec![0u8; chunk.max(1)];
-        loop {
-            let n = file.read(&mut chunk).map_err(io)?;
-            out.file_bytes += n;
-            buf.extend_from_slice(&chunk[..n]);
-            let at_end = n == 0;
-            let (_, reader) = RecordReader::new(&buf).map_err(|error| LogError::Header {
-                path: name.clone(),
-                error,
-            })?;
-            // Bytes of `buf` taken: the records and spans the reader is sure of.
-            let mut taken = HEADER_LEN;
-            let file_offset = |rel: usize| base + rel - HEADER_LEN;
-            for item in reader {
-                match item {
-                    Ok(record) => {
-                        each(&record);
-                        out.records += 1;
-                        taken += RECORD_LEN;
-                    }
-                    // Cut by the chunk's end: no valid record starts before the last
-                    // record length of the buffer; the rest waits for more bytes.
-                    Err(d) if d.end == buf.len() && !at_end => {
-                        let split = d.start.max(buf.len() + 1 - RECORD_LEN);
-                        if split > d.start {
-                            let piece = Damage {
-                                start: file_offset(d.start),
-                                end: file_offset(split),
-                                error: d.error,
-                            };
-                            push_damage(&mut out.damage, piece);
-                        }
-                        taken = split;
-                        break;
-                    }
-                    Err(d) => {
-                        let span = Damage {
-                            start: file_offset(d.start),
-                            end: file_offset(d.end),
-                            error: d.error,
-                        };
-                        push_damage(&mut out.damage, span);
-                        taken = d.end;
-                    }
-                }
-            }
-            if at_end {
-                return Ok(out);
-            }
-            base = file_offset(taken);
-            buf.drain(HEADER_LEN..taken);
-        }
+        Stream::open(path, CHUNK)?.for_each(each)
     }
 }
 

@@ -33,6 +33,37 @@ fn bytes(records: &[Record]) -> Vec<u8> {
     b
 }
 
+fn stream(b: &[u8]) -> Stream<std::io::Cursor<&[u8]>> {
+    Stream::new(std::io::Cursor::new(b), "log".to_owned(), CHUNK).unwrap()
+}
+
+/// The `log inspect` report of a log's bytes.
+fn report(b: &[u8]) -> (Inspection, Details) {
+    inspect_stream(stream(b), |_| {}).unwrap()
+}
+
+fn text_of(b: &[u8]) -> String {
+    inspect(&report(b).0)
+}
+
+fn csv_of(b: &[u8]) -> String {
+    let mut csv = CSV_HEADER.to_owned();
+    let period = stream(b).header().tick_period_us;
+    stream(b)
+        .for_each(|r| csv_row(&mut csv, r, period))
+        .unwrap();
+    csv
+}
+
+fn compare_of(a: &[u8], b: &[u8], all: bool) -> Comparison {
+    let side = |bytes| (std::io::Cursor::new(bytes), "log".to_owned());
+    compare(side(a), side(b), all, CHUNK).unwrap()
+}
+
+fn diff_of(a: &[u8], b: &[u8]) -> Option<String> {
+    diff(&compare_of(a, b, false))
+}
+
 /// The engage of raise-apsides at tick 5, then two transitions (retrieve 10–20, deploy
 /// 30–40) with a lost record (sequence 2) between them.
 fn sample() -> Vec<Record> {
@@ -65,7 +96,7 @@ fn switching_errors_wrap_around() {
 
 #[test]
 fn sequence_gaps_are_found() {
-    assert_eq!(gaps(&sample()), vec![(3, 4)]);
+    assert_eq!(report(&bytes(&sample())).1.gaps, vec![(3, 4)]);
 }
 
 /// The engage transition (starting at the tick the mode was entered: it moves the tether
@@ -100,7 +131,7 @@ fn switching_leaves_out_engage_orbit_updates_and_trims() {
 fn inspect_reports_gaps_and_damage() {
     let mut b = bytes(&sample());
     b.truncate(b.len() - 5);
-    let text = inspect(&Log::parse(&b).unwrap());
+    let text = text_of(&b);
     let last = HEADER_LEN + 4 * RECORD_LEN;
     assert!(
         text.contains(&format!(
@@ -112,9 +143,8 @@ fn inspect_reports_gaps_and_damage() {
     assert!(text.contains("1 gaps, 1 records lost"), "{text}");
     let mut flipped = bytes(&sample());
     flipped[HEADER_LEN + RECORD_LEN + 40] ^= 0x01;
-    let log = Log::parse(&flipped).unwrap();
-    assert_eq!(log.records.len(), 4);
-    let text = inspect(&log);
+    assert_eq!(Log::parse(&flipped).unwrap().records.len(), 4);
+    let text = text_of(&flipped);
     let at = HEADER_LEN + RECORD_LEN;
     assert!(
         text.contains(&format!(
@@ -134,8 +164,8 @@ fn inspect_prints_values_at_their_precision() {
     r[1].command = WinchCommand::Retrieve { rate_m_s: 245.3974 };
     r[1].faults = Faults(Faults::STALE_ALPHA | Faults::WINCH_TRACKING);
     r[4].tick = Tick::new(26_139 + 5);
-    let log = Log::parse(&bytes(&r)).unwrap();
-    let text = inspect(&log);
+    let log = bytes(&r);
+    let text = text_of(&log);
     assert!(text.contains("rate        -245.3974 … 3 m/s"), "{text}");
     assert!(text.contains("(2613.9 s)"), "{text}");
     assert!(
@@ -149,13 +179,13 @@ fn inspect_prints_values_at_their_precision() {
             ),
         "the overflow line says what its count can and cannot show: {text}"
     );
-    let json: serde_json::Value = serde_json::from_str(&inspect_json(&log)).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&inspect_json(&report(&log).0)).unwrap();
     assert_eq!(json["rate_m_s"][0].to_string(), "-245.3974");
     assert_eq!(json["span"]["duration_s"].to_string(), "2613.9");
     assert_eq!(json["header"]["lambda1"].to_string(), "0.5");
     assert_eq!(json["faults_seen"], "stale-alpha+winch-tracking");
     assert_eq!(json["records"], 5);
-    let csv = export_csv(&log);
+    let csv = csv_of(&log);
     assert!(csv.contains(",2614.4,5,"), "{csv}");
     assert_eq!(seconds(26_139, 100_000).to_string(), "2613.9");
 }
@@ -166,11 +196,11 @@ fn inspect_prints_values_at_their_precision() {
 fn diff_names_fields_and_values() {
     let mut a = sample();
     a[0].true_anomaly_rad = f32::NAN;
-    let la = Log::parse(&bytes(&a)).unwrap();
-    assert_eq!(diff(&la, &la.clone(), false), None);
+    let la = bytes(&a);
+    assert_eq!(diff_of(&la, &la), None);
     let mut b = a.clone();
     b[2].length_m = 20_001.5;
-    let text = diff(&la, &Log::parse(&bytes(&b)).unwrap(), false).unwrap();
+    let text = diff_of(&la, &bytes(&b)).unwrap();
     let at = HEADER_LEN + 2 * RECORD_LEN;
     assert!(
         text.contains(&format!("  changed: sequence 2, byte {at}: tick 20 (2 s)")),
@@ -195,8 +225,7 @@ fn diff_compares_reserved_bytes() {
     b[at + 26] = 0x01;
     let crc = tether_controller::log::checksum(&b[at..at + 48]);
     b[at + 48..at + 52].copy_from_slice(&crc.to_le_bytes());
-    let (la, lb) = (Log::parse(&a).unwrap(), Log::parse(&b).unwrap());
-    let c = compare(&la, &lb);
+    let c = compare_of(&a, &b, false);
     assert!(!c.identical);
     assert_eq!((c.damaged, c.only_in_a, c.records_same), (1, 0, 4));
     let fields: Vec<&str> = c.records[0]
@@ -206,7 +235,8 @@ fn diff_compares_reserved_bytes() {
         .collect();
     assert_eq!(fields, ["reserved", "crc"]);
     assert_eq!(c.records[0].fields[0].b, "0x01 0x00");
-    let json: serde_json::Value = serde_json::from_str(&diff_json(&la, &lb)).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&diff_json(&compare_of(&a, &b, true))).unwrap();
     assert_eq!(json["identical"], false);
     assert_eq!(json["records"][0]["change"], "damaged_in_b");
     assert_eq!(json["records"][0]["fields"][0]["field"], "reserved");
@@ -222,12 +252,11 @@ fn diff_of_a_nan_header_with_itself_is_none() {
     header.mu_m3_s2 = f64::NAN;
     let mut b = header.encode().to_vec();
     b.extend_from_slice(&sample()[0].encode());
-    let log = Log::parse(&b).unwrap();
-    assert_eq!(diff(&log, &log.clone(), false), None);
+    assert_eq!(diff_of(&b, &b), None);
     header.tick_period_us += 1;
     let mut c = header.encode().to_vec();
     c.extend_from_slice(&sample()[0].encode());
-    let text = diff(&log, &Log::parse(&c).unwrap(), false).unwrap();
+    let text = diff_of(&b, &c).unwrap();
     assert!(
         text.contains("header tick_period_us: a 100000, b 100001"),
         "{text}"
@@ -241,13 +270,13 @@ fn diff_of_a_nan_header_with_itself_is_none() {
 #[test]
 fn diff_aligns_records_by_sequence() {
     let a = sample();
-    let la = Log::parse(&bytes(&a)).unwrap();
+    let la = bytes(&a);
     let mut inserted = a.clone();
     let mut extra = record(25, 3, WinchCommand::Hold, 1.0);
     extra.reason = Reason::TargetReached;
     inserted.insert(3, extra);
-    let lb = Log::parse(&bytes(&inserted)).unwrap();
-    let c = compare(&la, &lb);
+    let lb = bytes(&inserted);
+    let c = compare_of(&la, &lb, false);
     assert_eq!(
         (
             c.only_in_b,
@@ -261,7 +290,7 @@ fn diff_aligns_records_by_sequence() {
     let only = &c.records[0];
     assert_eq!((only.change, only.sequence), (Change::OnlyInB, Some(3)));
     assert_eq!(only.b_offset, Some(HEADER_LEN + 3 * RECORD_LEN));
-    let text = diff(&la, &lb, false).unwrap();
+    let text = diff_of(&la, &lb).unwrap();
     assert!(
         text.contains(&format!(
             "  only in b: sequence 3, byte {}: tick 25 (2.5 s), raise-apsides, target reached, hold 0 m/s",
@@ -272,7 +301,7 @@ fn diff_aligns_records_by_sequence() {
     assert_eq!(text.lines().count(), 2, "{text}");
     let mut removed = a;
     removed.remove(1);
-    let c = compare(&la, &Log::parse(&bytes(&removed)).unwrap());
+    let c = compare_of(&la, &bytes(&removed), false);
     assert_eq!((c.only_in_a, c.only_in_b, c.records_same), (1, 0, 4));
     assert_eq!(c.records[0].sequence, Some(1));
 }
@@ -280,7 +309,7 @@ fn diff_aligns_records_by_sequence() {
 /// CSV export has a header with units and one line per record.
 #[test]
 fn export_has_one_line_per_record() {
-    let csv = export_csv(&Log::parse(&bytes(&sample())).unwrap());
+    let csv = csv_of(&bytes(&sample()));
     assert!(csv.starts_with("tick,t_s,sequence,mode,command,rate_m_s"));
     assert_eq!(csv.lines().count(), 6);
 }
@@ -293,7 +322,7 @@ fn inspect_ticks_going_back() {
     let mut r = sample();
     r[3].tick = Tick::new(5);
     r[4].tick = Tick::new(1);
-    let text = inspect(&Log::parse(&bytes(&r)).unwrap());
+    let text = text_of(&bytes(&r));
     assert!(
         text.contains("ticks 1–20 (1.9 s); the tick goes back 2 times"),
         "{text}"
@@ -306,7 +335,7 @@ fn inspect_ticks_going_back() {
 fn inspect_duplicates_are_not_losses() {
     let s = sample();
     let dup = vec![s[1], s[2], s[1], s[2]];
-    let text = inspect(&Log::parse(&bytes(&dup)).unwrap());
+    let text = text_of(&bytes(&dup));
     assert!(
         text.contains("1 gaps, 0 records lost, 1 steps back"),
         "{text}"
@@ -422,7 +451,10 @@ fn streaming_reads_what_parsing_reads() {
         let whole = Log::parse(file).unwrap();
         for chunk in [1, 7, 51, 52, 53, 100, 333, 4096] {
             let mut seen = Vec::new();
-            let s = Log::for_each_in_chunks(&path, chunk, |r| seen.push(*r)).unwrap();
+            let s = Stream::open(&path, chunk)
+                .unwrap()
+                .for_each(|r| seen.push(*r))
+                .unwrap();
             assert_eq!(seen, whole.records, "{name}, chunk {chunk}");
             assert_eq!(s.damage, whole.damage, "{name}, chunk {chunk}");
             assert_eq!((s.records, s.file_bytes), (whole.records.len(), file.len()));

@@ -120,13 +120,16 @@ impl EventFinder {
 /// The events of a log's records, one line each (`t = 10 s  mode change  …`), under a
 /// title line with the counts (what `-v` prints).
 pub fn listing(records: &[Record], tick_s: f64) -> String {
-    let events = of_records(records, tick_s);
+    listing_of(records.len(), &of_records(records, tick_s))
+}
+
+/// [`listing`] of the `events` found in a log of `records` records.
+pub fn listing_of(records: usize, events: &[Event]) -> String {
     let mut s = format!(
-        "{} log records, {} decisions (mode changes, refusals, faults, safe mode):\n",
-        records.len(),
+        "{records} log records, {} decisions (mode changes, refusals, faults, safe mode):\n",
         events.len()
     );
-    for e in &events {
+    for e in events {
         s += &format!(
             "  t = {:>12} s  {:<11}  {}\n",
             crate::output::report::round_us(e.t_s),

@@ -163,6 +163,95 @@ pub struct About<'a> {
     pub outcome: &'a str,
 }
 
+/// A ULog file written as it goes (a command log read in bounded memory): the
+/// definitions first, then the data in time order, the outcome last.
+#[derive(Debug)]
+pub struct Encoder {
+    w: Writer,
+    last_us: u64,
+    tick_s: f64,
+    outcome: String,
+}
+
+impl Encoder {
+    /// The file's definitions (formats, info, parameters, subscriptions) for the command
+    /// log's `header` on a clock of `tick_s`.
+    pub fn new(about: About<'_>, header: &Header, tick_s: f64) -> Self {
+        let mut w = Writer::new();
+        let series: String = SERIES.iter().map(|(n, _)| format!("double {n};")).collect();
+        w.format(&format!(
+            "timeseries:uint64_t timestamp;{series}uint8_t mode_code;"
+        ));
+        w.format(
+            "winch_command:uint64_t timestamp;uint64_t tick;uint32_t sequence;float rate_m_s;\
+             float step_m_s;float alpha_rad;float f_rad;float length_m;uint16_t faults;uint8_t mode_code;\
+             uint8_t command;",
+        );
+        w.info("sys_name", "tidal-tether");
+        w.info("ver_sw", env!("CARGO_PKG_VERSION"));
+        let build = String::from_utf8_lossy(&header.build_id);
+        w.info("ver_log_build_id", build.trim_end_matches('\0'));
+        w.info("scenario", about.scenario);
+        w.info("outcome", about.outcome);
+        w.param_f32("LAMBDA1", header.lambda1);
+        w.param_f32("TETHER_MIN_M", header.tether_min_m);
+        w.param_f32("TETHER_MAX_M", header.tether_max_m);
+        w.param_f32("WINCH_RATE_MAX", header.winch_rate_max_m_s);
+        w.param_f32("WINCH_ACC_MAX", header.winch_accel_max_m_s2);
+        w.param_i32(
+            "TICK_US",
+            i32::try_from(header.tick_period_us).unwrap_or(i32::MAX),
+        );
+        w.param_f32("MU_M3_S2", header.mu_m3_s2 as f32);
+        w.param_f32("BODY_RADIUS_M", header.body_radius_m);
+        w.param_f32("PERIGEE_FLOOR_M", header.perigee_floor_altitude_m);
+        w.param_f32("SPIN_MAX_RAD_S", header.spin_rate_max_rad_s);
+        w.param_f32("TENSION_MAX_N", header.tension_max_n);
+        w.subscribe(TIMESERIES_ID, "timeseries");
+        w.subscribe(COMMAND_ID, "winch_command");
+        Self {
+            w,
+            last_us: 0,
+            tick_s,
+            outcome: about.outcome.to_owned(),
+        }
+    }
+
+    fn record_us(&self, r: &Record) -> u64 {
+        micros(r.tick.count() as f64 * self.tick_s)
+    }
+
+    /// Adds a command-log record (and its logged string), at its tick's time.
+    pub fn record(&mut self, r: &Record) {
+        let t = self.record_us(r);
+        self.last_us = self.last_us.max(t);
+        emit_record(&mut self.w, Some(r), t);
+    }
+
+    fn row(&mut self, r: &Row) {
+        let t = micros(r.t_s);
+        self.last_us = self.last_us.max(t);
+        emit_row(&mut self.w, Some(r), t);
+    }
+
+    /// Bytes written and not yet taken.
+    pub fn pending(&self) -> usize {
+        self.w.bytes.len()
+    }
+
+    /// The bytes written since the last call (to write them out as they come).
+    pub fn take(&mut self) -> Vec<u8> {
+        std::mem::take(&mut self.w.bytes)
+    }
+
+    /// The outcome as the last logged string, and the bytes not yet taken.
+    pub fn finish(mut self) -> Vec<u8> {
+        let text = format!("outcome: {}", self.outcome);
+        self.w.logged(b'6', self.last_us, &text);
+        self.w.bytes
+    }
+}
+
 /// The ULog bytes of a run: its sampled `rows` (may be empty: a command log alone), the
 /// command log's `header` and `records`, on a clock of `tick_s`.
 pub fn encode(
@@ -172,57 +261,21 @@ pub fn encode(
     rows: &[Row],
     tick_s: f64,
 ) -> Vec<u8> {
-    let mut w = Writer::new();
-    let series: String = SERIES.iter().map(|(n, _)| format!("double {n};")).collect();
-    w.format(&format!(
-        "timeseries:uint64_t timestamp;{series}uint8_t mode_code;"
-    ));
-    w.format(
-        "winch_command:uint64_t timestamp;uint64_t tick;uint32_t sequence;float rate_m_s;\
-         float step_m_s;float alpha_rad;float f_rad;float length_m;uint16_t faults;uint8_t mode_code;\
-         uint8_t command;",
-    );
-    w.info("sys_name", "tidal-tether");
-    w.info("ver_sw", env!("CARGO_PKG_VERSION"));
-    let build = String::from_utf8_lossy(&header.build_id);
-    w.info("ver_log_build_id", build.trim_end_matches('\0'));
-    w.info("scenario", about.scenario);
-    w.info("outcome", about.outcome);
-    w.param_f32("LAMBDA1", header.lambda1);
-    w.param_f32("TETHER_MIN_M", header.tether_min_m);
-    w.param_f32("TETHER_MAX_M", header.tether_max_m);
-    w.param_f32("WINCH_RATE_MAX", header.winch_rate_max_m_s);
-    w.param_f32("WINCH_ACC_MAX", header.winch_accel_max_m_s2);
-    w.param_i32(
-        "TICK_US",
-        i32::try_from(header.tick_period_us).unwrap_or(i32::MAX),
-    );
-    w.param_f32("MU_M3_S2", header.mu_m3_s2 as f32);
-    w.param_f32("BODY_RADIUS_M", header.body_radius_m);
-    w.param_f32("PERIGEE_FLOOR_M", header.perigee_floor_altitude_m);
-    w.param_f32("SPIN_MAX_RAD_S", header.spin_rate_max_rad_s);
-    w.param_f32("TENSION_MAX_N", header.tension_max_n);
-    w.subscribe(TIMESERIES_ID, "timeseries");
-    w.subscribe(COMMAND_ID, "winch_command");
+    let mut e = Encoder::new(about, header, tick_s);
     // Data in time order: rows and records merged by timestamp (records first at a tie:
     // the decision, then the state sampled at that tick).
     let (mut rows, mut records) = (rows.iter().peekable(), records.iter().peekable());
-    let mut last_us = 0;
     loop {
         let row_t = rows.peek().map(|r| micros(r.t_s));
-        let record_t = records
-            .peek()
-            .map(|r| micros(r.tick.count() as f64 * tick_s));
-        last_us = row_t.max(record_t).unwrap_or(last_us).max(last_us);
+        let record_t = records.peek().map(|r| e.record_us(r));
         match (row_t, record_t) {
             (None, None) => break,
-            (Some(t), Some(u)) if t < u => emit_row(&mut w, rows.next(), t),
-            (Some(t), None) => emit_row(&mut w, rows.next(), t),
-            (_, Some(u)) => emit_record(&mut w, records.next(), u),
+            (Some(t), Some(u)) if t < u => rows.next().into_iter().for_each(|r| e.row(r)),
+            (Some(_), None) => rows.next().into_iter().for_each(|r| e.row(r)),
+            (_, Some(_)) => records.next().into_iter().for_each(|r| e.record(r)),
         }
     }
-    w.logged(b'6', last_us, &format!("outcome: {}", about.outcome));
-    w.bytes
+    e.finish()
 }
 
 fn emit_row(w: &mut Writer, row: Option<&Row>, t_us: u64) {
