@@ -368,6 +368,11 @@ pub fn logs() -> Vec<(&'static str, Vec<u8>)> {
     removed.remove(7);
     removed.drain(100..110);
     out.push(("removed", encode(&removed)));
+    let mut edited = records.clone();
+    edited[60].length_m += 1.5;
+    edited[61].tick = Tick::new(edited[61].tick.count() + 1);
+    edited.remove(5);
+    out.push(("edited", encode(&edited)));
     let mut concat = good.clone();
     concat.extend_from_slice(&good[at(0)..at(30)]);
     out.push(("concat", concat));
@@ -524,3 +529,4 @@ fn streaming_outputs_are_the_whole_file_outputs() {
 fn print_golden() {
     println!("{}", manifest(crate::logbook::CHUNK).join("\n"));
 }
+
