@@ -178,3 +178,31 @@ fn no_fault_at_boot_and_the_averaging_condition_is_no_fault() {
         }
     }
 }
+
+/// `log inspect`'s switching summary measures the law's own transitions (Table 3's
+/// switching points f = 0, π): raise-apsides flown for its day has 29, the engage move
+/// at t = 0 (from the initial length to the law's first, not at a switching point) and
+/// the end-of-ramp trims left out; mean 5.98e-4 rad and worst 1.53e-3 rad measured,
+/// bounded 5 % above. Catches the engage move counted as a transition (30 transitions,
+/// worst 0.35 rad when planted).
+#[test]
+fn switching_summary_is_the_law_transitions() {
+    let s = builtin("raise-apsides").unwrap();
+    let options = RunOptions {
+        sample_period_s: 600.0,
+        progress: None,
+        interrupt: None,
+    };
+    let flight = fly(&s, &options).unwrap();
+    let log = Log::parse(&flight.log).unwrap();
+    let sw = logbook::inspection(&log).switching.unwrap();
+    assert_eq!(sw.transitions, 29, "{sw:?}");
+    assert!(sw.mean_error_rad < 6.3e-4, "{sw:?}");
+    assert!(sw.worst_error_rad < 1.61e-3, "{sw:?}");
+    let engage = log.records.first().unwrap().tick.count();
+    let first = logbook::switches(&log.records)[0].start_tick;
+    assert!(
+        first > engage,
+        "the engage move at tick {engage} is not a switch"
+    );
+}

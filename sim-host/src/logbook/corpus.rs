@@ -529,4 +529,3 @@ fn streaming_outputs_are_the_whole_file_outputs() {
 fn print_golden() {
     println!("{}", manifest(crate::logbook::CHUNK).join("\n"));
 }
-

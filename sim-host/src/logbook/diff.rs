@@ -1,5 +1,5 @@
 use super::layout::{Field, header_fields, record_fields, value};
-use super::{CHUNK, Item, LogError, Stream, mode_name, reason_name, seconds};
+use super::{CHUNK, Item, LogError, Stream, Streamed, mode_name, reason_name, seconds};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::{BufReader, Read, Seek, SeekFrom};
@@ -257,7 +257,7 @@ type Spans = Vec<(Damage, u64)>;
 
 /// The damaged spans of `mine` without a byte-identical span (in order) in `theirs`,
 /// and the bytes of each of those spans of one record's length, by offset.
-fn unmatched<R: Read + Seek>(
+fn unmatched_spans<R: Read + Seek>(
     mine: &Spans,
     me: &mut Side<R>,
     theirs: &Spans,
@@ -281,13 +281,19 @@ fn unmatched<R: Read + Seek>(
     Ok((out, records))
 }
 
-/// The next valid record of a stream: its offset, the record and its bytes.
+/// The next valid record of a stream (its offset, the record and its bytes), counted
+/// in `read` with the damaged spans before it.
 fn next_record<R: Read>(
     stream: &mut Stream<R>,
+    read: &mut Streamed,
 ) -> Result<Option<(usize, Record, [u8; RECORD_LEN])>, LogError> {
     while let Some(item) = stream.next_item()? {
-        if let Item::Record { at, record, bytes } = item {
-            return Ok(Some((at, record, bytes)));
+        match item {
+            Item::Record { at, record, bytes } => {
+                read.records += 1;
+                return Ok(Some((at, record, bytes)));
+            }
+            Item::Damage(d) => read.damage.push(d),
         }
     }
     Ok(None)
@@ -323,64 +329,62 @@ fn span_text(d: &Damage) -> String {
     format!("bytes {}..{} ({})", d.start, d.end, d.error)
 }
 
-/// Compares two logs, read in chunks of `chunk` bytes: the header field by field, the
-/// records by sequence number (a record only in one log is named once, not as a shift
-/// of every later one), the damaged spans by their bytes; the first 20 record
-/// differences listed, or every one when `all`. Memory is flat in the logs' length:
-/// what grows is the damaged spans' list and the differences listed.
-///
-/// # Errors
-/// [`LogError`] when a log cannot be read or its header is damaged.
-pub fn compare<R: Read + Seek>(
-    (a, a_name): (R, String),
-    (b, b_name): (R, String),
-    all: bool,
-    chunk: usize,
-) -> Result<Comparison, LogError> {
-    let mut a = Side {
-        source: a,
-        name: a_name,
-    };
-    let mut b = Side {
-        source: b,
-        name: b_name,
-    };
-    let sa = Stream::new(&mut a.source, a.name.clone(), chunk)?;
-    let (a_period, a_head) = (sa.header().tick_period_us, sa.header_bytes().to_vec());
-    let (a_spans, a_records, a_bytes) = {
-        let read = sa.for_each(|_| {})?;
-        (read.damage, read.records, read.file_bytes)
-    };
-    let sb = Stream::new(&mut b.source, b.name.clone(), chunk)?;
-    let (b_period, b_head) = (sb.header().tick_period_us, sb.header_bytes().to_vec());
-    let (b_spans, b_records, b_bytes) = {
-        let read = sb.for_each(|_| {})?;
-        (read.damage, read.records, read.file_bytes)
-    };
-    let digests = |side: &mut Side<R>, spans: Vec<Damage>| -> Result<Spans, LogError> {
-        spans
-            .into_iter()
-            .map(|d| Ok((d, side.digest(&d)?)))
-            .collect()
-    };
-    let (a_spans, b_spans) = (digests(&mut a, a_spans)?, digests(&mut b, b_spans)?);
-    let (a_damaged, mut a_damaged_records) = unmatched(&a_spans, &mut a, &b_spans, &mut b)?;
-    let (b_damaged, mut b_damaged_records) = unmatched(&b_spans, &mut b, &a_spans, &mut a)?;
-    let identical = identical(&mut a, &mut b)?;
-    let header = compare_fields(Some(&a_head), Some(&b_head), &header_fields());
+/// The damaged spans of each log that no byte-identical span of the other matches, and
+/// the bytes of those of one record's length by offset (taken out as the records of
+/// the other log at their offsets are paired with them).
+#[derive(Default)]
+struct Unmatched {
+    a: Vec<Damage>,
+    b: Vec<Damage>,
+    a_records: SpanBytes,
+    b_records: SpanBytes,
+}
 
-    let mut listing = Listing {
-        shown: if all { usize::MAX } else { SHOWN },
-        found: 0,
-        kept: BTreeMap::new(),
-        counts: [0; 5],
-    };
+/// What a pass over both logs found besides the record differences.
+struct Pass {
+    records_same: usize,
+    a: Streamed,
+    b: Streamed,
+    a_head: Vec<u8>,
+    b_head: Vec<u8>,
+}
+
+/// One pass over both logs, the records aligned by sequence number: merged in the order
+/// of the logs, a record whose sequence the other log reaches later is only in its own
+/// log; a record only in one log at the offset of an unmatched damaged span of the
+/// other of one record's length is that span, compared field by field with it.
+fn merge<R: Read + Seek>(
+    a: &mut Side<R>,
+    b: &mut Side<R>,
+    chunk: usize,
+    unmatched: &mut Unmatched,
+    listing: &mut Listing,
+) -> Result<Pass, LogError> {
     a.source.seek(SeekFrom::Start(0)).map_err(a.io())?;
     b.source.seek(SeekFrom::Start(0)).map_err(b.io())?;
     let mut sa = Stream::new(&mut a.source, a.name.clone(), chunk)?;
     let mut sb = Stream::new(&mut b.source, b.name.clone(), chunk)?;
-    let (mut x, mut y) = (next_record(&mut sa)?, next_record(&mut sb)?);
+    let (a_period, b_period) = (sa.header().tick_period_us, sb.header().tick_period_us);
+    let (a_head, b_head) = (sa.header_bytes().to_vec(), sb.header_bytes().to_vec());
+    let mut read_a = Streamed {
+        header: *sa.header(),
+        records: 0,
+        damage: Vec::new(),
+        file_bytes: 0,
+    };
+    let mut read_b = read_a.clone();
+    read_b.header = *sb.header();
+    let (mut x, mut y) = (
+        next_record(&mut sa, &mut read_a)?,
+        next_record(&mut sb, &mut read_b)?,
+    );
     let mut records_same = 0;
+    let Unmatched {
+        a: a_damaged,
+        b: b_damaged,
+        a_records,
+        b_records,
+    } = unmatched;
     // A record only in one log, or (a damaged span of the other log at its offset, not
     // matched by bytes) that span compared field by field with it.
     let only = |at: usize, r: &Record, bytes: &[u8], in_a: bool, damaged: Option<Vec<u8>>| {
@@ -404,20 +408,22 @@ pub fn compare<R: Read + Seek>(
                 fields: Vec::new(),
             };
         };
-        let (spans, other_change) = if in_a {
-            (&b_damaged, Change::DamagedInB)
+        let (spans, change) = if in_a {
+            (&*b_damaged, Change::DamagedInB)
         } else {
-            (&a_damaged, Change::DamagedInA)
+            (&*a_damaged, Change::DamagedInA)
         };
-        let span = spans.iter().find(|d| d.start == at).copied();
-        let text = span.map_or_else(String::new, |d| span_text(&d));
+        let text = spans
+            .iter()
+            .find(|d| d.start == at)
+            .map_or_else(String::new, span_text);
         let fields = if in_a {
             compare_fields(Some(bytes), Some(&theirs), &record_fields())
         } else {
             compare_fields(Some(&theirs), Some(bytes), &record_fields())
         };
         RecordDifference {
-            change: other_change,
+            change,
             sequence: Some(r.sequence),
             a_offset: Some(at),
             b_offset: Some(at),
@@ -440,39 +446,102 @@ pub fn compare<R: Read + Seek>(
                         fields: compare_fields(Some(bp), Some(bq), &record_fields()),
                     });
                 }
-                (x, y) = (next_record(&mut sa)?, next_record(&mut sb)?);
+                (x, y) = (
+                    next_record(&mut sa, &mut read_a)?,
+                    next_record(&mut sb, &mut read_b)?,
+                );
             }
             (Some((i, p, bp)), Some((_, q, _))) if before(p.sequence, q.sequence) => {
-                listing.add(only(*i, p, bp, true, b_damaged_records.remove(i)));
-                x = next_record(&mut sa)?;
+                listing.add(only(*i, p, bp, true, b_records.remove(i)));
+                x = next_record(&mut sa, &mut read_a)?;
             }
             (Some((i, p, bp)), None) => {
-                listing.add(only(*i, p, bp, true, b_damaged_records.remove(i)));
-                x = next_record(&mut sa)?;
+                listing.add(only(*i, p, bp, true, b_records.remove(i)));
+                x = next_record(&mut sa, &mut read_a)?;
             }
             (_, Some((j, q, bq))) => {
-                listing.add(only(*j, q, bq, false, a_damaged_records.remove(j)));
-                y = next_record(&mut sb)?;
+                listing.add(only(*j, q, bq, false, a_records.remove(j)));
+                y = next_record(&mut sb, &mut read_b)?;
             }
             (None, None) => break,
         }
+    }
+    (read_a.file_bytes, read_b.file_bytes) = (sa.file_bytes(), sb.file_bytes());
+    Ok(Pass {
+        records_same,
+        a: read_a,
+        b: read_b,
+        a_head,
+        b_head,
+    })
+}
+
+/// Compares two logs, read in chunks of `chunk` bytes: the header field by field, the
+/// records by sequence number (a record only in one log is named once, not as a shift
+/// of every later one), the damaged spans by their bytes; the first 20 record
+/// differences listed, or every one when `all`. Memory is flat in the logs' length:
+/// what grows is the list of damaged spans and the differences listed. One pass over
+/// both logs, and a second when a damaged span of one record's length is in one log
+/// only (the record of the other log at its place is then compared with it).
+///
+/// # Errors
+/// [`LogError`] when a log cannot be read or its header is damaged.
+pub fn compare<R: Read + Seek>(
+    (a, a_name): (R, String),
+    (b, b_name): (R, String),
+    all: bool,
+    chunk: usize,
+) -> Result<Comparison, LogError> {
+    let mut a = Side {
+        source: a,
+        name: a_name,
+    };
+    let mut b = Side {
+        source: b,
+        name: b_name,
+    };
+    let listing = || Listing {
+        shown: if all { usize::MAX } else { SHOWN },
+        found: 0,
+        kept: BTreeMap::new(),
+        counts: [0; 5],
+    };
+    let mut found = listing();
+    let mut unmatched = Unmatched::default();
+    let mut pass = merge(&mut a, &mut b, chunk, &mut unmatched, &mut found)?;
+    let digests = |side: &mut Side<R>, spans: &[Damage]| -> Result<Spans, LogError> {
+        spans.iter().map(|d| Ok((*d, side.digest(d)?))).collect()
+    };
+    let a_spans = digests(&mut a, &pass.a.damage)?;
+    let b_spans = digests(&mut b, &pass.b.damage)?;
+    let (a_damaged, a_records) = unmatched_spans(&a_spans, &mut a, &b_spans, &mut b)?;
+    let (b_damaged, b_records) = unmatched_spans(&b_spans, &mut b, &a_spans, &mut a)?;
+    unmatched = Unmatched {
+        a: a_damaged,
+        b: b_damaged,
+        a_records,
+        b_records,
+    };
+    if !unmatched.a_records.is_empty() || !unmatched.b_records.is_empty() {
+        found = listing();
+        pass = merge(&mut a, &mut b, chunk, &mut unmatched, &mut found)?;
     }
     // The spans no record of the other log was paired with, a's then b's.
     let paired = |d: &Damage, left: &SpanBytes| {
         d.end - d.start == RECORD_LEN && !left.contains_key(&d.start)
     };
-    for (d, in_a) in a_damaged
+    let a_left = unmatched
+        .a
         .iter()
-        .filter(|d| !paired(d, &a_damaged_records))
-        .map(|d| (d, true))
-        .chain(
-            b_damaged
-                .iter()
-                .filter(|d| !paired(d, &b_damaged_records))
-                .map(|d| (d, false)),
-        )
-    {
-        listing.add(RecordDifference {
+        .filter(|d| !paired(d, &unmatched.a_records))
+        .map(|d| (d, true));
+    let b_left = unmatched
+        .b
+        .iter()
+        .filter(|d| !paired(d, &unmatched.b_records))
+        .map(|d| (d, false));
+    for (d, in_a) in a_left.chain(b_left) {
+        found.add(RecordDifference {
             change: if in_a {
                 Change::DamagedInA
             } else {
@@ -486,18 +555,18 @@ pub fn compare<R: Read + Seek>(
         });
     }
     Ok(Comparison {
-        identical,
-        a_bytes,
-        b_bytes,
-        a_records,
-        b_records,
-        header,
-        records_same,
-        changed: listing.count(Change::Changed),
-        only_in_a: listing.count(Change::OnlyInA),
-        only_in_b: listing.count(Change::OnlyInB),
-        damaged: listing.count(Change::DamagedInA) + listing.count(Change::DamagedInB),
-        records: listing.kept.into_values().collect(),
+        identical: identical(&mut a, &mut b)?,
+        a_bytes: pass.a.file_bytes,
+        b_bytes: pass.b.file_bytes,
+        a_records: pass.a.records,
+        b_records: pass.b.records,
+        header: compare_fields(Some(&pass.a_head), Some(&pass.b_head), &header_fields()),
+        records_same: pass.records_same,
+        changed: found.count(Change::Changed),
+        only_in_a: found.count(Change::OnlyInA),
+        only_in_b: found.count(Change::OnlyInB),
+        damaged: found.count(Change::DamagedInA) + found.count(Change::DamagedInB),
+        records: found.kept.into_values().collect(),
     })
 }
 
