@@ -17,10 +17,10 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
+use std::io::Cursor;
 use tether_controller::log::{
     DecodeError, HEADER_LEN, Header, RECORD_LEN, RecordReader, SYNC, checksum,
 };
-use std::io::Cursor;
 use tether_sim::logbook::{
     CSV_HEADER, Log, Stream, compare, csv_row, diff, inspect, inspect_json, inspect_stream,
 };
@@ -107,16 +107,26 @@ fuzz_target!(|input: &[u8]| {
     assert_eq!(log.records.len(), records.len());
     assert_eq!(log.damage, damage);
     assert_eq!(log.header.encode(), header.encode());
-    let stream = || Stream::new(Cursor::new(data), "log".to_owned(), 53).expect("the header decoded");
+    let stream = Stream::new(Cursor::new(data), "log".to_owned(), 53).expect("the header decoded");
     let mut csv = CSV_HEADER.to_owned();
     let mut streamed = Vec::new();
-    let (i, details) = inspect_stream(stream(), |r| {
+    let (i, details) = inspect_stream(stream, |r| {
         streamed.push(*r);
         csv_row(&mut csv, r, header.tick_period_us);
     })
     .expect("bytes in memory read");
-    assert_eq!(streamed, log.records, "the stream keeps the records of the parse");
-    assert_eq!(details.damage, log.damage, "the stream keeps the damage of the parse");
+    // By their bytes: a NaN anomaly is a valid record that equals no record.
+    assert!(
+        streamed
+            .iter()
+            .map(|r| r.encode())
+            .eq(log.records.iter().map(|r| r.encode())),
+        "the stream keeps the records of the parse"
+    );
+    assert_eq!(
+        details.damage, log.damage,
+        "the stream keeps the damage of the parse"
+    );
     let _ = inspect(&i);
     let _ = inspect_json(&i);
     assert_eq!(
