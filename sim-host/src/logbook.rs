@@ -4,7 +4,8 @@
 //! the ground tool reads exactly the layout the controller writes. A log is read up to
 //! its end: a damaged record is skipped and reported by byte range, the reader
 //! resynchronises on the next record's sync word and keeps every valid record, never a
-//! crash.
+//! crash. Every subcommand reads a file a chunk at a time ([`Stream`]): memory is flat
+//! in the log's length.
 
 /// Every tick's commanded rate rebuilt from the law records.
 mod commands;
@@ -20,7 +21,7 @@ mod inspect;
 mod layout;
 /// Names of modes, reasons and faults, and exact times, as the tool prints them.
 mod names;
-/// A log file read into memory, and how much of it was valid.
+/// A log read a chunk at a time, or a run's log in memory, and how much of it was valid.
 mod read;
 /// The transitions of the bang-bang laws and their switching-phase errors.
 mod switching;
@@ -39,6 +40,7 @@ pub use names::{fault_names, mode_name, reason_name, seconds};
 pub use read::{CHUNK, Item, Log, LogError, Stream, Streamed, describe_damage};
 pub use switching::{Switch, SwitchFinder, switches};
 
+/// The corpus of the streaming tests and its golden outputs.
 #[cfg(test)]
 mod corpus;
 #[cfg(test)]

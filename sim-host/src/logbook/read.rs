@@ -2,7 +2,8 @@ use tether_controller::log::{
     Damage, DecodeError, HEADER_LEN, Header, RECORD_LEN, Record, RecordReader,
 };
 
-/// A log in memory (a run's own log, before it is written): every valid record, and every damaged span by byte range.
+/// A log in memory (a run's own log, before it is written; files are read by [`Stream`]):
+/// every valid record, and every damaged span by byte range.
 #[derive(Debug, Clone)]
 pub struct Log {
     /// The header.
