@@ -124,28 +124,44 @@ fn crc_alone_catches_a_flipped_value_bit() {
     assert_eq!(Record::decode(&r), Err(DecodeError::BadChecksum));
 }
 
-/// Every reason kind survives the round trip.
+/// Every reason a writer can produce survives the round trip: each reason kind, each
+/// verdict and rejection (orbit updates `Superseded` and `BadOrbit` included), every stop
+/// reason, limit and telecommand kind a code decodes to. Catches a decoder arm deleted
+/// or mapped to another variant (a mutation run found `Superseded`'s arm unguarded).
 #[test]
 fn all_reasons_round_trip() {
-    let reasons = [
-        Reason::Law,
-        Reason::Telecommand(CommandKind::Idle, Verdict::Accepted),
-        Reason::Telecommand(
-            CommandKind::ClearSafe,
-            Verdict::Rejected(Rejection::LimitActive(Limit::SpinRate)),
-        ),
-        Reason::Telecommand(CommandKind::Abort, Verdict::Rejected(Rejection::InSafe)),
-        Reason::Telecommand(CommandKind::Hold, Verdict::Rejected(Rejection::NotInSafe)),
-        Reason::Stop(StopReason::NonFinite),
-        Reason::Stop(StopReason::LengthOutOfRange),
-        Reason::OverLimit(Limit::Tension),
-        Reason::OverLimit(Limit::WinchTracking),
-        Reason::TargetReached,
-        Reason::OrbitUpdate(Verdict::Rejected(Rejection::BadOrbit)),
+    let mut verdicts = std::vec![
+        Verdict::Accepted,
+        Verdict::Rejected(Rejection::InSafe),
+        Verdict::Rejected(Rejection::NotInSafe),
+        Verdict::Rejected(Rejection::BadOrbit),
+        Verdict::Rejected(Rejection::Superseded),
     ];
+    let mut reasons = std::vec![Reason::Law, Reason::TargetReached];
+    for code in 0..=u8::MAX {
+        if let Some(stop) = StopReason::from_code(code) {
+            reasons.push(Reason::Stop(stop));
+            verdicts.push(Verdict::Rejected(Rejection::LawRefused(stop)));
+        }
+        if let Some(limit) = Limit::from_code(code) {
+            reasons.push(Reason::OverLimit(limit));
+            verdicts.push(Verdict::Rejected(Rejection::LimitActive(limit)));
+        }
+    }
+    for &verdict in &verdicts {
+        reasons.push(Reason::OrbitUpdate(verdict));
+        for code in 0..=u8::MAX {
+            for maneuver in 0..=u8::MAX {
+                if let Some(kind) = CommandKind::from_code(code, maneuver) {
+                    reasons.push(Reason::Telecommand(kind, verdict));
+                }
+            }
+        }
+    }
+    assert!(reasons.len() > 200, "{} reasons", reasons.len());
     for r in reasons {
         let rec = record(1, r);
-        assert_eq!(Record::decode(&rec.encode()), Ok(rec));
+        assert_eq!(Record::decode(&rec.encode()), Ok(rec), "{r:?}");
     }
 }
 
