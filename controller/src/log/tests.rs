@@ -105,6 +105,26 @@ fn header_layout_matches_golden_bytes() {
     assert_eq!(Header::decode(&HEADER_BYTES), Ok(golden_header()));
 }
 
+/// A header of another format version, or of this version with another record length,
+/// checksummed as its writer would, is `UnsupportedVersion`: either alone refuses it
+/// (a mutation run found `||` replaceable by `&&` with every test green: a version-3 log
+/// with 52-byte records would have been read as this format).
+#[test]
+fn other_version_or_record_length_alone_is_unsupported() {
+    use super::field::header;
+    for (at, value) in [(header::VERSION, 3_u16), (header::RECORD_LEN, 56)] {
+        let mut h = HEADER_BYTES;
+        h[at].copy_from_slice(&value.to_le_bytes());
+        let crc = CRC32.checksum(&h[header::CHECKED]);
+        h[header::CRC].copy_from_slice(&crc.to_le_bytes());
+        assert_eq!(
+            Header::decode(&h),
+            Err(DecodeError::UnsupportedVersion),
+            "{value}"
+        );
+    }
+}
+
 /// A flipped bit that only the CRC can see (a mantissa bit of a float, in the header's
 /// λ1, l_max and tension limit, and its CRC bytes) is `BadChecksum`; so is one in a
 /// record's α. A header whose CRC check were removed would decode these.
