@@ -105,6 +105,26 @@ fn header_layout_matches_golden_bytes() {
     assert_eq!(Header::decode(&HEADER_BYTES), Ok(golden_header()));
 }
 
+/// A header of another format version, or of this version with another record length,
+/// checksummed as its writer would, is `UnsupportedVersion`: either alone refuses it
+/// (a mutation run found `||` replaceable by `&&` with every test green: a version-3 log
+/// with 52-byte records would have been read as this format).
+#[test]
+fn other_version_or_record_length_alone_is_unsupported() {
+    use super::field::header;
+    for (at, value) in [(header::VERSION, 3_u16), (header::RECORD_LEN, 56)] {
+        let mut h = HEADER_BYTES;
+        h[at].copy_from_slice(&value.to_le_bytes());
+        let crc = CRC32.checksum(&h[header::CHECKED]);
+        h[header::CRC].copy_from_slice(&crc.to_le_bytes());
+        assert_eq!(
+            Header::decode(&h),
+            Err(DecodeError::UnsupportedVersion),
+            "{value}"
+        );
+    }
+}
+
 /// A flipped bit that only the CRC can see (a mantissa bit of a float, in the header's
 /// λ1, l_max and tension limit, and its CRC bytes) is `BadChecksum`; so is one in a
 /// record's α. A header whose CRC check were removed would decode these.
@@ -124,28 +144,44 @@ fn crc_alone_catches_a_flipped_value_bit() {
     assert_eq!(Record::decode(&r), Err(DecodeError::BadChecksum));
 }
 
-/// Every reason kind survives the round trip.
+/// Every reason a writer can produce survives the round trip: each reason kind, each
+/// verdict and rejection (orbit updates `Superseded` and `BadOrbit` included), every stop
+/// reason, limit and telecommand kind a code decodes to. Catches a decoder arm deleted
+/// or mapped to another variant (a mutation run found `Superseded`'s arm unguarded).
 #[test]
 fn all_reasons_round_trip() {
-    let reasons = [
-        Reason::Law,
-        Reason::Telecommand(CommandKind::Idle, Verdict::Accepted),
-        Reason::Telecommand(
-            CommandKind::ClearSafe,
-            Verdict::Rejected(Rejection::LimitActive(Limit::SpinRate)),
-        ),
-        Reason::Telecommand(CommandKind::Abort, Verdict::Rejected(Rejection::InSafe)),
-        Reason::Telecommand(CommandKind::Hold, Verdict::Rejected(Rejection::NotInSafe)),
-        Reason::Stop(StopReason::NonFinite),
-        Reason::Stop(StopReason::LengthOutOfRange),
-        Reason::OverLimit(Limit::Tension),
-        Reason::OverLimit(Limit::WinchTracking),
-        Reason::TargetReached,
-        Reason::OrbitUpdate(Verdict::Rejected(Rejection::BadOrbit)),
+    let mut verdicts = std::vec![
+        Verdict::Accepted,
+        Verdict::Rejected(Rejection::InSafe),
+        Verdict::Rejected(Rejection::NotInSafe),
+        Verdict::Rejected(Rejection::BadOrbit),
+        Verdict::Rejected(Rejection::Superseded),
     ];
+    let mut reasons = std::vec![Reason::Law, Reason::TargetReached];
+    for code in 0..=u8::MAX {
+        if let Some(stop) = StopReason::from_code(code) {
+            reasons.push(Reason::Stop(stop));
+            verdicts.push(Verdict::Rejected(Rejection::LawRefused(stop)));
+        }
+        if let Some(limit) = Limit::from_code(code) {
+            reasons.push(Reason::OverLimit(limit));
+            verdicts.push(Verdict::Rejected(Rejection::LimitActive(limit)));
+        }
+    }
+    for &verdict in &verdicts {
+        reasons.push(Reason::OrbitUpdate(verdict));
+        for code in 0..=u8::MAX {
+            for maneuver in 0..=u8::MAX {
+                if let Some(kind) = CommandKind::from_code(code, maneuver) {
+                    reasons.push(Reason::Telecommand(kind, verdict));
+                }
+            }
+        }
+    }
+    assert!(reasons.len() > 200, "{} reasons", reasons.len());
     for r in reasons {
         let rec = record(1, r);
-        assert_eq!(Record::decode(&rec.encode()), Ok(rec));
+        assert_eq!(Record::decode(&rec.encode()), Ok(rec), "{r:?}");
     }
 }
 
