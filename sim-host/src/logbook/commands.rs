@@ -38,7 +38,7 @@ pub fn ticks_covered(records: &[Record]) -> u64 {
         .unwrap_or(0)
 }
 
-/// Ticks of ramps [`rate_extremes`] replays at most, in all (a 30-day raise-apsides log
+/// Ticks of ramps [`RateExtremes`] replays at most, in all (a 30-day raise-apsides log
 /// has about 4 × 10⁶).
 const REPLAY_BUDGET_TICKS: u64 = 1 << 23;
 
