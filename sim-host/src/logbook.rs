@@ -4,7 +4,7 @@
 //! the ground tool reads exactly the layout the controller writes. A log is read up to
 //! its end: a damaged record is skipped and reported by byte range, the reader
 //! resynchronises on the next record's sync word and keeps every valid record, never a
-//! crash. Every subcommand reads a file a chunk at a time ([`Stream`]): memory is flat
+//! crash. Every subcommand reads a file a chunk at a time (`Stream`): memory is flat
 //! in the log's length.
 
 /// Every tick's commanded rate rebuilt from the law records.
