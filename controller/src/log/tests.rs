@@ -239,7 +239,8 @@ fn read(bytes: &[u8]) -> (Vec<u32>, Vec<Damage>) {
 /// reader reports bytes of record 3 as damaged with `BadChecksum` and reads records 4–9.
 /// A flip in the sync word is `BadSync`; a cut inside record 1 keeps record 0 and
 /// reports the rest as `Truncated`; three stray bytes between records 5 and 6 are one
-/// damaged span of three bytes and lose nothing.
+/// damaged span of three bytes and lose nothing; two damaged records in a row are one
+/// span.
 #[test]
 fn reader_skips_damage_and_resynchronises() {
     let buf = ten_records();
@@ -281,6 +282,20 @@ fn reader_skips_damage_and_resynchronises() {
         error: DecodeError::BadSync,
     };
     assert_eq!(read(&stray), ((0..10).collect(), std::vec![damage]));
+
+    // Records 3 and 4 both damaged, each keeping its sync word: one span from record 3 to
+    // record 5, the first valid record. Catches a resynchronisation that stops at any
+    // sync word (record 4's), whose record does not decode, splitting the span in two.
+    let mut two = buf.clone();
+    two[at(3) + field::ALPHA.start + 1] ^= 0x10;
+    two[at(4) + field::ALPHA.start + 1] ^= 0x10;
+    let damage = Damage {
+        start: at(3),
+        end: at(5),
+        error: DecodeError::BadChecksum,
+    };
+    let expected: Vec<u32> = (0..10).filter(|&i| i != 3 && i != 4).collect();
+    assert_eq!(read(&two), (expected, std::vec![damage]));
 
     let mut magic = buf;
     magic[2] = b'X';
