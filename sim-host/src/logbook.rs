@@ -40,8 +40,5 @@ pub use names::{fault_names, mode_name, reason_name, seconds};
 pub use read::{CHUNK, Item, Log, LogError, Stream, Streamed, describe_damage};
 pub use switching::{Switch, SwitchFinder, switches};
 
-/// The corpus of the streaming tests and its golden outputs.
-#[cfg(test)]
-mod corpus;
 #[cfg(test)]
 mod tests;

@@ -1,3 +1,6 @@
+/// The corpus of the streaming tests and its golden outputs.
+mod corpus;
+
 use super::*;
 use std::f64::consts::{PI, TAU};
 use tether_controller::Config;
