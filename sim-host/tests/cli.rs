@@ -279,6 +279,30 @@ fn a_closed_pipe_is_not_a_panic() {
     }
 }
 
+/// A run whose law flies for less than two orbits (raise-apsides over 6 000 s: one
+/// orbit's mean inside the flight) says that no mean rate can be had, in the summary and
+/// on the report page, instead of a span from 2914.2 to 2914.2 s.
+#[test]
+fn one_orbit_of_flight_says_no_mean_rates() {
+    let dir = scratch("one-orbit");
+    let out = dir.join("run");
+    let run = tether_sim(&[
+        "run",
+        "raise-apsides",
+        "--duration-s",
+        "6000",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&run), 0, "{}", String::from_utf8_lossy(&run.stderr));
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    let note = "no mean rates: one orbit's mean (at 2914.2 s) where the law flew";
+    assert!(stdout.contains(note), "{stdout}");
+    assert!(!stdout.contains("rates over the span"), "{stdout}");
+    let page = std::fs::read_to_string(out.join("report.html")).expect("report.html");
+    assert!(page.contains(note));
+}
+
 /// A smoke run shorter than a built-in's first telecommand just runs: the telecommand is
 /// dropped with a note (it was refused as a scenario error before).
 #[test]

@@ -367,6 +367,7 @@ fn summary_head(s: &Summary) -> String {
         );
     }
     match s.compared_span_s {
+        Some((a, b)) if b <= a => out += &format!("{}\n", single_mean_note(a)),
         Some((a, b)) if averaged_only => {
             out += &format!("rates over the span the law is commanded: {a:.1} – {b:.1} s\n");
         }
@@ -379,6 +380,14 @@ fn summary_head(s: &Summary) -> String {
         out += &format!("averaged schedule: {line}\n");
     }
     out
+}
+
+/// What the summary says when one orbit's mean, at `t_s`, falls where the law flew:
+/// a rate needs two (a run shorter than two orbits of flight).
+pub fn single_mean_note(t_s: f64) -> String {
+    format!(
+        "no mean rates: one orbit's mean (at {t_s:.1} s) where the law flew, and a rate needs two"
+    )
 }
 
 /// One line of the rate table, formatted.

@@ -186,7 +186,12 @@ fn timeline_section(s: &Summary) -> String {
 fn summary_section(s: &Summary) -> String {
     let mut out = String::from("<h2>Summary</h2>\n");
     out += &match s.compared_span_s {
-        Some((a, b)) => format!("<p>rates over the span where the law flew: {a} – {b} s</p>\n"),
+        Some((a, b)) if b <= a => {
+            format!("<p class=\"note\">{}</p>\n", report::single_mean_note(a))
+        }
+        Some((a, b)) => {
+            format!("<p>rates over the span where the law flew: {a:.1} – {b:.1} s</p>\n")
+        }
         None => "<p class=\"note\">no law flew: no averaged prediction to compare</p>\n".to_owned(),
     };
     for line in &s.averaged_schedules {
