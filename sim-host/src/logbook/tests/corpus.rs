@@ -482,12 +482,23 @@ fn manifest(chunk: usize) -> Vec<String> {
 /// whole log. Catches a record or damaged span lost, split or read twice at a chunk's
 /// end, a diff that pairs or orders its differences otherwise, and a streamed count,
 /// extreme or gap that differs from the whole-file one.
+///
+/// When an output changes on purpose, `TETHER_BLESS=1 cargo test -p tether-sim
+/// streaming_outputs` writes `golden.txt` anew from this tool's outputs (and compares
+/// nothing that run); review its diff before committing it.
 #[test]
 fn streaming_outputs_are_the_whole_file_outputs() {
-    let mut golden: Vec<&str> = include_str!("golden.txt")
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .collect();
+    const GOLDEN: &str = include_str!("golden.txt");
+    if std::env::var_os("TETHER_BLESS").is_some() {
+        let comments = GOLDEN.lines().filter(|l| l.starts_with('#'));
+        let mut outputs = manifest(crate::logbook::CHUNK);
+        outputs.sort_unstable();
+        let lines: Vec<String> = comments.map(str::to_owned).chain(outputs).collect();
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/src/logbook/tests/golden.txt");
+        std::fs::write(path, lines.join("\n") + "\n").expect("golden.txt written");
+        return;
+    }
+    let mut golden: Vec<&str> = GOLDEN.lines().filter(|l| !l.starts_with('#')).collect();
     golden.sort_unstable();
     for chunk in [1, 7, 51, 52, 53, 100, 333, 4096] {
         let mut got = manifest(chunk);
@@ -519,13 +530,4 @@ fn streaming_outputs_are_the_whole_file_outputs() {
             assert!(got == expected, "{name}, chunk {chunk}: the ULog differs");
         }
     }
-}
-
-/// Prints the outputs' digests in the format of `golden.txt`, to take them again when
-/// an output is changed on purpose (`cargo test -p tether-sim print_golden -- --ignored
-/// --nocapture`).
-#[test]
-#[ignore = "prints golden.txt"]
-fn print_golden() {
-    println!("{}", manifest(crate::logbook::CHUNK).join("\n"));
 }
