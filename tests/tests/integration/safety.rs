@@ -37,11 +37,7 @@ fn fault(kind: FaultKind, at_s: f64, duration_s: f64, magnitude: f64) -> TimedFa
 
 /// Time of the first record with this reason, s.
 fn first(flight: &Flight, reason: Reason) -> Option<f64> {
-    flight
-        .records
-        .iter()
-        .find(|r| r.reason == reason)
-        .map(|r| r.tick.count() as f64 * flight.tick_s)
+    first_tick_after(flight, reason, 0).map(|tick| tick as f64 * flight.tick_s)
 }
 
 /// The tick of the first record with `reason` at or after tick `from`.
