@@ -432,7 +432,9 @@ impl Scenario {
             );
             let magnitude = match fault.kind {
                 FaultKind::WinchSlip => Range::closed(0.0, 1.0),
-                FaultKind::EncoderLate => Range::closed(1.0, f64::from(MAX_ENCODER_LATE_TICKS)),
+                FaultKind::EncoderLate | FaultKind::TensionLate => {
+                    Range::closed(1.0, f64::from(MAX_LATE_TICKS))
+                }
                 _ => Range::at_least(0.0),
             };
             c.num(format!("fault[{i}].magnitude"), fault.magnitude, magnitude);
@@ -440,9 +442,9 @@ impl Scenario {
     }
 }
 
-/// Most ticks an `encoder-late` fault delays the readings (the sensor model keeps that
-/// many readings).
-pub const MAX_ENCODER_LATE_TICKS: u32 = 1_000;
+/// Most ticks an `encoder-late` or `tension-late` fault delays the readings (the sensor
+/// model keeps that many readings).
+pub const MAX_LATE_TICKS: u32 = 1_000;
 
 /// What the target of a selected mode is, for the modes that take one (`None` for the
 /// others and for no mode at all).

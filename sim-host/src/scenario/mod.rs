@@ -33,7 +33,7 @@ pub mod mapping;
 
 pub use builtin::{BUILTIN, builtin, builtin_text};
 pub use check::{
-    InvalidValue, MAX_APOGEE_BODY_RADII, MAX_ENCODER_LATE_TICKS, MAX_LENGTH_FRACTION, ScenarioError,
+    InvalidValue, MAX_APOGEE_BODY_RADII, MAX_LATE_TICKS, MAX_LENGTH_FRACTION, ScenarioError,
 };
 pub use mapping::{controller_config, initial_state, plant_params, telecommand};
 
@@ -332,6 +332,10 @@ pub enum FaultKind {
     /// The winch encoder's readings arrive `magnitude` ticks late, with that age (for
     /// `duration_s`; whole ticks, 1 to 1 000).
     EncoderLate,
+    /// The tension readings arrive `magnitude` ticks late, with that age (for
+    /// `duration_s`; whole ticks, 1 to 1 000): a spike shows that much later, and a
+    /// reading as old as `tension_timeout_ticks` is ignored.
+    TensionLate,
     /// The flight computer loses power at the tick of `at_s`, after that tick's step and
     /// command, while it saves its snapshot to flash: `magnitude` bytes of that save reach
     /// the flash (0: none; more than the save's length: all). It is off for `duration_s`

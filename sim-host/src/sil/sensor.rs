@@ -6,7 +6,8 @@
 //!   so), lost with probability `alpha_dropout_probability` per tick and during injected
 //!   dropouts;
 //! - winch encoder: length quantized to `encoder_quantum_m`, rate from the tachometer;
-//! - tension: the truth (Eq 17, in newtons), or the injected spike;
+//! - tension: the truth (Eq 17, in newtons), or the injected spike, delivered late with
+//!   its age during a `tension-late` fault;
 //! - orbit, every `orbit_update_period_s` (once at the start when 0) until an injected
 //!   orbit loss: either osculating elements of the mass center, with the position error
 //!   mapped to a semi-major-axis error σ and a mean-anomaly error σ/a, or a position and
@@ -71,6 +72,8 @@ pub struct SensorFaults {
     pub encoder_nan: bool,
     /// The encoder's reading arrives this many ticks late, with that age.
     pub encoder_late_ticks: Option<u32>,
+    /// The tension reading arrives this many ticks late, with that age.
+    pub tension_late_ticks: Option<u32>,
 }
 
 /// The seeded sensor model of one run.
@@ -84,19 +87,22 @@ pub struct Sensors {
     alpha_delay: VecDeque<f64>,
     /// The last encoder readings (length, rate), newest first, for late readings.
     encoder_history: VecDeque<(f64, f64)>,
+    /// The last tension readings (spikes included), newest first, for late readings.
+    tension_history: VecDeque<f64>,
     /// Ticks between orbit uplinks (0: only the first).
     uplink_every_ticks: u64,
 }
 
-/// Encoder readings kept for `encoder-late` faults (one more than the longest delay).
-const ENCODER_HISTORY: usize = crate::scenario::MAX_ENCODER_LATE_TICKS as usize + 1;
+/// Encoder and tension readings kept for `encoder-late` and `tension-late` faults (one
+/// more than the longest delay).
+const HISTORY: usize = crate::scenario::MAX_LATE_TICKS as usize + 1;
 
 impl Sensors {
     /// The encoder reading of this tick: quantised length and tachometer rate, or none
     /// (dropout), NaN, or the reading of `k` ticks ago with age `k` (late).
     fn encoder(&mut self, truth: &Truth, faults: SensorFaults) -> Option<Reading<TetherReading>> {
         let length_m = quantize(truth.length_m, self.settings.encoder_quantum_m);
-        if self.encoder_history.len() == ENCODER_HISTORY {
+        if self.encoder_history.len() == HISTORY {
             self.encoder_history.pop_back();
         }
         self.encoder_history
@@ -127,6 +133,26 @@ impl Sensors {
         })
     }
 
+    /// The tension reading of this tick: the truth or the injected spike, or during a
+    /// `tension-late` fault the reading of `k` ticks ago with age `k`.
+    fn tension(&mut self, truth: &Truth, faults: SensorFaults) -> Reading<f32> {
+        let now = faults.tension_spike_n.unwrap_or(truth.tension_n);
+        if self.tension_history.len() == HISTORY {
+            self.tension_history.pop_back();
+        }
+        self.tension_history.push_front(now);
+        let late = faults.tension_late_ticks.unwrap_or(0);
+        let value = self
+            .tension_history
+            .get(late as usize)
+            .copied()
+            .unwrap_or(now);
+        Reading {
+            value: value as f32,
+            age_ticks: late,
+        }
+    }
+
     /// A sensor model with these settings, seeded.
     ///
     /// # Errors
@@ -143,7 +169,8 @@ impl Sensors {
             orbit_noise: Normal::new(0.0, settings.orbit_position_error_m)?,
             velocity_noise: Normal::new(0.0, settings.orbit_velocity_error_m_s)?,
             alpha_delay: VecDeque::with_capacity(settings.alpha_latency_ticks as usize + 1),
-            encoder_history: VecDeque::with_capacity(ENCODER_HISTORY),
+            encoder_history: VecDeque::with_capacity(HISTORY),
+            tension_history: VecDeque::with_capacity(HISTORY),
             uplink_every_ticks: if period > 0.0 {
                 (period / tick_s).round().max(1.0) as u64
             } else {
@@ -176,14 +203,10 @@ impl Sensors {
                 self.velocity_noise.sample(&mut self.rng),
             ],
         };
-        let tension = faults.tension_spike_n.unwrap_or(truth.tension_n);
         Inputs {
             alpha_rad: self.alpha(truth, faults, &draws),
             tether: self.encoder(truth, faults),
-            tension_n: Some(Reading {
-                value: tension as f32,
-                age_ticks: 0,
-            }),
+            tension_n: Some(self.tension(truth, faults)),
             orbit: self.orbit(now, orbit_truth, faults, &draws),
             telecommand: None,
         }
@@ -367,5 +390,48 @@ mod tests {
             assert_eq!(inputs.orbit.is_some(), k == 0 || k == 3, "tick {k}");
         }
         assert_eq!(asked, [0, 3]);
+    }
+
+    /// During a `tension-late` fault of `k` ticks the tension reading is the one measured
+    /// `k` ticks before, spike included, with age `k`; outside it the reading is this
+    /// tick's with age 0. Catches a late reading that carries age 0 or today's value.
+    #[test]
+    fn late_tension_is_an_older_reading_with_its_age() {
+        let mut s = Sensors::new(SensorSettings::default(), 1, 0.1).unwrap();
+        let mut read = |k: u64, tension_n: f64, faults: SensorFaults| {
+            let t = Truth {
+                tension_n,
+                ..truth(0.0)
+            };
+            s.measure(Tick::new(k), &t, orbit, faults)
+                .tension_n
+                .unwrap()
+        };
+        let late = |ticks| SensorFaults {
+            tension_late_ticks: Some(ticks),
+            ..SensorFaults::default()
+        };
+        for k in 0..5 {
+            let r = read(k, 100.0 + k as f64, SensorFaults::default());
+            assert_eq!((r.value, r.age_ticks), (100.0 + k as f32, 0));
+        }
+        let spike = SensorFaults {
+            tension_spike_n: Some(9e3),
+            ..late(3)
+        };
+        let r = read(5, 105.0, spike);
+        assert_eq!((r.value, r.age_ticks), (102.0, 3), "tick 5");
+        let r = read(6, 106.0, late(3));
+        assert_eq!((r.value, r.age_ticks), (103.0, 3), "tick 6");
+        let r = read(7, 107.0, late(3));
+        assert_eq!((r.value, r.age_ticks), (104.0, 3), "tick 7");
+        let r = read(8, 108.0, late(3));
+        assert_eq!(
+            (r.value, r.age_ticks),
+            (9e3, 3),
+            "the spike of tick 5 at tick 8"
+        );
+        let r = read(9, 109.0, SensorFaults::default());
+        assert_eq!((r.value, r.age_ticks), (109.0, 0));
     }
 }

@@ -109,6 +109,9 @@ impl Timeline {
             encoder_late_ticks: self
                 .active(FaultKind::EncoderLate, k)
                 .map(|w| w.magnitude.round() as u32),
+            tension_late_ticks: self
+                .active(FaultKind::TensionLate, k)
+                .map(|w| w.magnitude.round() as u32),
         }
     }
 

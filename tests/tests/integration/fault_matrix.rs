@@ -90,7 +90,7 @@ const COLUMNS: [Column; 12] = [
 ];
 
 /// A row: a fault as injected at 20 s (kind, duration s, magnitude) and its label.
-const ROWS: [(&str, FaultKind, f64, f64); 10] = [
+const ROWS: [(&str, FaultKind, f64, f64); 11] = [
     ("winch-stall, 5 s", FaultKind::WinchStall, 5.0, 0.0),
     ("winch-slip 50 %, 5 s", FaultKind::WinchSlip, 5.0, 0.5),
     (
@@ -106,6 +106,12 @@ const ROWS: [(&str, FaultKind, f64, f64); 10] = [
     (
         "encoder-late 3 ticks, 5 s",
         FaultKind::EncoderLate,
+        5.0,
+        3.0,
+    ),
+    (
+        "tension-late 3 ticks, 5 s",
+        FaultKind::TensionLate,
         5.0,
         3.0,
     ),
@@ -219,7 +225,7 @@ fn documented(fault: FaultKind, long_reset: bool, mode: &str) -> Vec<(String, St
         FaultKind::OrbitLoss => vec![stop("StaleOrbit")],
         FaultKind::EncoderDropout => vec![stop("StaleLength")],
         FaultKind::EncoderNan => vec![stop("NonFinite")],
-        FaultKind::EncoderLate => vec![stays("—")],
+        FaultKind::EncoderLate | FaultKind::TensionLate => vec![stays("—")],
         FaultKind::Reset if long_reset => {
             let end = if law { "hold" } else { mode };
             vec![(end.to_owned(), "stop: StaleSnapshot".to_owned())]

@@ -133,6 +133,40 @@ fn raise_tension_spike_ends_in_safe_mode() {
     assert_eq!(f.rows.last().map(|r| r.mode.as_str()), Some("safe"));
 }
 
+/// A 2e9 N tension spike from tick S = 6 000 (600 s) while the tension readings arrive
+/// L ticks late with that age (`tension-late` from 590 s): with L one tick younger than
+/// T = `tension_timeout_ticks` the spike is believed and `OverLimit(Tension)` is logged at
+/// exactly tick S + L, the tick it arrives; with L = T it is ignored as stale (the
+/// tension check reads `age < T`), no over-limit is logged and the law flies on. Catches
+/// the age test's `<` turned into `<=` and a late reading passed on with age 0 (each
+/// planted: the second run goes safe at 601 s).
+#[test]
+fn raise_late_tension_trips_only_while_younger_than_the_timeout() {
+    let late = |ticks: u32| {
+        let mut s = raise(1_200.0);
+        s.faults
+            .push(fault(FaultKind::TensionSpike, 600.0, 5.0, 2.0e9));
+        s.faults.push(fault(
+            FaultKind::TensionLate,
+            590.0,
+            100.0,
+            f64::from(ticks),
+        ));
+        (flown(&s), s)
+    };
+    let timeout = raise(0.0).controller.tension_timeout_ticks;
+    let (f, s) = late(timeout - 1);
+    let spike = (600.0 / f.tick_s).round() as u64;
+    assert_eq!(
+        first_tick_after(&f, Reason::OverLimit(Limit::Tension), 0),
+        Some(spike + u64::from(s.controller.tension_timeout_ticks) - 1)
+    );
+    assert_eq!(f.rows.last().map(|r| r.mode.as_str()), Some("safe"));
+    let (f, _) = late(timeout);
+    assert_eq!(first(&f, Reason::OverLimit(Limit::Tension)), None);
+    assert!(f.outcome.is_nominal(), "{}", f.outcome);
+}
+
 /// The plant's own tension trips the limit, no spike injected: the first retrieval of
 /// raise-apsides (180 → 20 km from 10 s) spins the tether up to a peak tension of 85 MN
 /// (measured 8.5e7 N, the bound 3 % around it) at the short length. With the limit at
