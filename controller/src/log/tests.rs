@@ -22,10 +22,28 @@ fn record(k: u64, reason: Reason) -> Record {
 }
 
 /// The check value of CRC-32/ISO-HDLC (the zlib, PNG and Ethernet CRC): the algorithm
-/// the log names, not another 32-bit CRC (iSCSI's check value is 0xE3069283).
+/// the log names, not another 32-bit CRC (iSCSI's check value is 0xE3069283), both as
+/// the encoder computes it and as the public `checksum` gives it to ground tools (a
+/// mutation run found `checksum` returning 0 with every test green).
 #[test]
 fn crc_is_iso_hdlc() {
     assert_eq!(CRC32.checksum(b"123456789"), 0xCBF4_3926);
+    assert_eq!(checksum(b"123456789"), 0xCBF4_3926);
+}
+
+/// The header's build id is the crate version's first eight bytes, zero padded: a short
+/// version is padded, a long one cut at eight bytes, and `BUILD_ID` is this crate's
+/// version so (caught by none before: a mutation run replaced the function's body or its
+/// loop bounds with every test green).
+#[test]
+fn build_id_is_the_version_zero_padded() {
+    assert_eq!(build_id("0.1.0"), *b"0.1.0\0\0\0");
+    assert_eq!(build_id("12.345.6789"), *b"12.345.6");
+    assert_eq!(build_id(""), [0; 8]);
+    let version = env!("CARGO_PKG_VERSION").as_bytes();
+    let n = version.len().min(8);
+    assert_eq!(&BUILD_ID[..n], &version[..n]);
+    assert!(BUILD_ID[n..].iter().all(|&b| b == 0));
 }
 
 /// A known record as bytes, CRC included, computed outside this code (Python's
