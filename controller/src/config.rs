@@ -384,15 +384,24 @@ impl Range {
         Self::right_open(min, f64::INFINITY)
     }
 
-    /// Whether `x` lies in the range (never for NaN).
+    /// Whether `x` lies in the range (never for NaN, nor in a range with a NaN bound).
+    ///
+    /// Written with `<` alone (an included bound as "not beyond it"), after ruling NaN
+    /// out by its bits: the M4F has no `f64` hardware, and each kind of soft-float
+    /// comparison is its own routine, so this links `__aeabi_dcmplt` only, not also
+    /// `dcmpge`, `dcmpgt` and `dcmple` (330 bytes of flight text).
     pub fn contains(&self, x: f64) -> bool {
+        let nan = |v: f64| v.to_bits() & !(1 << 63) > f64::INFINITY.to_bits();
+        if nan(x) || nan(self.min) || nan(self.max) {
+            return false;
+        }
         let above_min = if self.min_included {
-            x >= self.min
+            !(x < self.min)
         } else {
-            x > self.min
+            self.min < x
         };
         let below_max = if self.max_included {
-            x <= self.max
+            !(self.max < x)
         } else {
             x < self.max
         };
