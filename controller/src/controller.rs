@@ -579,7 +579,13 @@ impl Controller {
             command,
             step_m_s: self.profile.step_m_s(),
             reason,
-            faults: snap.faults,
+            // The limiter's override of the law is a decision too: the law record of its
+            // tick takes the bit (the faults the next tick compares with never have it).
+            faults: if self.winch.take_override() {
+                Faults(snap.faults.0 | Faults::LENGTH_OVERRIDE)
+            } else {
+                snap.faults
+            },
             alpha_rad: snap.spin.alpha_rad,
             true_anomaly_rad: snap.orbit.map_or(f32::NAN, |o| o.true_anomaly_rad),
             length_m: self.winch.length_m(),

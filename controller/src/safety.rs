@@ -60,6 +60,10 @@ impl Faults {
     pub const SPIN_TOO_SLOW: u16 = 1 << 6;
     /// The winch does not follow the planned reel rate (`winch_monitor.rs`).
     pub const WINCH_TRACKING: u16 = 1 << 7;
+    /// The winch limiter overrode the law's command this tick to stop inside a length
+    /// limit (`Limited::length_override`). Set in law records only, never among the
+    /// faults the next tick compares with: it raises no event and has no effect.
+    pub const LENGTH_OVERRIDE: u16 = 1 << 8;
     /// Every defined bit: a log record with any other bit set was not written by this
     /// controller.
     pub const DEFINED: u16 = Self::STALE_ALPHA
@@ -69,7 +73,8 @@ impl Faults {
         | Self::TENSION
         | Self::SPIN_RATE
         | Self::SPIN_TOO_SLOW
-        | Self::WINCH_TRACKING;
+        | Self::WINCH_TRACKING
+        | Self::LENGTH_OVERRIDE;
 
     /// Whether every bit of `bits` is set.
     pub const fn contains(self, bits: u16) -> bool {

@@ -72,6 +72,10 @@ pub struct WinchLimiter {
     length_m: f32,
     history: [f32; HISTORY_TICKS],
     newest: usize,
+    /// Whether the last step's command was a length override, until the law record of
+    /// that tick takes it ([`WinchLimiter::take_override`]; never saved: a restored
+    /// limiter has not stepped).
+    overrode: bool,
 }
 
 /// v_stop(d): largest speed that can stop within `distance_m` in whole ticks.
@@ -169,7 +173,16 @@ impl WinchLimiter {
             length_m: clamp(length_m, c.tether_min_m, c.tether_max_m),
             history: [0.0; HISTORY_TICKS],
             newest: 0,
+            overrode: false,
         }
+    }
+
+    /// Whether the last step's command was a length override
+    /// ([`Limited::length_override`]) not yet taken; clears it. An override always
+    /// leaves the law record's rate profile (its rate step exceeds a·Δt), so the law
+    /// record of that tick is written, and takes it, before any later record.
+    pub fn take_override(&mut self) -> bool {
+        core::mem::take(&mut self.overrode)
     }
 
     /// The last commanded signed rate, m/s.
@@ -264,10 +277,11 @@ impl WinchLimiter {
         if let Some(slot) = self.history.get_mut(self.newest) {
             *slot = v;
         }
+        self.overrode = (up_override && slewed > up) || (down_override && slewed < -down);
         let limited = Limited {
             length_m: l,
             measured: brought_forward.is_some(),
-            length_override: (up_override && slewed > up) || (down_override && slewed < -down),
+            length_override: self.overrode,
         };
         let command = if v > 0.0 {
             WinchCommand::Deploy { rate_m_s: v }

@@ -645,6 +645,7 @@ mod tests {
                 commands: Default::default(),
                 reasons: Default::default(),
                 expected_efficiency: None,
+                length_overrides: 0,
                 faults_injected: 0,
                 conservation: None,
                 wall_time_s: 0.0,

@@ -131,7 +131,8 @@ fn damaged_log_export_warns_and_exits_3() {
 /// No built-in has a fault at boot, and the averaging condition is no fault event: flown
 /// for 600 s, the first record of each (the verdict on the orbit update sent at t = 0,
 /// `ELEMENTS_STAGES` ticks later) carries no fault bit,
-/// no event of the run is a fault, and `log inspect` lists no fault; a spin law whose
+/// no event of the run is a fault, `log inspect` lists no fault and no record with the
+/// limiter's length override (nominal flight never needs one); a spin law whose
 /// spin is too slow for the orbit laws (`spin-up`: 0.011 rad/s at 10 km) has the
 /// condition counted on its own line. Catches the spin-too-slow bit the controller set
 /// while its α tracker settled (every log listed it, every plot marked a fault at t = 0)
@@ -164,6 +165,7 @@ fn no_fault_at_boot_and_the_averaging_condition_is_no_fault() {
         assert!(faults.is_empty(), "{name}: {faults:?}");
         let inspection = logbook::inspection(&log);
         assert_eq!(inspection.faults_seen, "none", "{name}");
+        assert_eq!(inspection.length_override_records, 0, "{name}");
         if *name == "spin-up" {
             let slow = inspection.spin_too_slow_records;
             assert_eq!(

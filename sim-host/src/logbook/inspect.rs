@@ -45,13 +45,16 @@ pub struct Inspection {
     pub rate_m_s: Option<(f32, f32)>,
     /// The length acted on in the records, m (min, max).
     pub length_m: Option<(f32, f32)>,
-    /// Every fault seen in a record, by name (the averaging condition apart: see
-    /// `spin_too_slow_records`).
+    /// Every fault seen in a record, by name (the averaging condition and the limiter's
+    /// override apart: see `spin_too_slow_records` and `length_override_records`).
     pub faults_seen: String,
     /// Records with the averaging condition not met (`spin-too-slow`: |α̇| ≫ |ḟ| of
     /// Section III, judged on a converged spin): the orbit laws' admission condition,
     /// not a fault; a spin law flies with it set.
     pub spin_too_slow_records: usize,
+    /// Law records in which the winch limiter overrode the law's command to stop inside
+    /// a length limit (`length-override`): a decision, not a fault.
+    pub length_override_records: usize,
     /// Stale-α stops.
     pub stale_alpha_stops: usize,
     /// The bang-bang laws' transitions, without the engage transition and trims.
@@ -191,6 +194,7 @@ pub struct Inspector {
     length_m: Option<(f32, f32)>,
     faults: u16,
     spin_too_slow: usize,
+    length_override: usize,
     stale_alpha: usize,
     switches: SwitchFinder,
 }
@@ -212,6 +216,7 @@ impl Inspector {
             length_m: None,
             faults: 0,
             spin_too_slow: 0,
+            length_override: 0,
             stale_alpha: 0,
             switches: SwitchFinder::default(),
         }
@@ -247,6 +252,7 @@ impl Inspector {
         );
         self.faults |= r.faults.0;
         self.spin_too_slow += usize::from(r.faults.contains(Faults::SPIN_TOO_SLOW));
+        self.length_override += usize::from(r.faults.contains(Faults::LENGTH_OVERRIDE));
         self.stale_alpha += usize::from(matches!(r.reason, Reason::Stop(StopReason::StaleAlpha)));
         self.switches.push(r);
     }
@@ -285,8 +291,11 @@ impl Inspector {
             by_reason: self.by_reason,
             rate_m_s: self.rates.finish(),
             length_m: self.length_m,
-            faults_seen: fault_names(Faults(self.faults & !Faults::SPIN_TOO_SLOW)),
+            faults_seen: fault_names(Faults(
+                self.faults & !(Faults::SPIN_TOO_SLOW | Faults::LENGTH_OVERRIDE),
+            )),
             spin_too_slow_records: self.spin_too_slow,
+            length_override_records: self.length_override,
             stale_alpha_stops: self.stale_alpha,
             switching: switching(&switches),
         };
@@ -523,6 +532,11 @@ fn value_lines(s: &mut String, i: &Inspection) {
         s,
         "averaging   spin-too-slow in {} of {} records (|α̇| ≫ |ḟ| not met: orbit laws not admitted; a condition, not a fault)",
         i.spin_too_slow_records, i.records
+    );
+    let _ = writeln!(
+        s,
+        "limiter     length-override in {} of {} records (the limiter overrode the law to stop inside a length limit)",
+        i.length_override_records, i.records
     );
     let _ = writeln!(s, "dropouts    {} stale-α stops", i.stale_alpha_stops);
     if let Some(sw) = i.switching {

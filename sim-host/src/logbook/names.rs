@@ -44,7 +44,7 @@ pub fn reason_name(reason: &Reason) -> String {
 }
 
 /// The fault bits and their names, in bit order.
-const FAULT_NAMES: [(u16, &str); 8] = [
+const FAULT_NAMES: [(u16, &str); 9] = [
     (Faults::STALE_ALPHA, "stale-alpha"),
     (Faults::STALE_LENGTH, "stale-length"),
     (Faults::STALE_ORBIT, "stale-orbit"),
@@ -53,6 +53,7 @@ const FAULT_NAMES: [(u16, &str); 8] = [
     (Faults::SPIN_RATE, "spin-rate"),
     (Faults::SPIN_TOO_SLOW, "spin-too-slow"),
     (Faults::WINCH_TRACKING, "winch-tracking"),
+    (Faults::LENGTH_OVERRIDE, "length-override"),
 ];
 
 /// The names of the set fault bits, `+` separated (`none` when clear; an undefined bit

@@ -193,6 +193,28 @@ fn inspect_prints_values_at_their_precision() {
     assert_eq!(seconds(26_139, 100_000).to_string(), "2613.9");
 }
 
+/// A law record with the limiter's override bit is counted on the `limiter` line and in
+/// the JSON's `length_override_records`, kept as bit 8 (256) in the CSV's mask, and not
+/// listed among the faults (it is a decision, not a fault). Catches an override that
+/// `log inspect` shows as a fault or not at all.
+#[test]
+fn inspect_counts_length_overrides_apart_from_faults() {
+    let mut r = sample();
+    r[2].faults = Faults(Faults::LENGTH_OVERRIDE);
+    r[3].faults = Faults(Faults::LENGTH_OVERRIDE | Faults::STALE_ALPHA);
+    let log = bytes(&r);
+    let text = text_of(&log);
+    assert!(
+        text.contains("limiter     length-override in 2 of 5 records"),
+        "{text}"
+    );
+    assert!(text.contains("faults      stale-alpha\n"), "{text}");
+    let json: serde_json::Value = serde_json::from_str(&inspect_json(&report(&log).0)).unwrap();
+    assert_eq!(json["length_override_records"], 2);
+    assert_eq!(json["faults_seen"], "stale-alpha");
+    assert!(csv_of(&log).contains(",\"law\",256,"), "{}", csv_of(&log));
+}
+
 /// diff names every differing field with its values (no byte-array dumps); identical
 /// logs (NaN anomalies included) are identical.
 #[test]

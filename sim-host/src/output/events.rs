@@ -51,7 +51,7 @@ pub struct Event {
 /// (`Faults::SPIN_TOO_SLOW`), which the controller keeps as a law admission condition,
 /// not a fault (its `FAULT_PRIORITY`): a spin law flies with it set from boot to the end
 /// (`spin-up`), and the refusals and stops it causes are events by their own reasons.
-const EVENT_FAULTS: u16 = !Faults::SPIN_TOO_SLOW;
+const EVENT_FAULTS: u16 = !(Faults::SPIN_TOO_SLOW | Faults::LENGTH_OVERRIDE);
 
 /// The kind of one record's decision, or `None` for a record that decides nothing a
 /// reader looks for (a law's direction change, an accepted orbit update).

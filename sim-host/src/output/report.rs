@@ -14,6 +14,7 @@ use crate::sil::{self, Flight};
 use crate::{ParamError, ValidParams};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use tether_controller::Faults;
 
 /// Mean elements at one instant.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
@@ -98,6 +99,10 @@ pub struct Summary {
     pub reasons: BTreeMap<String, u64>,
     /// The efficiency against instantaneous switching the law expected (last reported).
     pub expected_efficiency: Option<f32>,
+    /// Law records in which the winch limiter overrode the law to stop inside a length
+    /// limit (`length-override` in `commands.log`; none in nominal flight).
+    #[serde(default)]
+    pub length_overrides: u64,
     /// Faults injected by the scenario.
     pub faults_injected: u64,
     /// Conservation errors (full model).
@@ -205,16 +210,17 @@ fn averaged_rates(
     }
 }
 
-/// Records by winch command kind and by reason.
-type Counts = (BTreeMap<String, u64>, BTreeMap<String, u64>);
+/// Records by winch command kind and by reason, and the records with a length override.
+type Counts = (BTreeMap<String, u64>, BTreeMap<String, u64>, u64);
 
 fn counts(flight: Option<&Flight>) -> Counts {
-    let (mut commands, mut reasons) = (BTreeMap::new(), BTreeMap::new());
+    let (mut commands, mut reasons, mut overrides) = (BTreeMap::new(), BTreeMap::new(), 0);
     for r in flight.map_or(&[][..], |f| &f.records[..]) {
         *commands.entry(r.command.name().to_owned()).or_insert(0) += 1;
         *reasons.entry(logbook::reason_name(&r.reason)).or_insert(0) += 1;
+        overrides += u64::from(r.faults.contains(Faults::LENGTH_OVERRIDE));
     }
-    (commands, reasons)
+    (commands, reasons, overrides)
 }
 
 /// The law compared: the first one that flew, or (averaged only) the first one the
@@ -306,7 +312,7 @@ pub fn summarize(
         e: m.e,
         omega_deg: m.omega_rad.to_degrees(),
     };
-    let (commands, reasons) = counts(flight);
+    let (commands, reasons, length_overrides) = counts(flight);
     let law = compared_law(s, flight);
     let window = compared_window(flight, prediction);
     let rates_averaged = prediction
@@ -332,6 +338,7 @@ pub fn summarize(
         commands,
         reasons,
         expected_efficiency: flight.and_then(|f| f.expected_efficiency),
+        length_overrides,
         faults_injected: flight.map_or(0, |f| f.faults_injected),
         conservation: flight.map(conservation_of),
         wall_time_s: wall_s,
@@ -364,6 +371,12 @@ fn summary_head(s: &Summary) -> String {
             "note: {} telecommand(s) after the end of the run not sent (at {:?} s)\n",
             s.telecommands_not_sent.len(),
             s.telecommands_not_sent
+        );
+    }
+    if s.length_overrides > 0 {
+        out += &format!(
+            "note: the winch limiter overrode the law in {} law record(s) to stop inside a length limit (length-override in commands.log)\n",
+            s.length_overrides
         );
     }
     match s.compared_span_s {
@@ -520,6 +533,27 @@ mod tests {
             .collect();
         assert!((slope(&pts).unwrap() + 0.25).abs() < 1e-12);
         assert_eq!(slope(&pts[..1]), None);
+    }
+
+    /// A run whose limiter overrode a law says so at the head of its summary, with the
+    /// count; one without overrides says nothing of them, and a summary written before
+    /// the count existed reads back with none.
+    #[test]
+    fn length_overrides_are_noted_at_the_head() {
+        let s = crate::scenario::builtin("raise-apsides").unwrap();
+        let mut summary = summarize(&s, None, None, 0.0).unwrap();
+        assert!(!summary_head(&summary).contains("overrode"));
+        summary.length_overrides = 3;
+        assert!(
+            summary_head(&summary)
+                .contains("the winch limiter overrode the law in 3 law record(s)"),
+            "{}",
+            summary_head(&summary)
+        );
+        let mut json: serde_json::Value = serde_json::to_value(&summary).unwrap();
+        json.as_object_mut().unwrap().remove("length_overrides");
+        let read: Summary = serde_json::from_value(json).unwrap();
+        assert_eq!(read.length_overrides, 0);
     }
 }
 

@@ -218,3 +218,69 @@ proptest! {
         }
     }
 }
+
+/// The limiter's override is a logged decision. Reeling out at full speed (50 m/s, a
+/// 62.5 m stop at 20 m/s²) toward l_max, the encoder jumps 280 m ahead when 300 m are
+/// left: only braking harder than a·Δt stops inside, so the limiter overrides the law
+/// (`length_override`) and that tick's law record carries [`Faults::LENGTH_OVERRIDE`]
+/// (the outputs' faults do not: the flag is `limited.length_override` there); no record
+/// before the jump has it, the bit raises no event (no record but the law's), the next
+/// tick's telecommand record (written before that tick's limiter) does not carry it, and
+/// later records carry it only when the limiter overrides again. Catches an override
+/// that leaves no trace in the log.
+#[test]
+fn maneuver_length_override_is_in_the_law_record() {
+    let mut w = default_world();
+    w.command(Telecommand::Engage(Maneuver::ReelTo { length_m: 10_000.0 }));
+    while 10_000.0 - w.length_m > 300.0 {
+        let out = w.run(1);
+        assert!(!out.limited.length_override);
+    }
+    assert_eq!(w.rate_m_s, 50.0, "at full speed");
+    let before = w.records();
+    assert!(
+        before
+            .iter()
+            .all(|r| !r.faults.contains(Faults::LENGTH_OVERRIDE)),
+        "{before:?}"
+    );
+    w.encoder_value = Some(w.length_m + 280.0);
+    let out = w.run(1);
+    assert!(out.limited.length_override, "{:?}", out.limited);
+    assert!(!out.faults.contains(Faults::LENGTH_OVERRIDE));
+    let records = w.records();
+    assert_eq!(records.len(), 1, "{records:?}");
+    assert_eq!(records[0].reason, Reason::Law);
+    assert!(records[0].faults.contains(Faults::LENGTH_OVERRIDE));
+    assert_eq!(records[0].tick.count(), w.tick - 1);
+    // The next tick's telecommand record is written before that tick's limiter runs:
+    // the bit taken by the law record does not leak into it.
+    w.command(Telecommand::Hold);
+    let records = w.records();
+    assert!(
+        records
+            .iter()
+            .any(|r| matches!(r.reason, Reason::Telecommand(..))),
+        "{records:?}"
+    );
+    assert!(
+        records
+            .iter()
+            .filter(|r| r.reason != Reason::Law)
+            .all(|r| !r.faults.contains(Faults::LENGTH_OVERRIDE)),
+        "{records:?}"
+    );
+    for _ in 0..100 {
+        let out = w.run(1);
+        let records = w.records();
+        let marked = records
+            .iter()
+            .filter(|r| r.faults.contains(Faults::LENGTH_OVERRIDE))
+            .count();
+        assert_eq!(
+            marked,
+            usize::from(out.limited.length_override),
+            "{records:?}"
+        );
+    }
+}

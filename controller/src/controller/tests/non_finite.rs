@@ -53,7 +53,8 @@ proptest! {
     /// is still flying before the drawn tick. When the value is non-finite: `NON_FINITE`
     /// is set; there is no override; the mode is hold with `Stop(NonFinite)` logged in that tick, except for a
     /// tension of +∞, which is over the limit first (safe, `OverLimit(Tension)`); no
-    /// target is flown and |v| does not grow.
+    /// target is flown and |v| does not grow. An override is logged: the drawn tick's law
+    /// record, and no other, carries `LENGTH_OVERRIDE` exactly when the output says so.
     #[test]
     fn flying_law_non_finite_input_holds_flags_and_logs(
         law in 0usize..9,
@@ -92,10 +93,19 @@ proptest! {
         // A finite length far from the truth may force the limiter's length override.
         let stepped = (v - prev).abs() <= a_dt * 1.01;
         prop_assert!(stepped || out.limited.length_override, "{} -> {}", prev, v);
+        // The override is logged: the tick's law record, and only it, has its bit.
+        let records = w.records();
+        let marked: Vec<_> = records.iter()
+            .filter(|r| r.faults.contains(Faults::LENGTH_OVERRIDE)).collect();
+        if out.limited.length_override {
+            prop_assert!(marked.len() == 1 && marked[0].reason == Reason::Law
+                && marked[0].tick.count() == tick, "{:?}", records);
+        } else {
+            prop_assert!(marked.is_empty(), "{:?}", records);
+        }
         if !value.is_finite() {
             prop_assert!(stepped && !out.limited.length_override, "{} -> {}", prev, v);
             prop_assert!(out.faults.contains(Faults::NON_FINITE));
-            let records = w.records();
             let logged = |reason: Reason| records.iter().any(|r| r.reason == reason
                 && r.tick.count() == tick && r.mode_code == out.mode.code());
             if matches!(field, Field::Tension) && value == f32::INFINITY {
