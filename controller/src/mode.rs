@@ -421,6 +421,82 @@ mod tests {
     const M: Maneuver = Maneuver::RaiseApsides;
     const ALL: [Mode; 4] = [Mode::Idle, Mode::Hold, Mode::Maneuver(M), Mode::Safe];
 
+    /// The names the log tool, the CSV, the summary and ground scripts read are these,
+    /// for every kind, through every type that names one (a mutation run blanked each
+    /// `name` wrapper with every controller test green: only the host's goldens noticed).
+    #[test]
+    fn names_are_the_documented_ones() {
+        let kinds: Vec<&str> = ModeKind::ALL.iter().map(|k| k.name()).collect();
+        assert_eq!(
+            kinds,
+            [
+                "idle",
+                "hold",
+                "spin-up",
+                "spin-down",
+                "raise-apsides",
+                "lower-apsides",
+                "advance-perigee",
+                "regress-perigee",
+                "hold-apsides",
+                "frozen-orbit",
+                "safe",
+                "reel-to"
+            ]
+        );
+        assert_eq!(Mode::Idle.name(), "idle");
+        assert_eq!(Mode::Safe.name(), "safe");
+        assert_eq!(Mode::Maneuver(M).name(), "raise-apsides");
+        assert_eq!(M.name(), "raise-apsides");
+        assert_eq!(
+            Maneuver::Freeze {
+                amplitude_m_s2: 1e-4
+            }
+            .name(),
+            "frozen-orbit"
+        );
+        let stops: Vec<&str> = StopReason::ALL.iter().map(|r| r.name()).collect();
+        assert_eq!(
+            stops,
+            [
+                "StaleAlpha",
+                "StaleOrbit",
+                "StaleLength",
+                "PerigeeFloor",
+                "SpinTooSlow",
+                "WinchTooSlow",
+                "ForceOutOfRange",
+                "NonFinite",
+                "LengthOutOfRange",
+                "NotConverged",
+                "StaleSnapshot",
+                "DamagedSnapshot"
+            ]
+        );
+        let limits: Vec<&str> = Limit::ALL.iter().map(|l| l.name()).collect();
+        assert_eq!(limits, ["Tension", "SpinRate", "WinchTracking"]);
+        let rejections = [
+            Rejection::InSafe,
+            Rejection::NotInSafe,
+            Rejection::LawRefused(StopReason::NonFinite),
+            Rejection::LimitActive(Limit::Tension),
+            Rejection::BadOrbit,
+            Rejection::Superseded,
+        ]
+        .map(Rejection::name);
+        assert_eq!(
+            rejections,
+            [
+                "InSafe",
+                "NotInSafe",
+                "LawRefused",
+                "LimitActive",
+                "BadOrbit",
+                "Superseded"
+            ]
+        );
+    }
+
     #[test]
     fn idle_engage_enters_maneuver() {
         assert_eq!(

@@ -4,6 +4,7 @@
 use super::field::record as field;
 use super::*;
 use proptest::prelude::*;
+use std::string::ToString;
 use std::vec::Vec;
 
 fn record(k: u64, reason: Reason) -> Record {
@@ -29,6 +30,52 @@ fn record(k: u64, reason: Reason) -> Record {
 fn crc_is_iso_hdlc() {
     assert_eq!(CRC32.checksum(b"123456789"), 0xCBF4_3926);
     assert_eq!(checksum(b"123456789"), 0xCBF4_3926);
+}
+
+/// The names and messages a ground tool prints: the telecommand kinds' and the winch
+/// directions' names, and every decode and encode error's message (each one its own,
+/// none empty); an empty ring says so until a record is pushed. Each was blanked or
+/// inverted by a mutation run with every controller test green.
+#[test]
+fn names_and_messages_are_the_documented_ones() {
+    use crate::output::WinchCommand;
+    let kinds = [
+        CommandKind::Idle,
+        CommandKind::Hold,
+        CommandKind::Engage(4),
+        CommandKind::Abort,
+        CommandKind::ClearSafe,
+    ]
+    .map(CommandKind::name);
+    assert_eq!(kinds, ["idle", "hold", "engage", "abort", "clear-safe"]);
+    let directions = [
+        WinchCommand::Hold,
+        WinchCommand::Deploy { rate_m_s: 1.0 },
+        WinchCommand::Retrieve { rate_m_s: 1.0 },
+    ]
+    .map(|c| c.name());
+    assert_eq!(directions, ["hold", "deploy", "retrieve"]);
+    let errors = [
+        DecodeError::Truncated,
+        DecodeError::BadMagic,
+        DecodeError::UnsupportedVersion,
+        DecodeError::BadSync,
+        DecodeError::BadChecksum,
+        DecodeError::BadField,
+    ]
+    .map(|e| e.to_string());
+    assert_eq!(errors[4], "the CRC does not match");
+    for (i, e) in errors.iter().enumerate() {
+        assert!(!e.is_empty() && !errors[..i].contains(e), "{errors:?}");
+    }
+    assert_eq!(
+        EncodeError.to_string(),
+        "the output buffer cannot hold the log header"
+    );
+    let mut log = CommandLog::new();
+    assert!(log.is_empty());
+    log.push(record(1, Reason::Law));
+    assert!(!log.is_empty());
 }
 
 /// The header's build id is the crate version's first eight bytes, zero padded: a short
