@@ -139,4 +139,30 @@ mod tests {
             -0.5
         );
     }
+
+    /// A logged command reads back only with the sign its direction has: hold at exactly
+    /// 0, deploy above 0, retrieve below 0; a zero or wrong-signed rate, a non-finite rate
+    /// or an unknown code is no command (a mutation run let a retrieve at 0 m/s through).
+    #[test]
+    fn from_code_accepts_only_the_direction_sign() {
+        use WinchCommand as C;
+        assert_eq!(C::from_code(0, 0.0), Some(C::Hold));
+        assert_eq!(C::from_code(1, 2.5), Some(C::Deploy { rate_m_s: 2.5 }));
+        assert_eq!(C::from_code(2, -2.5), Some(C::Retrieve { rate_m_s: 2.5 }));
+        for (code, v) in [
+            (0, 1.0),
+            (1, 0.0),
+            (1, -0.0),
+            (1, -1.0),
+            (2, 0.0),
+            (2, -0.0),
+            (2, 1.0),
+            (1, f32::INFINITY),
+            (2, f32::NEG_INFINITY),
+            (2, f32::NAN),
+            (3, 0.0),
+        ] {
+            assert_eq!(C::from_code(code, v), None, "code {code}, rate {v}");
+        }
+    }
 }

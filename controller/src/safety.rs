@@ -300,6 +300,28 @@ pub fn check(s: &SafetyInputs<'_>, cfg: &ValidConfig) -> Faults {
 mod tests {
     use super::*;
     use crate::config::Config;
+
+    /// The fault bits are the log format's (`docs/log-format.md`): each constant is its
+    /// documented bit and `DEFINED` is exactly bits 0–8, so a record with any of them
+    /// decodes and one with bits 9–15 does not. Catches a bit moved or dropped from
+    /// `DEFINED` (a mutation run turned its last `|` into `&`, which drops bits 6 and 7,
+    /// with every test green). `1 << 0` read as `1 >> 0` is the same value.
+    #[test]
+    fn fault_bits_are_the_documented_ones() {
+        let bits = [
+            Faults::STALE_ALPHA,
+            Faults::STALE_LENGTH,
+            Faults::STALE_ORBIT,
+            Faults::NON_FINITE,
+            Faults::TENSION,
+            Faults::SPIN_RATE,
+            Faults::SPIN_TOO_SLOW,
+            Faults::WINCH_TRACKING,
+            Faults::LENGTH_OVERRIDE,
+        ];
+        assert_eq!(bits, [1, 2, 4, 8, 16, 32, 64, 128, 256]);
+        assert_eq!(Faults::DEFINED, 0x01FF);
+    }
     use crate::input::{Elements, Reading};
     use crate::kepler::fixture::orbit_7000_km;
     use crate::time::Tick;
