@@ -301,6 +301,49 @@ mod tests {
     use super::*;
     use crate::config::Config;
 
+    /// An orbit update is non-finite when any of its numbers is NaN or ∞, a position and
+    /// velocity fix as much as elements; finite ones are not. Catches the fix's test
+    /// inverted (a mutation run deleted its `!` with every test green: every good fix
+    /// would have stopped the law, and a NaN fix passed).
+    #[test]
+    fn any_nan_or_infinity_in_an_orbit_update_is_non_finite() {
+        let fix = |position_m: [f64; 2], velocity_m_s: [f64; 2]| Inputs {
+            orbit: Some(OrbitUpdate::Fix(crate::input::StateFix {
+                position_m,
+                velocity_m_s,
+                epoch: Tick::new(0),
+            })),
+            ..Inputs::default()
+        };
+        let (r, v) = ([7.0e6, 1.0e5], [-100.0, 7.5e3]);
+        assert!(!any_non_finite(&fix(r, v)));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for i in 0..4 {
+                let (mut r, mut v) = (r, v);
+                if i < 2 {
+                    r[i] = bad;
+                } else {
+                    v[i - 2] = bad;
+                }
+                assert!(any_non_finite(&fix(r, v)), "component {i} = {bad}");
+            }
+        }
+        let elements = |a: f64, m: f64| Inputs {
+            orbit: Some(OrbitUpdate::Elements(Elements {
+                semi_major_axis_m: a,
+                eccentricity: 0.01,
+                argument_of_perigee_rad: 0.0,
+                mean_anomaly_rad: m,
+                epoch: Tick::new(0),
+            })),
+            ..Inputs::default()
+        };
+        assert!(!any_non_finite(&elements(7.0e6, 0.2)));
+        assert!(any_non_finite(&elements(f64::NAN, 0.2)));
+        assert!(any_non_finite(&elements(7.0e6, f64::INFINITY)));
+        assert!(!any_non_finite(&Inputs::default()));
+    }
+
     /// The fault bits are the log format's (`docs/log-format.md`): each constant is its
     /// documented bit and `DEFINED` is exactly bits 0–8, so a record with any of them
     /// decodes and one with bits 9–15 does not. Catches a bit moved or dropped from
