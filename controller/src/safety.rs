@@ -466,6 +466,37 @@ mod tests {
             Faults(0),
             "old tension ignored"
         );
+        // The limit itself is allowed ("above `tension_max_n`"); the next f32 is not (a
+        // mutation run made the comparison `>=` with every test green).
+        let at = |value: f32| Inputs {
+            tension_n: Some(Reading {
+                value,
+                age_ticks: 0,
+            }),
+            ..Inputs::default()
+        };
+        let limit = cfg.config().tension_max_n;
+        let (at_limit, above) = (at(limit), at(f32::from_bits(limit.to_bits() + 1)));
+        assert_eq!(
+            check(
+                &SafetyInputs {
+                    inputs: &at_limit,
+                    ..ok
+                },
+                &cfg
+            ),
+            Faults(0)
+        );
+        assert_eq!(
+            check(
+                &SafetyInputs {
+                    inputs: &above,
+                    ..ok
+                },
+                &cfg
+            ),
+            Faults(Faults::TENSION)
+        );
 
         let (fast, _) = fresh(1.5, 10_000.0);
         assert_eq!(
