@@ -141,6 +141,18 @@ mod tests {
 
     /// A winch that follows the plan one tick late, even accelerating at the limit
     /// (2 m/s per tick at the defaults) with 0.4 m/s of error on top, is on plan.
+    /// A reading off the plan by exactly the band is still on plan ("exceeds the
+    /// band"); one f32 step beyond it counts. Catches `>` read as `>=` (a mutation run).
+    #[test]
+    fn the_band_edge_is_on_plan() {
+        let c = cfg();
+        let band =
+            c.config().winch_tracking_tolerance_m_s + c.config().winch_accel_max_m_s2 * c.tick_s();
+        let beyond = f32::from_bits(band.to_bits() + 1);
+        assert_eq!(first_off_plan(|_| 0.0, |_| band), None);
+        assert!(first_off_plan(|_| 0.0, |_| beyond).is_some());
+    }
+
     #[test]
     fn following_winch_is_on_plan() {
         let plan = |k: u64| (2.0 * k as f32).min(50.0);
