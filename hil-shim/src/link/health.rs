@@ -98,3 +98,36 @@ pub struct Health {
     /// How many times the link has gone stale since start.
     pub stale_episodes: u32,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `rejected` is the sum of every rejection counter, each counted once, and leaves
+    /// out `accepted` and `lost` (a mutation run replaced it with 0 and with 1 with every
+    /// test green).
+    #[test]
+    fn rejected_sums_every_rejection_kind() {
+        let c = RxCounters {
+            accepted: 1_000,
+            framing: 1,
+            oversize: 2,
+            truncated: 4,
+            crc: 8,
+            version: 16,
+            unknown_kind: 32,
+            wrong_direction: 64,
+            malformed: 128,
+            replayed: 256,
+            lost: 2_000,
+        };
+        assert_eq!(c.rejected(), 511);
+        assert_eq!(RxCounters::ZERO.rejected(), 0);
+        let max = RxCounters {
+            crc: u32::MAX,
+            replayed: u32::MAX,
+            ..RxCounters::ZERO
+        };
+        assert_eq!(max.rejected(), 2 * u64::from(u32::MAX));
+    }
+}

@@ -414,6 +414,24 @@ mod tests {
     use tether_controller::Maneuver;
     use tether_controller::{OrbitUpdate, Reading, StateFix, Telecommand};
 
+    /// Every parse and emit error says what went wrong (a mutation run blanked both
+    /// messages with every test green).
+    #[test]
+    fn errors_say_what_went_wrong() {
+        assert_eq!(
+            ParseError::UnknownKind(0x7e).to_string(),
+            "unknown message kind 0x7e"
+        );
+        assert_eq!(
+            ParseError::Malformed.to_string(),
+            "payload does not decode as its message kind"
+        );
+        assert_eq!(
+            EmitError::BufferFull.to_string(),
+            "message does not fit the output buffer"
+        );
+    }
+
     fn round_trip(message: &Message) -> Message {
         let mut buffer = [0_u8; PAYLOAD_LEN_MAX];
         let len = message.emit(&mut buffer).unwrap();

@@ -220,6 +220,28 @@ mod tests {
         assert_eq!(exact, full[..needed]);
     }
 
+    /// The output buffer size is the worst case and no more: the longest frame of bytes
+    /// that are all non-zero (COBS's worst case) stuffs to `STUFFED_LEN_MAX`, and with its
+    /// two delimiters fills `ENCODED_LEN_MAX` exactly. The error messages say which limit
+    /// was hit. (A mutation run turned the `+ 2` into `− 2` and `· 2`, and blanked the
+    /// messages, with every test green.)
+    #[test]
+    fn encoded_buffer_is_the_worst_case_frame() {
+        let worst = [0x01_u8; FRAME_LEN_MAX];
+        let mut stuffed = vec![0_u8; 2 * FRAME_LEN_MAX];
+        let len = cobs::encode(&worst, &mut stuffed);
+        assert_eq!(len, STUFFED_LEN_MAX);
+        assert_eq!(len + 2, ENCODED_LEN_MAX);
+        assert_eq!(
+            EncodeError::PayloadTooLarge.to_string(),
+            format!("body longer than {PAYLOAD_LEN_MAX} bytes")
+        );
+        assert_eq!(
+            EncodeError::OutputTooSmall.to_string(),
+            "output buffer shorter than the encoded frame"
+        );
+    }
+
     #[test]
     fn sequence_advances_only_on_success() {
         let mut transmitter = Transmitter::new();

@@ -630,7 +630,11 @@ fn reset_cuts_the_next_save_and_restore_rebuilds_from_the_keeper() {
         ),
         "{answers:?}"
     );
-    assert_eq!(target.restore_outcome().0, 1);
+    assert!(
+        matches!(target.restore_outcome(), (1, Some(Restored::Damaged(_)))),
+        "{:?}",
+        target.restore_outcome()
+    );
     assert_eq!(keeper.forgotten, 1, "a restore erased the keeper");
     let frame = host.frame(5, inputs(5, None, None));
     let answers = serve_kept(&mut host, &mut target, &mut keeper, &frame);
