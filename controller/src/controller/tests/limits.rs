@@ -232,10 +232,14 @@ proptest! {
 fn maneuver_length_override_is_in_the_law_record() {
     let mut w = default_world();
     w.command(Telecommand::Engage(Maneuver::ReelTo { length_m: 10_000.0 }));
-    while 10_000.0 - w.length_m > 300.0 {
+    for _ in 0..2_000 {
+        if 10_000.0 - w.length_m <= 300.0 {
+            break;
+        }
         let out = w.run(1);
         assert!(!out.limited.length_override);
     }
+    assert!(10_000.0 - w.length_m <= 300.0, "reeled to {} m", w.length_m);
     assert_eq!(w.rate_m_s, 50.0, "at full speed");
     let before = w.records();
     assert!(
