@@ -422,28 +422,11 @@ mod tests {
     const ALL: [Mode; 4] = [Mode::Idle, Mode::Hold, Mode::Maneuver(M), Mode::Safe];
 
     /// The names the log tool, the CSV, the summary and ground scripts read are these,
-    /// for every kind, through every type that names one (a mutation run blanked each
-    /// `name` wrapper with every controller test green: only the host's goldens noticed).
+    /// through every type that names one (the kinds' own names are pinned by the code
+    /// test below; a mutation run blanked each `name` wrapper with every controller test
+    /// green: only the host's goldens noticed).
     #[test]
     fn names_are_the_documented_ones() {
-        let kinds: Vec<&str> = ModeKind::ALL.iter().map(|k| k.name()).collect();
-        assert_eq!(
-            kinds,
-            [
-                "idle",
-                "hold",
-                "spin-up",
-                "spin-down",
-                "raise-apsides",
-                "lower-apsides",
-                "advance-perigee",
-                "regress-perigee",
-                "hold-apsides",
-                "frozen-orbit",
-                "safe",
-                "reel-to"
-            ]
-        );
         assert_eq!(Mode::Idle.name(), "idle");
         assert_eq!(Mode::Safe.name(), "safe");
         assert_eq!(Mode::Maneuver(M).name(), "raise-apsides");
