@@ -36,7 +36,8 @@ pub enum SafeReaction {
 pub struct Config {
     /// Normalized mass λ1 of end body 1 (λ2 = 1 − λ1). Range (0, 1). Default 0.5.
     pub lambda1: f32,
-    /// Shortest tether length the winch may reach, m. Range > 0. Default 4 000.
+    /// Shortest tether length the winch may reach, m. Range ≥ 1 ([`TETHER_MIN_FLOOR_M`]).
+    /// Default 4 000.
     pub tether_min_m: f32,
     /// Longest tether length, m. Range (`tether_min_m`, 0.1·(body radius + floor)), so the
     /// averaged force series stays inside its stated accuracy. Default 10 000.
@@ -44,14 +45,15 @@ pub struct Config {
     /// Winch rate limit |l̇|, m/s: the winch's rated reel speed. The limiter never
     /// commands a faster rate, so this protects the drum, the level-wind and the motor
     /// from overspeed; it also sets how fast a law can change the length (the transition
-    /// times the laws check). Range (0, 10 000] ([`WINCH_LIMIT_MAX`]). Default 50.
+    /// times the laws check). Range [0.001, 10 000] ([`WINCH_LIMIT_MIN`],
+    /// [`WINCH_LIMIT_MAX`]). Default 50.
     pub winch_rate_max_m_s: f32,
     /// Winch acceleration limit |l̈|, m/s²: the largest rate change the motor and drum
     /// take. The limiter changes the commanded rate by at most this × tick per tick and
     /// brakes before the length limits with it, so it bounds the motor torque and the
     /// tension transient a rate change adds (the end masses' λ1λ2·l̈ on top of the spin
     /// tension); the stall check allows one tick of it as motor response. Range
-    /// (0, 10 000] ([`WINCH_LIMIT_MAX`]). Default 20.
+    /// [0.001, 10 000] ([`WINCH_LIMIT_MIN`], [`WINCH_LIMIT_MAX`]). Default 20.
     pub winch_accel_max_m_s2: f32,
     /// Tick period, µs. Range 1 000 ..= 10 000 000. Default 100 000 (10 Hz).
     pub tick_period_us: u32,
@@ -191,6 +193,20 @@ impl core::error::Error for ConfigError {}
 /// winch is a numerical experiment, a real one is slower by orders of magnitude (the
 /// `realistic-winch` scenario: 3 m/s, 0.05 m/s²).
 pub const WINCH_LIMIT_MAX: f32 = 10_000.0;
+
+/// Smallest winch rate (m/s) and acceleration (m/s²) limit a configuration may give.
+/// Below it the limiter's braking arithmetic in `f32` leaves normal numbers: a fuzzed
+/// configuration with limits of 1e-19 m/s and 1.6e-38 m/s² (and a tether range of
+/// 2.9e-38 to 3.5e-38 m) had a·Δt and the distances to the limits subnormal, and the
+/// limiter overrode the acceleration limit on a plant that followed every command. No
+/// winch that can fly a law is within orders of magnitude of it (`realistic-winch`:
+/// 3 m/s, 0.05 m/s²).
+pub const WINCH_LIMIT_MIN: f32 = 1e-3;
+
+/// Shortest `tether_min_m` a configuration may give, m: below it the lengths, and their
+/// differences near the limits, can leave normal `f32` numbers (see [`WINCH_LIMIT_MIN`]);
+/// no tethered pair is shorter.
+pub const TETHER_MIN_FLOOR_M: f32 = 1.0;
 
 /// A numeric field of [`Config`] (every field but `safe_reaction`, which has no range).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -501,11 +517,11 @@ impl Config {
     /// computed in `f32`, as the controller flies them).
     pub fn range(&self, field: Field) -> Range {
         let c = self;
-        let winch = Range::left_open(0.0, f64::from(WINCH_LIMIT_MAX));
+        let winch = Range::closed(f64::from(WINCH_LIMIT_MIN), f64::from(WINCH_LIMIT_MAX));
         match field {
             Field::Lambda1 | Field::AlphaGain => Range::open(0.0, 1.0),
-            Field::TetherMinM
-            | Field::BodyRadiusM
+            Field::TetherMinM => f32_at_least(TETHER_MIN_FLOOR_M),
+            Field::BodyRadiusM
             | Field::SpinRateMaxRadS
             | Field::TensionMaxN
             | Field::WinchTrackingToleranceMS
@@ -681,7 +697,8 @@ mod tests {
         let c = Config::default();
         let shown = |f: Field| format!("{}", c.range(f));
         assert_eq!(shown(Field::Lambda1), "(0, 1)");
-        assert_eq!(shown(Field::WinchRateMaxMS), "(0, 10000]");
+        assert_eq!(shown(Field::WinchRateMaxMS), "[0.001, 10000]");
+        assert_eq!(shown(Field::TetherMinM), "[1, 3.4028235e38]");
         assert_eq!(shown(Field::TickPeriodUs), "[1000, 10000000]");
         assert_eq!(shown(Field::MuM3S2), "(0, 1e25)");
         assert_eq!(shown(Field::TensionMaxN), "(0, 3.4028235e38]");
@@ -703,6 +720,20 @@ mod tests {
             range("winch_rate_max_m_s")
         );
         assert!(with(|c| c.winch_accel_max_m_s2 = WINCH_LIMIT_MAX).is_ok());
+        // The floors that keep the limiter's arithmetic in normal f32 numbers (the
+        // fuzzer's configuration: 1e-19 m/s, 1.6e-38 m/s², 2.9e-38 m).
+        assert!(with(|c| c.winch_rate_max_m_s = WINCH_LIMIT_MIN).is_ok());
+        assert!(with(|c| c.winch_accel_max_m_s2 = WINCH_LIMIT_MIN).is_ok());
+        assert!(with(|c| c.tether_min_m = TETHER_MIN_FLOOR_M).is_ok());
+        assert_eq!(
+            with(|c| c.winch_rate_max_m_s = 1e-19),
+            range("winch_rate_max_m_s")
+        );
+        assert_eq!(
+            with(|c| c.winch_accel_max_m_s2 = WINCH_LIMIT_MIN.next_down()),
+            range("winch_accel_max_m_s2")
+        );
+        assert_eq!(with(|c| c.tether_min_m = 2.9e-38), range("tether_min_m"));
         assert!(with(|c| c.eccentricity_min = 0.0).is_ok());
         assert_eq!(
             with(|c| c.eccentricity_min = 0.5),

@@ -100,7 +100,8 @@ mod winch;
 mod winch_monitor;
 
 pub use config::{
-    Config, ConfigError, Field, Problem, Range, SafeReaction, ValidConfig, WINCH_LIMIT_MAX,
+    Config, ConfigError, Field, Problem, Range, SafeReaction, TETHER_MIN_FLOOR_M, ValidConfig,
+    WINCH_LIMIT_MAX, WINCH_LIMIT_MIN,
 };
 pub use controller::{
     Controller, Restored, SNAPSHOT_MAX_LEN, SNAPSHOT_VERSION, SaveError, Staleness,

@@ -147,7 +147,7 @@ fn controller_ranges_are_the_scenarios() {
             "rate_max_m_s = 400.0",
             "rate_max_m_s = 1.0e5",
             "winch.rate_max_m_s",
-            "(0, 10000]",
+            "[0.001, 10000]",
         ),
         (
             "lambda1 = 0.5",

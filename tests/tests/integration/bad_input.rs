@@ -139,7 +139,7 @@ fn scenario_refuses_before_the_run_what_the_run_refused() {
             "rate_max_m_s = 2.0e4",
             "winch.rate_max_m_s",
             "20000",
-            "(0, 10000]",
+            "[0.001, 10000]",
         ),
         (
             "lambda1 = 0.5",
