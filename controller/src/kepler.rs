@@ -295,6 +295,21 @@ mod tests {
     /// The 10 Hz tick, µs.
     const TICK_US: u32 = 100_000;
 
+    /// The apsides and p of an orbit are a(1 ∓ e) and a(1 − e²), exactly as `f32` gives
+    /// them (the keeping laws size their longest length at apogee; a mutation run made
+    /// the apogee a + (1 + e) with every lib test green).
+    #[test]
+    fn apsides_and_semi_latus_rectum() {
+        let o = OrbitState {
+            semi_major_axis_m: 7.0e6,
+            eccentricity: 0.25,
+            ..fixture::orbit_7000_km()
+        };
+        assert_eq!(o.perigee_radius_m(), 5.25e6);
+        assert_eq!(o.apogee_radius_m(), 8.75e6);
+        assert_eq!(o.semi_latus_rectum_m(), 6.5625e6);
+    }
+
     fn leo(e: f64) -> Elements {
         Elements {
             semi_major_axis_m: 7.0e6,
