@@ -88,15 +88,13 @@ impl Keeper for Forgetful {
 mod tests {
     use super::*;
 
-    /// The kept flash is four erase pages of 4 KiB, each large enough for one whole
-    /// snapshot with room for the store's item header, as the SIL flight computer's flash
-    /// is (a mutation run turned `4 * 4_096` into `4 + 4_096` and `4 / 4_096` with every
-    /// test green).
+    /// The kept flash is four erase pages of 4 KiB, each longer than the longest
+    /// snapshot, as the SIL flight computer's flash is (a mutation run turned `4 * 4_096`
+    /// into `4 + 4_096` and `4 / 4_096` with every test green).
     #[test]
     fn kept_flash_is_four_pages_each_holding_a_snapshot() {
         assert_eq!(KEPT_PAGE_LEN, 4_096);
-        assert_eq!(KEPT_FLASH_LEN, 16_384);
-        assert_eq!(KEPT_FLASH_LEN % KEPT_PAGE_LEN, 0);
+        assert_eq!(KEPT_FLASH_LEN, 4 * KEPT_PAGE_LEN);
         const { assert!(tether_controller::SNAPSHOT_MAX_LEN < KEPT_PAGE_LEN) };
     }
 }
